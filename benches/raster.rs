@@ -15,3 +15,10 @@ fn sphere_5k_640x360(bencher: divan::Bencher, method: &str) {
     let mut frame = render_with(&scene, Some(method));
     bencher.bench_local(|| render_into(&mut frame, &scene, Some(method)));
 }
+
+/// Clearing a 1920×1080 frame (colour and depth), which every frame pays.
+#[divan::bench]
+fn clear_1920x1080(bencher: divan::Bencher) {
+    let mut frame = illum::raster::Frame::new(1920, 1080, illum::lighting::Rgb::ZERO);
+    bencher.bench_local(|| frame.clear(illum::lighting::Rgb::new(0.1, 0.2, 0.3)));
+}

@@ -14,5 +14,6 @@ pub mod raster;
 pub mod scene;
 pub mod shade;
 pub mod shadow;
+pub mod simd;
 pub mod spectral;
 pub mod trace;

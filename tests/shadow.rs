@@ -452,7 +452,7 @@ fn shadow_maps_are_dumped_as_png_files() {
     s.illumination.lights.push(point(Vec3::new(0.0, 3.0, 0.0)));
     s.shadows.push(ShadowSettings { map_size: 32, ..shadows_on() });
     let dir = std::env::temp_dir().join(format!("illum-shadow-dump-{}", std::process::id()));
-    let options = RenderOptions { shading: None, dump_shadow_maps: Some(dir.clone()) };
+    let options = RenderOptions { dump_shadow_maps: Some(dir.clone()), ..Default::default() };
     render_with_options(&s, &options).unwrap();
     let mut names: Vec<String> = std::fs::read_dir(&dir)
         .unwrap()
@@ -473,7 +473,8 @@ fn shadow_maps_are_dumped_as_png_files() {
     // An unwritable directory is an error naming it, not a panic.
     let blocked = std::env::temp_dir().join(format!("illum-shadow-file-{}", std::process::id()));
     std::fs::write(&blocked, b"a file").unwrap();
-    let options = RenderOptions { shading: None, dump_shadow_maps: Some(blocked.join("maps")) };
+    let options =
+        RenderOptions { dump_shadow_maps: Some(blocked.join("maps")), ..Default::default() };
     let e = render_with_options(&s, &options).unwrap_err().to_string();
     assert!(e.contains("illum-shadow-file"), "{e}");
     std::fs::remove_file(&blocked).unwrap();

@@ -6,7 +6,7 @@ use crate::lighting::SpecularForm;
 use crate::output::save;
 use crate::scene::Renderer;
 use crate::scene::{self, Scene};
-use crate::shade::render::render_with_maps;
+use crate::shade::render::{render_scalar, render_with_maps};
 use crate::shade::{Interpolation, Shading};
 use crate::shadow::ShadowMaps;
 use crate::trace::{self, TraceOptions};
@@ -130,6 +130,10 @@ pub struct RenderArgs {
     /// Write every light's shadow map (each face) as a PNG into this directory.
     #[arg(long, value_name = "DIR")]
     pub dump_shadow_maps: Option<PathBuf>,
+    /// Rasterize through the scalar reference path (one pixel at a time) instead of the
+    /// four-pixel SIMD path; for checking the two against each other.
+    #[arg(long)]
+    pub scalar: bool,
     /// How intensities are displayed (override the scene's `[display]`).
     #[command(flatten)]
     pub display: DisplayArgs,
@@ -203,7 +207,8 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     }
     let pixels = match renderer {
         Renderer::Raster => {
-            with_spinner("rasterizing", || render_with_maps(&scene, None, &maps).pixels())
+            let render = if args.scalar { render_scalar } else { render_with_maps };
+            with_spinner("rasterizing", || render(&scene, None, &maps).pixels())
         }
         Renderer::Raytrace => trace::render(&scene, &args.trace_options(&scene))?,
     };

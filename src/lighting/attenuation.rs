@@ -1,5 +1,7 @@
 //! Intensity attenuation with distance.
 
+use crate::simd::F32x4;
+
 /// The inverse linear-quadratic attenuation `f(d) = min(1, 1/(a0 + a1 d + a2 d²))`.
 ///
 /// With `clamp = false` the `min(1, ·)` is dropped, which is OpenGL's form.
@@ -25,6 +27,18 @@ impl Attenuation {
         let f = 1.0 / (self.a0 + self.a1 * d + self.a2 * d * d);
         if self.clamp {
             f.min(1.0)
+        } else {
+            f
+        }
+    }
+
+    /// [`Attenuation::eval`] in four lanes.
+    #[inline(always)]
+    pub fn eval_x4(&self, d: F32x4) -> F32x4 {
+        let s = F32x4::splat;
+        let f = s(1.0) / (s(self.a0) + s(self.a1) * d + s(self.a2) * d * d);
+        if self.clamp {
+            f.min(s(1.0))
         } else {
             f
         }

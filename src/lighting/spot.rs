@@ -1,6 +1,7 @@
 //! Warn's studio spotlight: a point light whose intensity is shaped by a direction
 //! exponent, an optional cone and optional flaps.
 
+use crate::simd::{F32x4, Mask4, Vec3x4};
 use glam::Vec3;
 
 /// An axis-aligned limit `[min, max]` in the light's own frame.
@@ -113,5 +114,20 @@ impl WarnSpot {
         let q = self.frame.local(offset);
         let ok = |r: &Option<Range>, t: f32| r.is_none_or(|r| r.contains(t));
         ok(&flaps.x, q.x) && ok(&flaps.y, q.y) && ok(&flaps.z, q.z)
+    }
+
+    /// [`WarnSpot::within_flaps`] in four lanes.
+    #[inline(always)]
+    pub fn within_flaps_x4(&self, offset: Vec3x4) -> Mask4 {
+        let mut inside = Mask4::all_set();
+        let Some(flaps) = &self.flaps else { return inside };
+        let axes = [(flaps.x, self.frame.x), (flaps.y, self.frame.y), (flaps.z, self.frame.z)];
+        for (range, axis) in axes {
+            if let Some(r) = range {
+                let t = offset.dot_splat(axis);
+                inside = inside & F32x4::splat(r.min).le(t) & t.le(F32x4::splat(r.max));
+            }
+        }
+        inside
     }
 }

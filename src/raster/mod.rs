@@ -17,6 +17,7 @@ pub use framebuffer::{Fragment, Frame, Tile, TILE};
 pub use pipeline::{draw, draw_transparent, Cull};
 
 use crate::lighting::Rgb;
+use crate::simd::{Mask4, Vec3x4};
 use glam::Vec3;
 
 /// A vertex after projection: screen position (pixels, y down), window depth, `1/w`, and
@@ -70,4 +71,58 @@ pub trait TriangleShader: Sync {
     fn step(&self, setup: &Self::Setup, cursor: &mut Self::Cursor);
     /// The intensity of a covered, visible pixel.
     fn shade(&self, setup: &Self::Setup, cursor: &Self::Cursor) -> Rgb;
+
+    /// Whether the rasterizer should hand this shader four pixels of a span at a time
+    /// ([`TriangleShader::shade_x4`]) rather than one.
+    const WIDE: bool = false;
+
+    /// The intensities of the four pixels from `cursor` rightwards, one per lane; only the
+    /// lanes of `mask` (covered and visible) are used. By default, [`TriangleShader::shade`]
+    /// pixel by pixel — the scalar reference every wide shader is tested against.
+    #[inline]
+    fn shade_x4(&self, setup: &Self::Setup, cursor: &Self::Cursor, mask: Mask4) -> Vec3x4 {
+        let mut c = *cursor;
+        let mut out = [Rgb::ZERO; 4];
+        for (k, o) in out.iter_mut().enumerate() {
+            if mask.test(k) {
+                *o = self.shade(setup, &c);
+            }
+            self.step(setup, &mut c);
+        }
+        Vec3x4::from_lanes(out)
+    }
+
+    /// Advances the state `pixels` to the right.
+    #[inline]
+    fn advance(&self, setup: &Self::Setup, cursor: &mut Self::Cursor, pixels: u32) {
+        for _ in 0..pixels {
+            self.step(setup, cursor);
+        }
+    }
+}
+
+/// Any shader driven pixel by pixel: `S` with its four-pixel path switched off. This is
+/// the scalar reference path that every wide shader's output is tested against
+/// (`tests/wide.rs`), and `illum render --scalar` renders through it.
+pub struct Scalar<'s, S>(pub &'s S);
+
+impl<S: TriangleShader> TriangleShader for Scalar<'_, S> {
+    type Setup = S::Setup;
+    type Cursor = S::Cursor;
+
+    fn setup(&self, tri: &ScreenTriangle, grad: &Gradients) -> Option<Self::Setup> {
+        self.0.setup(tri, grad)
+    }
+    #[inline]
+    fn cursor(&self, setup: &Self::Setup, x: f32, y: f32) -> Self::Cursor {
+        self.0.cursor(setup, x, y)
+    }
+    #[inline]
+    fn step(&self, setup: &Self::Setup, cursor: &mut Self::Cursor) {
+        self.0.step(setup, cursor)
+    }
+    #[inline]
+    fn shade(&self, setup: &Self::Setup, cursor: &Self::Cursor) -> Rgb {
+        self.0.shade(setup, cursor)
+    }
 }

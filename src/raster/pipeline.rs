@@ -5,6 +5,7 @@ use super::clip::{clip_triangle, outcode, ClipVertex};
 use super::edge::{snap, Edges, HALF, ONE};
 use super::framebuffer::Fragment;
 use super::{Frame, Gradients, Plane, ScreenTriangle, ScreenVertex, Tile, TriangleShader, TILE};
+use crate::simd::Mask4;
 use glam::{Vec2, Vec4};
 use rayon::prelude::*;
 
@@ -279,34 +280,109 @@ fn raster_triangle<S: TriangleShader>(
     if c0 > c1 || r0 > r1 {
         return;
     }
-    let e = &t.edges;
-    let step = e.a.map(|a| a * ONE);
     let x = c0 as i64 * ONE + HALF;
     let fx = c0 as f32 + 0.5;
     for row in r0..=r1 {
         let y = row as i64 * ONE + HALF;
         let fy = row as f32 + 0.5;
-        let mut w = e.at(x, y);
-        let mut z = t.depth.at(fx, fy);
-        let mut cursor = shader.cursor(&t.setup, fx, fy);
-        let start = ((row - tile.y0) * tile.width + (c0 - tile.x0)) as usize;
-        for i in start..=start + (c1 - c0) as usize {
-            // Inside all three edges (no sign bit set) and nearer than what is there.
-            if (w[0] | w[1] | w[2]) >= 0 && z < tile.depth[i] {
-                let colour = shader.shade(&t.setup, &cursor);
-                match sink {
-                    Sink::Opaque => {
-                        tile.depth[i] = z;
-                        tile.color[i] = colour;
-                    }
-                    Sink::Fragments { k_t } => {
-                        tile.fragments.push(Fragment { pixel: i as u32, z, colour, k_t })
-                    }
-                }
-            }
-            w = [w[0] + step[0], w[1] + step[1], w[2] + step[2]];
-            z += t.depth.a;
-            shader.step(&t.setup, &mut cursor);
+        let span = Span {
+            w: t.edges.at(x, y),
+            z: t.depth.at(fx, fy),
+            start: ((row - tile.y0) * tile.width + (c0 - tile.x0)) as usize,
+            len: (c1 - c0 + 1) as usize,
+        };
+        let cursor = shader.cursor(&t.setup, fx, fy);
+        if S::WIDE {
+            raster_span_x4(tile, t, shader, sink, span, cursor);
+        } else {
+            raster_span(tile, t, shader, sink, span, cursor);
+        }
+    }
+}
+
+/// One row of a triangle within a tile: the edge functions and depth at its first pixel,
+/// and where it lies in the tile.
+#[derive(Clone, Copy)]
+struct Span {
+    w: [i64; 3],
+    z: f32,
+    start: usize,
+    len: usize,
+}
+
+/// A span pixel by pixel.
+#[inline(always)]
+fn raster_span<S: TriangleShader>(
+    tile: &mut Tile,
+    t: &Prepared<S::Setup>,
+    shader: &S,
+    sink: Sink,
+    span: Span,
+    mut cursor: S::Cursor,
+) {
+    let step = t.edges.a.map(|a| a * ONE);
+    let (mut w, mut z) = (span.w, span.z);
+    for i in span.start..span.start + span.len {
+        // Inside all three edges (no sign bit set) and nearer than what is there.
+        if (w[0] | w[1] | w[2]) >= 0 && z < tile.depth[i] {
+            let colour = shader.shade(&t.setup, &cursor);
+            write(tile, sink, i, z, colour);
+        }
+        w = [w[0] + step[0], w[1] + step[1], w[2] + step[2]];
+        z += t.depth.a;
+        shader.step(&t.setup, &mut cursor);
+    }
+}
+
+/// A span four pixels at a time: coverage and depth are tested pixel by pixel with the
+/// same additions as [`raster_span`] (so exactly the same pixels pass, at the same
+/// depths), into a bit mask of the span; then groups of four starting at each first
+/// passing pixel are shaded together, so that no group starts on a pixel not drawn.
+#[inline(always)]
+fn raster_span_x4<S: TriangleShader>(
+    tile: &mut Tile,
+    t: &Prepared<S::Setup>,
+    shader: &S,
+    sink: Sink,
+    span: Span,
+    mut cursor: S::Cursor,
+) {
+    debug_assert!(span.len <= TILE as usize);
+    let step = t.edges.a.map(|a| a * ONE);
+    let (mut w, mut z) = (span.w, span.z);
+    let (mut pass, mut depth) = (0u64, [0.0f32; TILE as usize]);
+    for (k, d) in depth.iter_mut().enumerate().take(span.len) {
+        let inside = (w[0] | w[1] | w[2]) >= 0;
+        pass |= u64::from(inside && z < tile.depth[span.start + k]) << k;
+        *d = z;
+        w = [w[0] + step[0], w[1] + step[1], w[2] + step[2]];
+        z += t.depth.a;
+    }
+    let mut at = 0; // the pixel the cursor is on
+    while pass != 0 {
+        let first = pass.trailing_zeros();
+        shader.advance(&t.setup, &mut cursor, first - at);
+        at = first;
+        let group = ((pass >> first) & 0b1111) as u32;
+        let colours = shader.shade_x4(&t.setup, &cursor, Mask4::from_bits(group)).to_lanes();
+        for k in (0..4).filter(|k| group & (1 << k) != 0) {
+            let i = first as usize + k;
+            write(tile, sink, span.start + i, depth[i], colours[k]);
+        }
+        pass &= !(0b1111 << first);
+    }
+}
+
+/// Stores a shaded pixel that passed the depth test.
+#[inline(always)]
+fn write(tile: &mut Tile, sink: Sink, i: usize, z: f32, colour: crate::lighting::Rgb) {
+    match sink {
+        Sink::Opaque => {
+            tile.depth[i] = z;
+            tile.color[i] = colour;
+        }
+        Sink::Fragments { k_t } => {
+            tile.fragments.push(Fragment { pixel: i as u32, z, colour, k_t })
         }
     }
 }

@@ -46,6 +46,7 @@ use super::ObjectView;
 use crate::lighting::pow_table::PowTable;
 use crate::lighting::{Light, Rgb, SpecularForm};
 use crate::raster::{Gradients, ScreenTriangle, TriangleShader};
+use crate::simd::{Mask4, Vec3x4};
 use glam::{Vec2, Vec3};
 
 /// The most lights the fast path handles; scenes with more use exact Phong.
@@ -328,6 +329,32 @@ impl<const L: usize, S: Shadowing> TriangleShader for FastPhong<'_, L, S> {
             }
             (Setup::Exact(planes), Cursor::Exact(e)) => self.exact.shade(planes, e),
             _ => Rgb::ZERO,
+        }
+    }
+
+    // Wide so that the exact-Phong fallback triangles take Phong's four-pixel path (and
+    // match plain Phong pixel for pixel); the Taylor triangles keep their scalar forward
+    // differences, shaded lane by lane from a copy of the cursor.
+    const WIDE: bool = true;
+
+    #[inline]
+    fn shade_x4(&self, s: &Self::Setup, c: &Self::Cursor, mask: Mask4) -> Vec3x4 {
+        if let (Setup::Exact(planes), Cursor::Exact(e)) = (s, c) {
+            return self.exact.shade_x4(planes, e, mask);
+        }
+        let mut c = *c;
+        Vec3x4::from_lanes(std::array::from_fn(|k| {
+            let colour = if mask.test(k) { self.shade(s, &c) } else { Rgb::ZERO };
+            self.step(s, &mut c);
+            colour
+        }))
+    }
+
+    #[inline]
+    fn advance(&self, s: &Self::Setup, c: &mut Self::Cursor, pixels: u32) {
+        match (s, c) {
+            (Setup::Exact(planes), Cursor::Exact(e)) => self.exact.advance(planes, e, pixels),
+            (s, c) => (0..pixels).for_each(|_| self.step(s, c)),
         }
     }
 }

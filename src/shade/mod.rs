@@ -70,7 +70,8 @@ pub mod render;
 pub mod shadowing;
 
 pub use render::{
-    render, render_into, render_with, render_with_maps, render_with_options, RenderOptions,
+    render, render_into, render_scalar, render_with, render_with_maps, render_with_options,
+    RenderOptions,
 };
 
 use crate::lighting::{FastSurface, Rgb, Surface};

@@ -30,7 +30,7 @@ use super::phong::Phong;
 use super::shadowing::{Shadowed, Shadowing, Unshadowed};
 use super::{BackFaces, Interpolation, ObjectView, Shading};
 use crate::lighting::FastSurface;
-use crate::raster::{draw, draw_transparent, Cull, Frame, TriangleShader};
+use crate::raster::{draw, draw_transparent, Cull, Frame, Scalar, TriangleShader};
 use crate::scene::{Object, Scene};
 use crate::shadow::ShadowMaps;
 use glam::{Mat4, Vec4};
@@ -44,6 +44,9 @@ pub struct RenderOptions {
     pub shading: Option<Shading>,
     /// A directory to write each shadow map into as a PNG ([`crate::shadow::dump`]).
     pub dump_shadow_maps: Option<PathBuf>,
+    /// Shade pixel by pixel, through the scalar reference path ([`Scalar`]), instead of
+    /// four pixels at a time where a method can.
+    pub scalar: bool,
 }
 
 /// Renders `scene` with each object's own method (or the scene's).
@@ -63,7 +66,10 @@ pub fn render_with_options(scene: &Scene, options: &RenderOptions) -> anyhow::Re
     if let Some(dir) = &options.dump_shadow_maps {
         crate::shadow::dump::dump(&maps, dir)?;
     }
-    Ok(render_with_maps(scene, options.shading, &maps))
+    Ok(match options.scalar {
+        true => render_scalar(scene, options.shading, &maps),
+        false => render_with_maps(scene, options.shading, &maps),
+    })
 }
 
 /// Renders `scene` with shadow maps already built (e.g. [`ShadowMaps::none`] to render
@@ -71,7 +77,16 @@ pub fn render_with_options(scene: &Scene, options: &RenderOptions) -> anyhow::Re
 pub fn render_with_maps(scene: &Scene, method: Option<Shading>, maps: &ShadowMaps) -> Frame {
     let image = &scene.image;
     let mut frame = Frame::new(image.width, image.height, image.background);
-    draw_scene(&mut frame, scene, method, maps);
+    draw_scene(&mut frame, scene, method, maps, false);
+    frame
+}
+
+/// As [`render_with_maps`], every method shading pixel by pixel: the scalar reference
+/// path ([`Scalar`]) that the four-pixel paths are tested against (`illum render --scalar`).
+pub fn render_scalar(scene: &Scene, method: Option<Shading>, maps: &ShadowMaps) -> Frame {
+    let image = &scene.image;
+    let mut frame = Frame::new(image.width, image.height, image.background);
+    draw_scene(&mut frame, scene, method, maps, true);
     frame
 }
 
@@ -81,11 +96,17 @@ pub fn render_into(frame: &mut Frame, scene: &Scene, method: Option<Shading>) {
     let image = &scene.image;
     assert_eq!((frame.width, frame.height), (image.width, image.height), "frame size");
     frame.clear(image.background);
-    draw_scene(frame, scene, method, &ShadowMaps::build(scene));
+    draw_scene(frame, scene, method, &ShadowMaps::build(scene), false);
 }
 
 /// Every object into `frame`: the opaque ones, then the transparent ones, then the blend.
-fn draw_scene(frame: &mut Frame, scene: &Scene, method: Option<Shading>, maps: &ShadowMaps) {
+fn draw_scene(
+    frame: &mut Frame,
+    scene: &Scene,
+    method: Option<Shading>,
+    maps: &ShadowMaps,
+    scalar: bool,
+) {
     let image = &scene.image;
     let view_projection = scene.camera.view_projection(image.width as f32 / image.height as f32);
     let k_t = |o: &Object| scene.materials[o.material].k_t;
@@ -93,11 +114,11 @@ fn draw_scene(frame: &mut Frame, scene: &Scene, method: Option<Shading>, maps: &
         scene.objects.iter().partition(|o| k_t(o) > 0.0);
     for object in opaque {
         let pass = Pass::Opaque(back_face_rule(scene, object));
-        draw_object(frame, scene, object, method, view_projection, maps, pass);
+        draw_object(frame, scene, object, method, (view_projection, scalar), maps, pass);
     }
     for object in &transparent {
         let pass = Pass::Transparent { k_t: k_t(object) };
-        draw_object(frame, scene, object, method, view_projection, maps, pass);
+        draw_object(frame, scene, object, method, (view_projection, scalar), maps, pass);
     }
     if !transparent.is_empty() {
         frame.resolve_transparency();
@@ -122,15 +143,25 @@ enum Pass {
     Transparent { k_t: f32 },
 }
 
-/// The triangles to draw: their clip-space vertices and indices, and the pass.
+/// The triangles to draw: their clip-space vertices and indices, the pass, and whether
+/// through the scalar path.
 struct Batch<'a> {
     clip: &'a [Vec4],
     tris: &'a [[u32; 3]],
     pass: Pass,
+    scalar: bool,
 }
 
 impl Batch<'_> {
     fn draw<S: TriangleShader>(&self, frame: &mut Frame, shader: &S) {
+        if S::WIDE && self.scalar {
+            self.draw_with(frame, &Scalar(shader));
+        } else {
+            self.draw_with(frame, shader);
+        }
+    }
+
+    fn draw_with<S: TriangleShader>(&self, frame: &mut Frame, shader: &S) {
         match self.pass {
             Pass::Opaque((cull, _)) => draw(frame, shader, self.clip, self.tris, cull),
             Pass::Transparent { k_t } => {
@@ -145,7 +176,7 @@ fn draw_object(
     scene: &Scene,
     object: &Object,
     method: Option<Shading>,
-    vp: Mat4,
+    (vp, scalar): (Mat4, bool),
     maps: &ShadowMaps,
     pass: Pass,
 ) {
@@ -165,7 +196,7 @@ fn draw_object(
         shadows: receives.then_some(maps),
     };
     let clip: Vec<Vec4> = object.mesh.positions.par_iter().map(|p| vp * p.extend(1.0)).collect();
-    let batch = Batch { clip: &clip, tris: &object.mesh.triangles, pass };
+    let batch = Batch { clip: &clip, tris: &object.mesh.triangles, pass, scalar };
     let shadowed = view.shadows.map(|maps| Shadowed { maps });
     let perspective = scene.render.interpolation == Interpolation::Perspective;
     match (method, shadowed) {

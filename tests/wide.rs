@@ -1,0 +1,162 @@
+//! The four-pixel SIMD paths against the scalar reference path they replace.
+//!
+//! `FastSurface::eval_with_x4` performs, lane by lane, the operations of
+//! `FastSurface::eval_with` except that it normalises `N`, `V`, `L` and `H` by `rsqrt` with
+//! one Newton step (relative error about 2⁻²²) instead of `√` and `÷`. A relative error δ
+//! in `N·H` becomes `n δ` in `(N·H)^n`, so the bound asserted is
+//! `2·10⁻⁶ (1 + n_s + p) (1 + |I|)`, `p` the spot exponent: at most 6·10⁻⁴ at n_s = 300,
+//! a sixth of 1/255, and measured far below it on the benchmark scenes (below). Across a frame the wide Phong shader forms pixel `k` of a group as
+//! `c + k·a` where the scalar path adds `a` k times, which moves the interpolants by a few
+//! ulps: whole frames are asserted equal within 1e-4 of linear intensity (0.026/255), with
+//! exactly the same pixels covered and exactly the same depths.
+
+use glam::Vec3;
+use illum::cli::bench::sphere_scene;
+use illum::lighting::attenuation::Attenuation;
+use illum::lighting::pow_table::PowTable;
+use illum::lighting::spot::{Flaps, LightFrame, Range, WarnSpot};
+use illum::lighting::{FastSurface, Illumination, Light, Material, Rgb, SpecularForm};
+use illum::scene::{self, Scene};
+use illum::shade::{render_scalar, render_with_maps, Shading};
+use illum::shadow::ShadowMaps;
+use illum::simd::{F32x4, Mask4, Vec3x4};
+use proptest::prelude::*;
+use std::cell::Cell;
+use std::path::Path;
+
+/// A light set exercising every branch: attenuation with and without the clamp, a spot
+/// with cone, flaps and an exponent (table, `powf` below 2, or none), a directional light.
+fn lights(clamp: bool, exponent: f32, cone: bool, flaps: bool) -> Vec<Light> {
+    let range = |min, max| Some(Range { min, max });
+    vec![
+        Light::Point {
+            position: Vec3::new(1.5, 2.0, 1.0),
+            intensity: Rgb::new(1.0, 0.9, 0.8),
+            attenuation: Attenuation { a0: 0.3, a1: 0.1, a2: 0.2, clamp },
+        },
+        Light::Spot {
+            position: Vec3::new(-0.5, 1.5, 1.5),
+            intensity: Rgb::new(0.5, 0.6, 0.9),
+            attenuation: Attenuation { a0: 1.0, a1: 0.0, a2: 0.05, clamp: true },
+            warn: WarnSpot {
+                frame: LightFrame::new(Vec3::new(0.3, -1.0, -1.0)),
+                exponent,
+                cos_cone: cone.then(|| 35f32.to_radians().cos()),
+                flaps: flaps.then_some(Flaps { x: range(-0.6, 0.8), y: None, z: range(0.5, 3.0) }),
+            },
+        },
+        Light::Directional {
+            direction: Vec3::new(-0.2, -1.0, -0.3).normalize(),
+            intensity: Rgb::splat(0.3),
+        },
+    ]
+}
+
+/// A made-up shadow visibility in [0, 1], different per light and point.
+fn visibility(i: usize, p: Vec3) -> f32 {
+    0.5 + 0.5 * (7.0 * p.x - 3.0 * p.y + p.z + i as f32).sin()
+}
+
+fn lanes(v: [f32; 12]) -> [Vec3; 4] {
+    [0, 1, 2, 3].map(|k| Vec3::new(v[3 * k], v[3 * k + 1], v[3 * k + 2]))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    #[test]
+    fn four_lanes_match_the_scalar_evaluator(
+        p in prop::array::uniform12(-1.5f32..1.5),
+        n in prop::array::uniform12(-1.0f32..1.0),
+        n_s in prop_oneof![0.0f32..2.0, 2.0f32..300.0],
+        exponent in prop_oneof![Just(0.0f32), 0.5f32..2.0, 2.0f32..40.0],
+        (clamp, cone, flaps, phong_form, zero_normal) in any::<(bool, bool, bool, bool, bool)>(),
+        wanted in 0u32..16,
+    ) {
+        let form = if phong_form { SpecularForm::Phong } else { SpecularForm::Blinn };
+        let illum = Illumination { i_a: Rgb::splat(0.1), form, lights: lights(clamp, exponent, cone, flaps) };
+        let m = Material { n_s, k_s: Rgb::splat(0.6), ..Material::default() };
+        let surface = illum.surface(&m);
+        let fast = FastSurface::new(&surface);
+        let (p, mut n) = (lanes(p), lanes(n).map(Vec3::normalize_or_zero));
+        if zero_normal {
+            n[1] = Vec3::ZERO; // a degenerate interpolated normal
+        }
+        let eye = Vec3::new(0.0, 1.0, 4.0);
+        let v = p.map(|p| (eye - p).normalize_or_zero());
+        let asked = Cell::new(0u32); // light-by-lane bits the wide path asked about
+        let got = fast.eval_with_x4(
+            Vec3x4::from_lanes(p), Vec3x4::from_lanes(n), Vec3x4::from_lanes(v),
+            Mask4::from_bits(wanted),
+            |i, p, lit| {
+                asked.set(asked.get() | lit.bits() << (4 * i));
+                let p = p.to_lanes();
+                F32x4::from_array(std::array::from_fn(|k| visibility(i, p[k])))
+            },
+        ).to_lanes();
+        for k in (0..4).filter(|k| wanted & (1 << k) != 0) {
+            let scalar_asked = Cell::new(0u32);
+            let want = fast.eval_with(p[k], n[k], v[k], |i, q| {
+                scalar_asked.set(scalar_asked.get() | 1 << i);
+                visibility(i, q)
+            });
+            let tol = 2e-6 * (1.0 + n_s + exponent) * (1.0 + want.abs().max_element());
+            prop_assert!((want - got[k]).abs().max_element() <= tol, "lane {k}: {want} vs {}", got[k]);
+            let wide_asked = (0..3).filter(|i| asked.get() & (1 << (4 * i + k)) != 0);
+            prop_assert_eq!(wide_asked.fold(0, |b, i| b | 1 << i), scalar_asked.get(), "lane {}", k);
+        }
+        prop_assert_eq!(asked.get() & !(0..3).fold(0, |b, i| b | wanted << (4 * i)), 0);
+    }
+
+    #[test]
+    fn pow_table_four_lanes_match_scalar(
+        x in prop::array::uniform4(prop_oneof![-0.5f32..1.5, 0.0f32..0.01, Just(f32::NAN)]),
+        n in prop_oneof![0.0f32..2.0, 2.0f32..500.0],
+    ) {
+        let t = PowTable::new(n);
+        let got = t.eval_x4(F32x4::from_array(x)).to_array();
+        for k in 0..4 {
+            let want = t.eval(x[k]);
+            prop_assert!(want == got[k] || (want.is_nan() && got[k].is_nan()), "{} at {}: {} vs {}", n, x[k], want, got[k]);
+        }
+    }
+}
+
+/// Renders `scene` both ways with `method` and checks coverage, depth and colour.
+fn assert_wide_matches_scalar(scene: &Scene, method: Shading, what: &str) {
+    let maps = ShadowMaps::build(scene);
+    let wide = render_with_maps(scene, Some(method), &maps);
+    let scalar = render_scalar(scene, Some(method), &maps);
+    let (dw, ds) = (wide.depths(), scalar.depths());
+    let same_depth = dw.iter().zip(&ds).all(|(a, b)| a.to_bits() == b.to_bits());
+    assert!(same_depth, "{what} {method:?}: depths differ");
+    let worst = (wide.pixels().iter().zip(scalar.pixels()))
+        .map(|(a, b)| (*a - b).abs().max_element())
+        .fold(0.0f32, f32::max);
+    eprintln!("{what} {method:?}: max |wide − scalar| = {worst:e}");
+    assert!(worst <= 1e-4, "{what} {method:?}: wide vs scalar differ by {worst}");
+    let lit = ds.iter().filter(|d| d.is_finite()).count();
+    assert!(lit > ds.len() / 20, "{what}: the object covers the frame ({lit} pixels)");
+}
+
+#[test]
+fn wide_phong_matches_scalar_on_the_benchmark_sphere() {
+    let scene = sphere_scene(50, 50, 480, 270);
+    for method in [Shading::Phong, Shading::FastPhong] {
+        assert_wide_matches_scalar(&scene, method, "bench sphere");
+    }
+}
+
+#[test]
+fn wide_phong_matches_scalar_on_the_gallery_scenes() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    // Shadow maps (shadows, default), a spot with flaps (spotlight), transparency.
+    for name in ["default", "shadows", "spotlight", "transparency"] {
+        let mut scene = scene::load(&root.join(format!("{name}.toml"))).expect(name);
+        scene.image.width = scene.image.width.min(320);
+        scene.image.height = scene.image.height.min(240);
+        for method in [Shading::Phong, Shading::FastPhong] {
+            assert_wide_matches_scalar(&scene, method, name);
+        }
+    }
+}
