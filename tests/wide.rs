@@ -1,14 +1,16 @@
-//! The four-pixel SIMD paths against the scalar reference path they replace.
+//! The wide (SIMD, `illum::simd::LANES` pixels at a time) paths against the scalar
+//! reference path they replace.
 //!
-//! `FastSurface::eval_with_x4` performs, lane by lane, the operations of
+//! `FastSurface::eval_with_wide` performs, lane by lane, the operations of
 //! `FastSurface::eval_with` except that it normalises `N`, `V`, `L` and `H` by `rsqrt` with
 //! one Newton step (relative error about 2⁻²²) instead of `√` and `÷`. A relative error δ
 //! in `N·H` becomes `n δ` in `(N·H)^n`, so the bound asserted is
 //! `2·10⁻⁶ (1 + n_s + p) (1 + |I|)`, `p` the spot exponent: at most 6·10⁻⁴ at n_s = 300,
-//! a sixth of 1/255, and measured far below it on the benchmark scenes (below). Across a frame the wide Phong shader forms pixel `k` of a group as
+//! a sixth of 1/255. Across a frame the wide Phong shader forms pixel `k` of a group as
 //! `c + k·a` where the scalar path adds `a` k times, which moves the interpolants by a few
 //! ulps: whole frames are asserted equal within 1e-4 of linear intensity (0.026/255), with
-//! exactly the same pixels covered and exactly the same depths.
+//! exactly the same pixels covered and exactly the same depths. Measured on the scenes
+//! below (`cargo test --release --test wide -- --nocapture`): at most 1e-5.
 
 use glam::Vec3;
 use illum::cli::bench::sphere_scene;
@@ -19,7 +21,7 @@ use illum::lighting::{FastSurface, Illumination, Light, Material, Rgb, SpecularF
 use illum::scene::{self, Scene};
 use illum::shade::{render_scalar, render_with_maps, Shading};
 use illum::shadow::ShadowMaps;
-use illum::simd::{F32x4, Mask4, Vec3x4};
+use illum::simd::{F32s, Mask, Vec3s, LANES};
 use proptest::prelude::*;
 use std::cell::Cell;
 use std::path::Path;
@@ -57,21 +59,21 @@ fn visibility(i: usize, p: Vec3) -> f32 {
     0.5 + 0.5 * (7.0 * p.x - 3.0 * p.y + p.z + i as f32).sin()
 }
 
-fn lanes(v: [f32; 12]) -> [Vec3; 4] {
-    [0, 1, 2, 3].map(|k| Vec3::new(v[3 * k], v[3 * k + 1], v[3 * k + 2]))
+fn lanes(v: [f32; 24]) -> [Vec3; LANES] {
+    std::array::from_fn(|k| Vec3::new(v[3 * k], v[3 * k + 1], v[3 * k + 2]))
 }
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(2000))]
 
     #[test]
-    fn four_lanes_match_the_scalar_evaluator(
-        p in prop::array::uniform12(-1.5f32..1.5),
-        n in prop::array::uniform12(-1.0f32..1.0),
+    fn wide_evaluator_matches_the_scalar_one(
+        p in prop::array::uniform24(-1.5f32..1.5),
+        n in prop::array::uniform24(-1.0f32..1.0),
         n_s in prop_oneof![0.0f32..2.0, 2.0f32..300.0],
         exponent in prop_oneof![Just(0.0f32), 0.5f32..2.0, 2.0f32..40.0],
         (clamp, cone, flaps, phong_form, zero_normal) in any::<(bool, bool, bool, bool, bool)>(),
-        wanted in 0u32..16,
+        wanted in 0u32..1 << LANES,
     ) {
         let form = if phong_form { SpecularForm::Phong } else { SpecularForm::Blinn };
         let illum = Illumination { i_a: Rgb::splat(0.1), form, lights: lights(clamp, exponent, cone, flaps) };
@@ -85,16 +87,16 @@ proptest! {
         let eye = Vec3::new(0.0, 1.0, 4.0);
         let v = p.map(|p| (eye - p).normalize_or_zero());
         let asked = Cell::new(0u32); // light-by-lane bits the wide path asked about
-        let got = fast.eval_with_x4(
-            Vec3x4::from_lanes(p), Vec3x4::from_lanes(n), Vec3x4::from_lanes(v),
-            Mask4::from_bits(wanted),
+        let got = fast.eval_with_wide(
+            Vec3s::from_lanes(p), Vec3s::from_lanes(n), Vec3s::from_lanes(v),
+            Mask::from_bits(wanted),
             |i, p, lit| {
-                asked.set(asked.get() | lit.bits() << (4 * i));
+                asked.set(asked.get() | lit.bits() << (LANES * i));
                 let p = p.to_lanes();
-                F32x4::from_array(std::array::from_fn(|k| visibility(i, p[k])))
+                F32s::from_array(std::array::from_fn(|k| visibility(i, p[k])))
             },
         ).to_lanes();
-        for k in (0..4).filter(|k| wanted & (1 << k) != 0) {
+        for k in (0..LANES).filter(|k| wanted & (1 << k) != 0) {
             let scalar_asked = Cell::new(0u32);
             let want = fast.eval_with(p[k], n[k], v[k], |i, q| {
                 scalar_asked.set(scalar_asked.get() | 1 << i);
@@ -102,20 +104,20 @@ proptest! {
             });
             let tol = 2e-6 * (1.0 + n_s + exponent) * (1.0 + want.abs().max_element());
             prop_assert!((want - got[k]).abs().max_element() <= tol, "lane {k}: {want} vs {}", got[k]);
-            let wide_asked = (0..3).filter(|i| asked.get() & (1 << (4 * i + k)) != 0);
+            let wide_asked = (0..3).filter(|i| asked.get() & (1 << (LANES * i + k)) != 0);
             prop_assert_eq!(wide_asked.fold(0, |b, i| b | 1 << i), scalar_asked.get(), "lane {}", k);
         }
-        prop_assert_eq!(asked.get() & !(0..3).fold(0, |b, i| b | wanted << (4 * i)), 0);
+        prop_assert_eq!(asked.get() & !(0..3).fold(0, |b, i| b | wanted << (LANES * i)), 0);
     }
 
     #[test]
-    fn pow_table_four_lanes_match_scalar(
-        x in prop::array::uniform4(prop_oneof![-0.5f32..1.5, 0.0f32..0.01, Just(f32::NAN)]),
+    fn pow_table_wide_matches_scalar(
+        x in prop::array::uniform8(prop_oneof![-0.5f32..1.5, 0.0f32..0.01, Just(f32::NAN)]),
         n in prop_oneof![0.0f32..2.0, 2.0f32..500.0],
     ) {
         let t = PowTable::new(n);
-        let got = t.eval_x4(F32x4::from_array(x)).to_array();
-        for k in 0..4 {
+        let got = t.eval_wide(F32s::from_array(std::array::from_fn(|k| x[k]))).to_array();
+        for k in 0..LANES {
             let want = t.eval(x[k]);
             prop_assert!(want == got[k] || (want.is_nan() && got[k].is_nan()), "{} at {}: {} vs {}", n, x[k], want, got[k]);
         }

@@ -1,6 +1,6 @@
 //! Intensity attenuation with distance.
 
-use crate::simd::F32x4;
+use crate::simd::F32s;
 
 /// The inverse linear-quadratic attenuation `f(d) = min(1, 1/(a0 + a1 d + a2 d²))`.
 ///
@@ -32,10 +32,10 @@ impl Attenuation {
         }
     }
 
-    /// [`Attenuation::eval`] in four lanes.
+    /// [`Attenuation::eval`] in all lanes.
     #[inline(always)]
-    pub fn eval_x4(&self, d: F32x4) -> F32x4 {
-        let s = F32x4::splat;
+    pub fn eval_wide(&self, d: F32s) -> F32s {
+        let s = F32s::splat;
         let f = s(1.0) / (s(self.a0) + s(self.a1) * d + s(self.a2) * d * d);
         if self.clamp {
             f.min(s(1.0))

@@ -6,7 +6,7 @@
 use super::pow_table::PowTable;
 use super::specular::{halfway, reflect};
 use super::{Light, LightTerms, Rgb, SpecularForm, Surface};
-use crate::simd::{F32x4, Mask4, Vec3x4};
+use crate::simd::{F32s, Mask, Vec3s};
 use glam::Vec3;
 
 /// [`Surface`] with power tables, for the inner loops.
@@ -157,40 +157,40 @@ impl<'a> FastSurface<'a> {
         }
     }
 
-    /// [`FastSurface::eval_with`] for four pixels at once, one per lane: the same
+    /// [`FastSurface::eval_with`] for [`crate::simd::LANES`] pixels at once, one per lane: the same
     /// equation in each lane, with the unit vectors `L`, `H` normalised by
-    /// [`F32x4::rsqrt`] (see `tests/wide.rs` for the measured difference). Only the lanes of `wanted` are
+    /// [`F32s::rsqrt`] (see `tests/wide.rs` for the measured difference). Only the lanes of `wanted` are
     /// meaningful (the others may hold anything); `visible(i, p, lit)` is asked only for
     /// wanted lanes where light `i` reaches on the lit side (the lanes of `lit`), and the
     /// other lanes of its answer are ignored.
     #[inline(always)]
-    pub fn eval_with_x4(
+    pub fn eval_with_wide(
         &self,
-        p: Vec3x4,
-        n: Vec3x4,
-        v: Vec3x4,
-        wanted: Mask4,
-        visible: impl Fn(usize, Vec3x4, Mask4) -> F32x4,
-    ) -> Vec3x4 {
+        p: Vec3s,
+        n: Vec3s,
+        v: Vec3s,
+        wanted: Mask,
+        visible: impl Fn(usize, Vec3s, Mask) -> F32s,
+    ) -> Vec3s {
         if let Some(c) = self.constant {
-            return Vec3x4::splat(c);
+            return Vec3s::splat(c);
         }
-        let zero = F32x4::splat(0.0);
-        let mut i = Vec3x4::splat(self.ambient);
+        let zero = F32s::splat(0.0);
+        let mut i = Vec3s::splat(self.ambient);
         for (k, light) in self.lights.iter().enumerate() {
-            let (l, factor, reach) = self.incident_x4(k, light, p);
+            let (l, factor, reach) = self.incident_wide(k, light, p);
             let n_dot_l = n.dot(l);
             let lit = wanted & reach & n_dot_l.gt(zero);
             if !lit.any() {
                 continue;
             }
             let f = lit.select(factor * visible(k, p, lit), zero);
-            let specular = self.specular_factor_x4(n, l, v);
+            let specular = self.specular_factor_wide(n, l, v);
             let t = &self.terms[k];
             // Channel by channel as the scalar `f · (k_d I_l (N·L) + k_s I_l (N·H)^n_s)`.
             let channel =
-                |kd: f32, ks: f32| (F32x4::splat(kd) * n_dot_l + F32x4::splat(ks) * specular) * f;
-            i += Vec3x4 {
+                |kd: f32, ks: f32| (F32s::splat(kd) * n_dot_l + F32s::splat(ks) * specular) * f;
+            i += Vec3s {
                 x: channel(t.kd_il.x, t.ks_il.x),
                 y: channel(t.kd_il.y, t.ks_il.y),
                 z: channel(t.kd_il.z, t.ks_il.z),
@@ -199,47 +199,47 @@ impl<'a> FastSurface<'a> {
         i
     }
 
-    /// `(N·H)^n_s` or `(V·R)^n_s` in four lanes.
+    /// `(N·H)^n_s` or `(V·R)^n_s` in all lanes.
     #[inline(always)]
-    fn specular_factor_x4(&self, n: Vec3x4, l: Vec3x4, v: Vec3x4) -> F32x4 {
-        let Some(table) = &self.specular else { return F32x4::splat(0.0) };
+    fn specular_factor_wide(&self, n: Vec3s, l: Vec3s, v: Vec3s) -> F32s {
+        let Some(table) = &self.specular else { return F32s::splat(0.0) };
         match self.form {
-            SpecularForm::Blinn => table.eval_x4(n.dot((l + v).normalize_or_zero())),
+            SpecularForm::Blinn => table.eval_wide(n.dot((l + v).normalize_or_zero())),
             SpecularForm::Phong => {
-                let r = n.scale(F32x4::splat(2.0) * n.dot(l)) - l;
-                table.eval_x4(v.dot(r))
+                let r = n.scale(F32s::splat(2.0) * n.dot(l)) - l;
+                table.eval_wide(v.dot(r))
             }
         }
     }
 
-    /// `L`, `f(d) cos^p γ` and where light `k` reaches, in four lanes.
+    /// `L`, `f(d) cos^p γ` and where light `k` reaches, in all lanes.
     #[inline(always)]
-    fn incident_x4(&self, k: usize, light: &Light, p: Vec3x4) -> (Vec3x4, F32x4, Mask4) {
-        let zero = F32x4::splat(0.0);
+    fn incident_wide(&self, k: usize, light: &Light, p: Vec3s) -> (Vec3s, F32s, Mask) {
+        let zero = F32s::splat(0.0);
         match light {
             Light::Directional { direction, .. } => {
-                (Vec3x4::splat(-*direction), F32x4::splat(1.0), Mask4::all_set())
+                (Vec3s::splat(-*direction), F32s::splat(1.0), Mask::all_set())
             }
             Light::Point { position, attenuation, .. } => {
-                let (l, d) = (Vec3x4::splat(*position) - p).normalize_and_length();
-                (l, attenuation.eval_x4(d), d.gt(zero))
+                let (l, d) = (Vec3s::splat(*position) - p).normalize_and_length();
+                (l, attenuation.eval_wide(d), d.gt(zero))
             }
             Light::Spot { position, attenuation, warn, .. } => {
-                let to_light = Vec3x4::splat(*position) - p;
+                let to_light = Vec3s::splat(*position) - p;
                 let (l, d) = to_light.normalize_and_length();
                 let cos_gamma = -l.dot_splat(warn.frame.z);
-                let mut reach = d.gt(zero) & warn.within_flaps_x4(-to_light);
+                let mut reach = d.gt(zero) & warn.within_flaps_wide(-to_light);
                 if let Some(c) = warn.cos_cone {
-                    reach = reach & !cos_gamma.lt(F32x4::splat(c));
+                    reach = reach & !cos_gamma.lt(F32s::splat(c));
                 }
                 let spot = match &self.spot[k] {
-                    None => F32x4::splat(1.0),
+                    None => F32s::splat(1.0),
                     Some(t) => {
                         reach = reach & !cos_gamma.le(zero);
-                        t.eval_x4(cos_gamma)
+                        t.eval_wide(cos_gamma)
                     }
                 };
-                (l, attenuation.eval_x4(d) * spot, reach)
+                (l, attenuation.eval_wide(d) * spot, reach)
             }
         }
     }

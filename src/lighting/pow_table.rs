@@ -1,6 +1,6 @@
 //! `x^n` on `[0, 1]` by table, for the inner loops' specular and spot powers.
 
-use crate::simd::F32x4;
+use crate::simd::F32s;
 
 /// Samples of `x^n` at `x = k/SIZE`, read with linear interpolation. For `n ≥ 2` the error
 /// is at most `n(n−1)/(8·SIZE²)` (the interpolation bound with `|f''| ≤ n(n−1)` on
@@ -41,24 +41,20 @@ impl PowTable {
         a + (b - a) * frac
     }
 
-    /// [`PowTable::eval`] in four lanes, lane for lane the same arithmetic.
+    /// [`PowTable::eval`] in all lanes, lane for lane the same arithmetic.
     #[inline(always)]
-    pub fn eval_x4(&self, x: F32x4) -> F32x4 {
-        let zero = F32x4::splat(0.0);
+    pub fn eval_wide(&self, x: F32s) -> F32s {
+        let zero = F32s::splat(0.0);
         // As the scalar test `x <= 0`: a NaN lane counts as positive and reads x^n at 1.
         let positive = !x.le(zero);
         if !positive.any() {
             return zero;
         }
-        let x = x.min(F32x4::splat(1.0)); // NaN lanes become 1 here
+        let x = x.min(F32s::splat(1.0)); // NaN lanes become 1 here
         if self.table.is_empty() {
-            return positive.select(F32x4::from_array(x.to_array().map(|x| x.powf(self.n))), zero);
+            return positive.select(F32s::from_array(x.to_array().map(|x| x.powf(self.n))), zero);
         }
-        let t = x.max(zero) * F32x4::splat(SIZE as f32);
-        let k = t.trunc_to_i32();
-        let frac = t - F32x4::from_array(k.map(|k| k as f32));
-        let a = F32x4::from_array(k.map(|k| self.table[k as usize]));
-        let b = F32x4::from_array(k.map(|k| self.table[k as usize + 1]));
-        positive.select(a + (b - a) * frac, zero)
+        let t = x.max(zero) * F32s::splat(SIZE as f32);
+        positive.select(F32s::lerp_table(&self.table, t), zero)
     }
 }

@@ -1,7 +1,7 @@
 //! Warn's studio spotlight: a point light whose intensity is shaped by a direction
 //! exponent, an optional cone and optional flaps.
 
-use crate::simd::{F32x4, Mask4, Vec3x4};
+use crate::simd::{F32s, Mask, Vec3s};
 use glam::Vec3;
 
 /// An axis-aligned limit `[min, max]` in the light's own frame.
@@ -116,16 +116,16 @@ impl WarnSpot {
         ok(&flaps.x, q.x) && ok(&flaps.y, q.y) && ok(&flaps.z, q.z)
     }
 
-    /// [`WarnSpot::within_flaps`] in four lanes.
+    /// [`WarnSpot::within_flaps`] in all lanes.
     #[inline(always)]
-    pub fn within_flaps_x4(&self, offset: Vec3x4) -> Mask4 {
-        let mut inside = Mask4::all_set();
+    pub fn within_flaps_wide(&self, offset: Vec3s) -> Mask {
+        let mut inside = Mask::all_set();
         let Some(flaps) = &self.flaps else { return inside };
         let axes = [(flaps.x, self.frame.x), (flaps.y, self.frame.y), (flaps.z, self.frame.z)];
         for (range, axis) in axes {
             if let Some(r) = range {
                 let t = offset.dot_splat(axis);
-                inside = inside & F32x4::splat(r.min).le(t) & t.le(F32x4::splat(r.max));
+                inside = inside & F32s::splat(r.min).le(t) & t.le(F32s::splat(r.max));
             }
         }
         inside

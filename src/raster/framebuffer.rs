@@ -1,5 +1,10 @@
 //! The frame: a linear-intensity colour buffer and a depth buffer, stored tile by tile so
 //! that tiles can be rendered in parallel with plain `&mut` borrows.
+//!
+//! Clearing writes only the depths: a pixel still at infinite depth shows the background,
+//! whatever its colour entry holds (a deferred clear, as GPUs do it). At 1920×1080 this
+//! saves writing 24 MiB of colour per frame; the colour of an undrawn pixel is written
+//! only when transparency is blended over it ([`Tile::resolve_transparency`]).
 
 use crate::lighting::Rgb;
 
@@ -7,7 +12,7 @@ use crate::lighting::Rgb;
 pub const TILE: u32 = 64;
 
 /// One tile of the frame: a rectangle of at most `TILE × TILE` pixels.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Tile {
     /// Left pixel column.
     pub x0: u32,
@@ -17,8 +22,13 @@ pub struct Tile {
     pub width: u32,
     /// Height in pixels.
     pub height: u32,
-    /// Linear intensities, row-major within the tile.
+    /// Linear intensities, row-major within the tile; where `depth` is infinite and
+    /// `stale` is set, the entry is stale and the pixel shows `background` ([`Tile::colour`]).
     pub color: Vec<Rgb>,
+    /// What undrawn pixels show.
+    pub background: Rgb,
+    /// Whether undrawn pixels' `color` entries are stale (since the last clear).
+    pub stale: bool,
     /// Window-space depth in [0, 1] per pixel; `+∞` where nothing was drawn.
     pub depth: Vec<f32>,
     /// Transparent fragments awaiting [`Frame::resolve_transparency`] (the A-buffer).
@@ -39,10 +49,37 @@ pub struct Fragment {
 }
 
 impl Tile {
+    /// The colour pixel `i` shows: its entry, or the background if it was never drawn.
+    #[inline]
+    pub fn colour(&self, i: usize) -> Rgb {
+        if self.stale && self.depth[i] == f32::INFINITY {
+            self.background
+        } else {
+            self.color[i]
+        }
+    }
+
+    /// Writes the background into the entries of undrawn pixels, so that every entry of
+    /// `color` is what its pixel shows.
+    pub fn materialise(&mut self) {
+        if self.stale {
+            for (c, d) in self.color.iter_mut().zip(&self.depth) {
+                if *d == f32::INFINITY {
+                    *c = self.background;
+                }
+            }
+            self.stale = false;
+        }
+    }
+
     /// Blends the fragments over the opaque colour, farthest first:
     /// `I = (1 − k_t) I_refl + k_t I_trans`, `I_trans` being what lies behind.
     pub fn resolve_transparency(&mut self) {
-        // Sorting by (pixel, depth) makes the result independent of submission order.
+        if self.fragments.is_empty() {
+            return;
+        }
+        self.materialise(); // I_trans of an undrawn pixel is the background
+                            // Sorting by (pixel, depth) makes the result independent of submission order.
         self.fragments.sort_unstable_by(|a, b| a.pixel.cmp(&b.pixel).then(b.z.total_cmp(&a.z)));
         for f in &self.fragments {
             let i = f.pixel as usize;
@@ -53,7 +90,7 @@ impl Tile {
 }
 
 /// A frame of `width × height` pixels (row 0 at the top), held as tiles.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Frame {
     /// Width in pixels.
     pub width: u32,
@@ -83,6 +120,8 @@ impl Frame {
                     width: w,
                     height: h,
                     color: vec![background; n],
+                    background,
+                    stale: false,
                     depth: vec![f32::INFINITY; n],
                     fragments: Vec::new(),
                 }
@@ -91,11 +130,13 @@ impl Frame {
         Frame { width, height, tiles_x, tiles_y, tiles }
     }
 
-    /// Clears every pixel to `background` and infinite depth, reusing the memory.
+    /// Clears every pixel to `background` and infinite depth, reusing the memory (writing
+    /// only the depths: see the module's comment).
     pub fn clear(&mut self, background: Rgb) {
         use rayon::prelude::*;
         self.tiles.par_iter_mut().for_each(|t| {
-            t.color.fill(background);
+            t.background = background;
+            t.stale = true;
             t.depth.fill(f32::INFINITY);
             t.fragments.clear();
         });
@@ -109,7 +150,7 @@ impl Frame {
     /// The colour at pixel (col, row).
     pub fn at(&self, col: u32, row: u32) -> Rgb {
         let (tile, i) = self.locate(col, row);
-        tile.color[i]
+        tile.colour(i)
     }
 
     /// The depth at pixel (col, row).
@@ -126,22 +167,23 @@ impl Frame {
 
     /// The colours row-major, row 0 at the top.
     pub fn pixels(&self) -> Vec<Rgb> {
-        self.gather(|t| &t.color)
+        self.gather(Tile::colour)
     }
 
     /// The depths row-major, row 0 at the top.
     pub fn depths(&self) -> Vec<f32> {
-        self.gather(|t| &t.depth)
+        self.gather(|t, i| t.depth[i])
     }
 
-    fn gather<T: Copy + Default>(&self, field: impl Fn(&Tile) -> &Vec<T>) -> Vec<T> {
+    fn gather<T: Copy + Default>(&self, value: impl Fn(&Tile, usize) -> T) -> Vec<T> {
         let mut out = vec![T::default(); self.width as usize * self.height as usize];
         for tile in &self.tiles {
-            let data = field(tile);
             for r in 0..tile.height {
-                let src = &data[(r * tile.width) as usize..((r + 1) * tile.width) as usize];
                 let start = ((tile.y0 + r) * self.width + tile.x0) as usize;
-                out[start..start + tile.width as usize].copy_from_slice(src);
+                let row = &mut out[start..start + tile.width as usize];
+                for (c, o) in row.iter_mut().enumerate() {
+                    *o = value(tile, (r * tile.width) as usize + c);
+                }
             }
         }
         out

@@ -17,7 +17,7 @@ pub use framebuffer::{Fragment, Frame, Tile, TILE};
 pub use pipeline::{draw, draw_transparent, Cull};
 
 use crate::lighting::Rgb;
-use crate::simd::{Mask4, Vec3x4};
+use crate::simd::{Mask, Vec3s, LANES};
 use glam::Vec3;
 
 /// A vertex after projection: screen position (pixels, y down), window depth, `1/w`, and
@@ -72,24 +72,24 @@ pub trait TriangleShader: Sync {
     /// The intensity of a covered, visible pixel.
     fn shade(&self, setup: &Self::Setup, cursor: &Self::Cursor) -> Rgb;
 
-    /// Whether the rasterizer should hand this shader four pixels of a span at a time
-    /// ([`TriangleShader::shade_x4`]) rather than one.
+    /// Whether the rasterizer should hand this shader [`LANES`] pixels of a span at a time
+    /// ([`TriangleShader::shade_wide`]) rather than one.
     const WIDE: bool = false;
 
-    /// The intensities of the four pixels from `cursor` rightwards, one per lane; only the
+    /// The intensities of the [`LANES`] pixels from `cursor` rightwards, one per lane; only the
     /// lanes of `mask` (covered and visible) are used. By default, [`TriangleShader::shade`]
     /// pixel by pixel — the scalar reference every wide shader is tested against.
     #[inline]
-    fn shade_x4(&self, setup: &Self::Setup, cursor: &Self::Cursor, mask: Mask4) -> Vec3x4 {
+    fn shade_wide(&self, setup: &Self::Setup, cursor: &Self::Cursor, mask: Mask) -> Vec3s {
         let mut c = *cursor;
-        let mut out = [Rgb::ZERO; 4];
+        let mut out = [Rgb::ZERO; LANES];
         for (k, o) in out.iter_mut().enumerate() {
             if mask.test(k) {
                 *o = self.shade(setup, &c);
             }
             self.step(setup, &mut c);
         }
-        Vec3x4::from_lanes(out)
+        Vec3s::from_lanes(out)
     }
 
     /// Advances the state `pixels` to the right.
@@ -101,7 +101,7 @@ pub trait TriangleShader: Sync {
     }
 }
 
-/// Any shader driven pixel by pixel: `S` with its four-pixel path switched off. This is
+/// Any shader driven pixel by pixel: `S` with its wide (SIMD) path switched off. This is
 /// the scalar reference path that every wide shader's output is tested against
 /// (`tests/wide.rs`), and `illum render --scalar` renders through it.
 pub struct Scalar<'s, S>(pub &'s S);

@@ -5,7 +5,7 @@ use super::clip::{clip_triangle, outcode, ClipVertex};
 use super::edge::{snap, Edges, HALF, ONE};
 use super::framebuffer::Fragment;
 use super::{Frame, Gradients, Plane, ScreenTriangle, ScreenVertex, Tile, TriangleShader, TILE};
-use crate::simd::Mask4;
+use crate::simd::{F32s, Mask, LANES};
 use glam::{Vec2, Vec4};
 use rayon::prelude::*;
 
@@ -293,7 +293,7 @@ fn raster_triangle<S: TriangleShader>(
         };
         let cursor = shader.cursor(&t.setup, fx, fy);
         if S::WIDE {
-            raster_span_x4(tile, t, shader, sink, span, cursor);
+            raster_span_wide(tile, t, shader, sink, span, cursor);
         } else {
             raster_span(tile, t, shader, sink, span, cursor);
         }
@@ -321,25 +321,27 @@ fn raster_span<S: TriangleShader>(
     mut cursor: S::Cursor,
 ) {
     let step = t.edges.a.map(|a| a * ONE);
-    let (mut w, mut z) = (span.w, span.z);
+    let (mut w, mut k) = (span.w, 0.0f32);
     for i in span.start..span.start + span.len {
+        // The depth as the wide path forms it (z₀ + k ∂z/∂x), so both agree exactly.
+        let z = span.z + k * t.depth.a;
         // Inside all three edges (no sign bit set) and nearer than what is there.
         if (w[0] | w[1] | w[2]) >= 0 && z < tile.depth[i] {
             let colour = shader.shade(&t.setup, &cursor);
             write(tile, sink, i, z, colour);
         }
         w = [w[0] + step[0], w[1] + step[1], w[2] + step[2]];
-        z += t.depth.a;
+        k += 1.0;
         shader.step(&t.setup, &mut cursor);
     }
 }
 
-/// A span four pixels at a time: coverage and depth are tested pixel by pixel with the
-/// same additions as [`raster_span`] (so exactly the same pixels pass, at the same
-/// depths), into a bit mask of the span; then groups of four starting at each first
-/// passing pixel are shaded together, so that no group starts on a pixel not drawn.
+/// A span [`LANES`] pixels at a time. The covered pixels of the row are found exactly from
+/// the edge functions ([`covered`]) rather than tested one by one; each group of `LANES`
+/// of them is depth-tested at once (`z₀ + k ∂z/∂x`, as [`raster_span`] forms it) and
+/// shaded at once, so exactly the same pixels pass at the same depths as pixel by pixel.
 #[inline(always)]
-fn raster_span_x4<S: TriangleShader>(
+fn raster_span_wide<S: TriangleShader>(
     tile: &mut Tile,
     t: &Prepared<S::Setup>,
     shader: &S,
@@ -347,30 +349,56 @@ fn raster_span_x4<S: TriangleShader>(
     span: Span,
     mut cursor: S::Cursor,
 ) {
-    debug_assert!(span.len <= TILE as usize);
-    let step = t.edges.a.map(|a| a * ONE);
-    let (mut w, mut z) = (span.w, span.z);
-    let (mut pass, mut depth) = (0u64, [0.0f32; TILE as usize]);
-    for (k, d) in depth.iter_mut().enumerate().take(span.len) {
-        let inside = (w[0] | w[1] | w[2]) >= 0;
-        pass |= u64::from(inside && z < tile.depth[span.start + k]) << k;
-        *d = z;
-        w = [w[0] + step[0], w[1] + step[1], w[2] + step[2]];
-        z += t.depth.a;
-    }
+    let Some((first, last)) = covered(&t.edges, span) else { return };
+    let (z0, dz) = (F32s::splat(span.z), F32s::splat(t.depth.a));
     let mut at = 0; // the pixel the cursor is on
-    while pass != 0 {
-        let first = pass.trailing_zeros();
-        shader.advance(&t.setup, &mut cursor, first - at);
-        at = first;
-        let group = ((pass >> first) & 0b1111) as u32;
-        let colours = shader.shade_x4(&t.setup, &cursor, Mask4::from_bits(group)).to_lanes();
-        for k in (0..4).filter(|k| group & (1 << k) != 0) {
-            let i = first as usize + k;
-            write(tile, sink, span.start + i, depth[i], colours[k]);
+    for g in (first..=last).step_by(LANES) {
+        let n = (last + 1 - g).min(LANES);
+        let i = span.start + g;
+        let z = z0 + (F32s::splat(g as f32) + F32s::lane_index()) * dz;
+        let pass = z.lt(load_depths(&tile.depth[i..i + n])).bits() & ((1 << n) - 1);
+        if pass == 0 {
+            continue;
         }
-        pass &= !(0b1111 << first);
+        shader.advance(&t.setup, &mut cursor, (g - at) as u32);
+        at = g;
+        let colours = shader.shade_wide(&t.setup, &cursor, Mask::from_bits(pass)).to_lanes();
+        let z = z.to_array();
+        for k in (0..n).filter(|k| pass & (1 << k) != 0) {
+            write(tile, sink, i + k, z[k], colours[k]);
+        }
     }
+}
+
+/// Up to [`LANES`] depths, padded with `−∞` (which no depth is nearer than).
+#[inline(always)]
+fn load_depths(depth: &[f32]) -> F32s {
+    match <[f32; LANES]>::try_from(depth) {
+        Ok(full) => F32s::from_array(full),
+        Err(_) => {
+            let mut d = [f32::NEG_INFINITY; LANES];
+            d[..depth.len()].copy_from_slice(depth);
+            F32s::from_array(d)
+        }
+    }
+}
+
+/// The first and last pixel of `span` inside all three edges, exactly: pixel `k` is
+/// inside edge `i` when `w_i + k s_i ≥ 0` (`s_i` its step per pixel), which bounds `k`
+/// from below (`s_i > 0`) or above (`s_i < 0`) by an integer division.
+#[inline(always)]
+fn covered(e: &Edges, span: Span) -> Option<(usize, usize)> {
+    let (mut first, mut last) = (0i64, span.len as i64 - 1);
+    for (w, s) in span.w.into_iter().zip(e.a.map(|a| a * ONE)) {
+        match s.signum() {
+            1 if w < 0 => first = first.max((-w + s - 1) / s), // ⌈−w/s⌉
+            -1 if w < 0 => return None,
+            -1 => last = last.min(w / -s), // ⌊w/−s⌋
+            0 if w < 0 => return None,
+            _ => {}
+        }
+    }
+    (first <= last).then_some((first as usize, last as usize))
 }
 
 /// Stores a shaded pixel that passed the depth test.

@@ -46,7 +46,7 @@ use super::ObjectView;
 use crate::lighting::pow_table::PowTable;
 use crate::lighting::{Light, Rgb, SpecularForm};
 use crate::raster::{Gradients, ScreenTriangle, TriangleShader};
-use crate::simd::{Mask4, Vec3x4};
+use crate::simd::{F32s, Mask, Vec3s};
 use glam::{Vec2, Vec3};
 
 /// The most lights the fast path handles; scenes with more use exact Phong.
@@ -332,29 +332,74 @@ impl<const L: usize, S: Shadowing> TriangleShader for FastPhong<'_, L, S> {
         }
     }
 
-    // Wide so that the exact-Phong fallback triangles take Phong's four-pixel path (and
-    // match plain Phong pixel for pixel); the Taylor triangles keep their scalar forward
-    // differences, shaded lane by lane from a copy of the cursor.
+    // Wide: the exact-Phong fallback triangles take Phong's wide path (and match plain
+    // Phong pixel for pixel); the Taylor triangles evaluate their polynomials for all
+    // lanes at once (`Forward::lanes`), or lane by lane when shadows are tested.
     const WIDE: bool = true;
 
     #[inline]
-    fn shade_x4(&self, s: &Self::Setup, c: &Self::Cursor, mask: Mask4) -> Vec3x4 {
-        if let (Setup::Exact(planes), Cursor::Exact(e)) = (s, c) {
-            return self.exact.shade_x4(planes, e, mask);
+    fn shade_wide(&self, s: &Self::Setup, c: &Self::Cursor, mask: Mask) -> Vec3s {
+        match (s, c) {
+            (Setup::Exact(planes), Cursor::Exact(e)) => self.exact.shade_wide(planes, e, mask),
+            (Setup::Fast { lights, .. }, Cursor::Fast(f, _)) if !S::ENABLED => {
+                self.taylor_wide(lights, f, mask)
+            }
+            _ => {
+                let mut c = *c;
+                Vec3s::from_lanes(std::array::from_fn(|k| {
+                    let colour = if mask.test(k) { self.shade(s, &c) } else { Rgb::ZERO };
+                    self.step(s, &mut c);
+                    colour
+                }))
+            }
         }
-        let mut c = *c;
-        Vec3x4::from_lanes(std::array::from_fn(|k| {
-            let colour = if mask.test(k) { self.shade(s, &c) } else { Rgb::ZERO };
-            self.step(s, &mut c);
-            colour
-        }))
     }
 
     #[inline]
     fn advance(&self, s: &Self::Setup, c: &mut Self::Cursor, pixels: u32) {
         match (s, c) {
             (Setup::Exact(planes), Cursor::Exact(e)) => self.exact.advance(planes, e, pixels),
-            (s, c) => (0..pixels).for_each(|_| self.step(s, c)),
+            (Setup::Fast { lights, shadow, .. }, Cursor::Fast(f, position)) => {
+                for (p, c) in lights.iter().zip(f.iter_mut()) {
+                    c.diffuse.advance(pixels, p.diffuse.xx);
+                    c.specular.advance(pixels, p.specular.xx);
+                    c.factor.advance(pixels, p.factor.xx);
+                }
+                (0..pixels).for_each(|_| self.shadow().step(shadow, position));
+            }
+            _ => {}
         }
+    }
+}
+
+impl<const L: usize, S: Shadowing> FastPhong<'_, L, S> {
+    /// The Taylor terms of [`TriangleShader::shade`] for all lanes at once (no shadows):
+    /// `I = k_a I_a + Σ_i [k_d I_li D_i + k_s I_li F_i S_i^n_s]` where `D_i > 0`.
+    #[inline(always)]
+    fn taylor_wide(&self, lights: &[LightPoly; L], f: &[LightCursor; L], mask: Mask) -> Vec3s {
+        let surface = &self.view.surface;
+        if let Some(constant) = surface.constant {
+            return Vec3s::splat(constant);
+        }
+        let zero = F32s::splat(0.0);
+        let mut i = Vec3s::splat(surface.ambient);
+        for (p, c) in lights.iter().zip(f.iter()) {
+            let diffuse = c.diffuse.lanes(p.diffuse.xx);
+            let lit = mask & diffuse.gt(zero);
+            if !lit.any() {
+                continue;
+            }
+            let power = self.pow.eval_wide(c.specular.lanes(p.specular.xx));
+            let spec = c.factor.lanes(p.factor.xx) * power;
+            let channel = |kd: f32, ks: f32| {
+                lit.select(F32s::splat(kd) * diffuse + F32s::splat(ks) * spec, zero)
+            };
+            i += Vec3s {
+                x: channel(p.kd.x, p.ks.x),
+                y: channel(p.kd.y, p.ks.y),
+                z: channel(p.kd.z, p.ks.z),
+            };
+        }
+        i
     }
 }

@@ -4,6 +4,7 @@
 //! Fast Phong uses them to expand `N·L/|N|` and `N·H/|N|` about a point exactly to
 //! second order, whatever expression the specular form needs.
 
+use crate::simd::F32s;
 use std::ops::{Add, Mul, Sub};
 
 /// A function's value and first and second partial derivatives at one point.
@@ -209,5 +210,23 @@ impl Forward {
     pub fn step(&mut self, second: f32) {
         self.value += self.delta;
         self.delta += second;
+    }
+
+    /// The values here and at the next `LANES − 1` pixels to the right, one per lane:
+    /// `f(k) = value + k·delta + k(k−1)/2·second`, the closed form of `k` steps (the same
+    /// polynomial, rounded differently).
+    #[inline(always)]
+    pub fn lanes(&self, second: f32) -> F32s {
+        let k = F32s::lane_index();
+        let steps = k * (k - F32s::splat(1.0)) * F32s::splat(0.5);
+        F32s::splat(self.value) + k * F32s::splat(self.delta) + steps * F32s::splat(second)
+    }
+
+    /// `n` pixels to the right at once (the closed form of `n` steps).
+    #[inline]
+    pub fn advance(&mut self, n: u32, second: f32) {
+        let n = n as f32;
+        self.value += n * self.delta + 0.5 * n * (n - 1.0) * second;
+        self.delta += n * second;
     }
 }

@@ -6,7 +6,7 @@ use super::shadowing::{Shadowing, Unshadowed};
 use super::ObjectView;
 use crate::lighting::Rgb;
 use crate::raster::{Gradients, Plane, ScreenTriangle, TriangleShader};
-use crate::simd::{F32x4, Mask4, Vec3x4};
+use crate::simd::{F32s, Mask, Vec3s};
 use glam::Vec3;
 
 /// Phong shading of one object; `S` says whether shadows are tested.
@@ -98,24 +98,24 @@ impl<S: Shadowing> TriangleShader for Phong<'_, S> {
 
     const WIDE: bool = true;
 
-    /// [`Phong::shade`] for four pixels, one per lane: the interpolants of pixel `k` are
+    /// [`Phong::shade`] for [`crate::simd::LANES`] pixels, one per lane: the interpolants of pixel `k` are
     /// the cursor's plus `k` steps (a multiply instead of `k` additions, so they may differ
     /// from the scalar path's by a few ulps), then the same model.
     #[inline]
-    fn shade_x4(&self, s: &Self::Setup, c: &Cursor, mask: Mask4) -> Vec3x4 {
-        let k = F32x4::lane_index();
-        let inv_w = F32x4::splat(c.inv_w) + k * F32x4::splat(s.inv_w.a);
-        let w = F32x4::splat(1.0) / inv_w;
-        let n = Vec3x4::ramp(c.normal, s.normal.a).normalize_or_zero();
-        let p = Vec3x4::ramp(c.position, s.position.a).scale(w);
-        let v = (Vec3x4::splat(self.view.eye) - p).normalize_or_zero();
+    fn shade_wide(&self, s: &Self::Setup, c: &Cursor, mask: Mask) -> Vec3s {
+        let k = F32s::lane_index();
+        let inv_w = F32s::splat(c.inv_w) + k * F32s::splat(s.inv_w.a);
+        let w = F32s::splat(1.0) / inv_w;
+        let n = Vec3s::ramp(c.normal, s.normal.a).normalize_or_zero();
+        let p = Vec3s::ramp(c.position, s.position.a).scale(w);
+        let v = (Vec3s::splat(self.view.eye) - p).normalize_or_zero();
         let fast = &self.view.fast;
         if !S::ENABLED {
-            return fast.eval_with_x4(p, n, v, mask, |_, _, _| F32x4::splat(1.0));
+            return fast.eval_with_wide(p, n, v, mask, |_, _, _| F32s::splat(1.0));
         }
-        fast.eval_with_x4(p, n, v, mask, |i, p, lit| {
+        fast.eval_with_wide(p, n, v, mask, |i, p, lit| {
             let (pk, lanes) = (p.to_lanes(), lit.bits());
-            F32x4::from_array(std::array::from_fn(|k| {
+            F32s::from_array(std::array::from_fn(|k| {
                 if lanes & (1 << k) != 0 {
                     self.shadow.visibility(&s.face, i, pk[k])
                 } else {
