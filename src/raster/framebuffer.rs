@@ -6,6 +6,7 @@
 //! saves writing 24 MiB of colour per frame; the colour of an undrawn pixel is written
 //! only when transparency is blended over it ([`Tile::resolve_transparency`]).
 
+use super::scratch::Scratch;
 use crate::lighting::Rgb;
 
 /// Tile edge length in pixels: the unit of cache locality and of parallelism.
@@ -102,6 +103,8 @@ pub struct Frame {
     pub tiles_y: u32,
     /// The tiles, row of tiles after row of tiles.
     pub tiles: Vec<Tile>,
+    /// The draw calls' setup buffers, kept for the next frame drawn into this one.
+    pub scratch: Scratch,
 }
 
 impl Frame {
@@ -127,7 +130,7 @@ impl Frame {
                 }
             })
             .collect();
-        Frame { width, height, tiles_x, tiles_y, tiles }
+        Frame { width, height, tiles_x, tiles_y, tiles, scratch: Scratch::default() }
     }
 
     /// Clears every pixel to `background` and infinite depth, reusing the memory (writing

@@ -11,6 +11,7 @@ pub mod clip;
 pub mod edge;
 pub mod framebuffer;
 pub mod pipeline;
+pub mod scratch;
 
 pub use attr::{Attr, Gradients, Plane};
 pub use framebuffer::{Fragment, Frame, Tile, TILE};
@@ -59,7 +60,7 @@ impl ScreenTriangle {
 /// A surface-rendering method as the rasterizer drives it.
 pub trait TriangleShader: Sync {
     /// Per-triangle data (e.g. interpolation planes).
-    type Setup: Send + Sync;
+    type Setup: Send + Sync + 'static;
     /// Per-pixel interpolation state, advanced by additions.
     type Cursor: Copy;
 

@@ -34,6 +34,12 @@ struct Chunk<S> {
     bin: Vec<u32>,
 }
 
+impl<S> Default for Chunk<S> {
+    fn default() -> Self {
+        Chunk { tris: Vec::new(), bin_start: Vec::new(), bin: Vec::new() }
+    }
+}
+
 impl<S> Chunk<S> {
     fn in_tile(&self, tile: usize) -> &[u32] {
         &self.bin[self.bin_start[tile] as usize..self.bin_start[tile + 1] as usize]
@@ -98,16 +104,18 @@ fn draw_into<S: TriangleShader>(
         tiles_x: frame.tiles_x,
         tiles: frame.tiles.len(),
     };
-    let projected: Vec<Projected> = clip.par_iter().map(|&v| Projected::new(v, vp)).collect();
+    // The buffers of the last draw call with this shader type, refilled in place.
+    let mut scratch = std::mem::take(&mut frame.scratch);
+    let mut projected: Vec<Projected> = scratch.take();
+    clip.par_iter().map(|&v| Projected::new(v, vp)).collect_into_vec(&mut projected);
     let chunk_len = (triangles.len() / (rayon::current_num_threads() * 8)).clamp(256, 16384);
-    let chunks: Vec<Chunk<S::Setup>> = triangles
-        .par_chunks(chunk_len)
-        .enumerate()
-        .map(|(c, tris)| {
-            let first = (c * chunk_len) as u32;
-            prepare_chunk(shader, clip, &projected, tris, first, cull, vp)
-        })
-        .collect();
+    let mut chunks: Vec<Chunk<S::Setup>> = scratch.take();
+    chunks.resize_with(triangles.len().div_ceil(chunk_len), Chunk::default);
+    let inputs = triangles.par_chunks(chunk_len).enumerate();
+    chunks.par_iter_mut().zip(inputs).for_each(|(chunk, (c, tris))| {
+        let first = (c * chunk_len) as u32;
+        prepare_chunk(chunk, shader, clip, &projected, (tris, first), cull, vp);
+    });
     frame.tiles.par_iter_mut().enumerate().for_each(|(t, tile)| {
         for chunk in &chunks {
             for &k in chunk.in_tile(t) {
@@ -115,6 +123,9 @@ fn draw_into<S: TriangleShader>(
             }
         }
     });
+    scratch.give(chunks);
+    scratch.give(projected);
+    frame.scratch = scratch;
 }
 
 /// A vertex projected once per draw: its outcode and, when it needs no clipping, its
@@ -154,16 +165,20 @@ impl Projected {
     }
 }
 
+/// Sets up the triangles `tris` (the first being number `first` of the draw call) into
+/// `chunk`, reusing its memory.
 fn prepare_chunk<S: TriangleShader>(
+    chunk: &mut Chunk<S::Setup>,
     shader: &S,
     clip: &[Vec4],
     projected: &[Projected],
-    tris: &[[u32; 3]],
-    first: u32,
+    (tris, first): (&[[u32; 3]], u32),
     cull: Cull,
     vp: Viewport,
-) -> Chunk<S::Setup> {
-    let mut prepared = Vec::with_capacity(tris.len());
+) {
+    let prepared = &mut chunk.tris;
+    prepared.clear();
+    prepared.reserve(tris.len());
     let mut polygon = Vec::with_capacity(9);
     for (i, t) in tris.iter().enumerate() {
         let pv = t.map(|v| projected[v as usize]);
@@ -175,17 +190,17 @@ fn prepare_chunk<S: TriangleShader>(
         let id = first + i as u32;
         if any == 0 {
             let [a, b, c] = [0, 1, 2].map(|k| pv[k].screen(glam::Vec3::AXES[k]));
-            prepare(shader, [a.0, b.0, c.0], [a.1, b.1, c.1], id, cull, vp, &mut prepared);
+            prepare(shader, [a.0, b.0, c.0], [a.1, b.1, c.1], id, cull, vp, prepared);
             continue;
         }
         clip_triangle(t.map(|v| clip[v as usize]), any, &mut polygon);
         for k in 1..polygon.len().saturating_sub(1) {
             let [a, b, c] = [polygon[0], polygon[k], polygon[k + 1]]
                 .map(|c: ClipVertex| to_screen(c.clip, c.bary, vp));
-            prepare(shader, [a.0, b.0, c.0], [a.1, b.1, c.1], id, cull, vp, &mut prepared);
+            prepare(shader, [a.0, b.0, c.0], [a.1, b.1, c.1], id, cull, vp, prepared);
         }
     }
-    bin(prepared, vp)
+    bin(chunk, vp);
 }
 
 /// The viewport transform, snapping x and y to the sub-pixel grid; returns the vertex and
@@ -240,13 +255,15 @@ fn pixel_bounds(p: [(i64, i64); 3], vp: Viewport) -> Option<[u32; 4]> {
 }
 
 /// Sorts the chunk's triangles into per-tile bins (a counting sort), keeping their order.
-fn bin<S>(tris: Vec<Prepared<S>>, vp: Viewport) -> Chunk<S> {
+fn bin<S>(chunk: &mut Chunk<S>, vp: Viewport) {
     let tiles_of = |b: &[u32; 4]| {
         let (tx0, tx1, ty0, ty1) = (b[0] / TILE, b[2] / TILE, b[1] / TILE, b[3] / TILE);
         (ty0..=ty1).flat_map(move |ty| (tx0..=tx1).map(move |tx| (ty * vp.tiles_x + tx) as usize))
     };
-    let mut bin_start = vec![0u32; vp.tiles + 1];
-    for t in &tris {
+    let Chunk { tris, bin_start, bin } = chunk;
+    bin_start.clear();
+    bin_start.resize(vp.tiles + 1, 0);
+    for t in tris.iter() {
         for tile in tiles_of(&t.bounds) {
             bin_start[tile + 1] += 1;
         }
@@ -254,15 +271,15 @@ fn bin<S>(tris: Vec<Prepared<S>>, vp: Viewport) -> Chunk<S> {
     for i in 0..vp.tiles {
         bin_start[i + 1] += bin_start[i];
     }
-    let mut fill = bin_start.clone();
-    let mut bin = vec![0u32; bin_start[vp.tiles] as usize];
+    let mut fill = bin_start.clone(); // one entry per tile: small
+    bin.clear();
+    bin.resize(bin_start[vp.tiles] as usize, 0);
     for (k, t) in tris.iter().enumerate() {
         for tile in tiles_of(&t.bounds) {
             bin[fill[tile] as usize] = k as u32;
             fill[tile] += 1;
         }
     }
-    Chunk { tris, bin_start, bin }
 }
 
 /// Walks the part of a triangle inside one tile: per row the edge functions, depth and
@@ -292,13 +309,18 @@ fn raster_triangle<S: TriangleShader>(
             len: (c1 - c0 + 1) as usize,
         };
         let cursor = shader.cursor(&t.setup, fx, fy);
-        if S::WIDE {
+        // Narrow triangles (a million-triangle sphere's are a pixel or two across) would
+        // fill a group's lanes with one pixel: they are shaded pixel by pixel.
+        if S::WIDE && span.len >= WIDE_MIN {
             raster_span_wide(tile, t, shader, sink, span, cursor);
         } else {
             raster_span(tile, t, shader, sink, span, cursor);
         }
     }
 }
+
+/// The narrowest triangle (in pixels, within a tile) a wide shader shades by groups.
+const WIDE_MIN: usize = LANES / 2;
 
 /// One row of a triangle within a tile: the edge functions and depth at its first pixel,
 /// and where it lies in the tile.

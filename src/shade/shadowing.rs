@@ -18,9 +18,9 @@ pub trait Shadowing: Sync {
     /// Whether shadows are tested at all.
     const ENABLED: bool;
     /// Per triangle, for a shader that knows the surface point: the geometric normal.
-    type Face: Send + Sync;
+    type Face: Send + Sync + 'static;
     /// Per triangle, for a shader that does not: the normal and the planes of `P/w`, `1/w`.
-    type Planes: Send + Sync;
+    type Planes: Send + Sync + 'static;
     /// Per pixel: `P/w` and `1/w`.
     type Cursor: Copy;
 
