@@ -26,6 +26,7 @@ enum Command {
 }
 
 fn main() {
+    restore_sigpipe();
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Render(a) => cli::render::run(a),
@@ -37,5 +38,16 @@ fn main() {
     if let Err(err) = result {
         eprintln!("illum: error: {err:#}");
         std::process::exit(cli::exit_code(&err));
+    }
+}
+
+/// Output piped into a program that stops reading (`illum bench | head`) ends illum quietly,
+/// as it does other Unix tools, instead of panicking on the failed write: Rust ignores
+/// SIGPIPE by default; this restores the default action.
+fn restore_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to SIG_DFL, before any other thread exists.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
 }

@@ -19,6 +19,15 @@ pub const LANES: usize = 8;
 #[cfg(not(all(target_arch = "x86_64", target_feature = "avx2")))]
 pub const LANES: usize = 4;
 
+/// The instruction set the lanes use.
+pub const BACKEND: &str = if cfg!(all(target_arch = "x86_64", target_feature = "avx2")) {
+    "AVX2"
+} else if cfg!(target_arch = "x86_64") {
+    "SSE2"
+} else {
+    "portable"
+};
+
 /// The bits of a full mask, `2^LANES − 1`.
 pub const ALL_LANES: u32 = (1 << LANES) - 1;
 

@@ -9,8 +9,9 @@
 //! a sixth of 1/255. Across a frame the wide Phong shader forms pixel `k` of a group as
 //! `c + k·a` where the scalar path adds `a` k times, which moves the interpolants by a few
 //! ulps: whole frames are asserted equal within 1e-4 of linear intensity (0.026/255), with
-//! exactly the same pixels covered and exactly the same depths. Measured on the scenes
-//! below (`cargo test --release --test wide -- --nocapture`): at most 1e-5.
+//! exactly the same pixels covered and exactly the same depths — save the rare shadow-map
+//! comparison that those ulps flip (see `assert_wide_matches_scalar`). Measured on the
+//! scenes below (`cargo test --release --test wide -- --nocapture`): at most 1e-5.
 
 use glam::Vec3;
 use illum::cli::bench::sphere_scene;
@@ -124,21 +125,37 @@ proptest! {
     }
 }
 
-/// Renders `scene` both ways with `method` and checks coverage, depth and colour.
+/// Renders `scene` both ways with `method` and checks coverage, depth and colour: every
+/// pixel within 1e-4, except that with shadow maps a pixel may differ by whole
+/// percentage-closer taps where the few-ulp change in its `P` moves a depth comparison
+/// across its threshold (measured: 2 of 480,000 pixels of the default scene); at most
+/// 0.05% of the covered pixels may do so.
 fn assert_wide_matches_scalar(scene: &Scene, method: Shading, what: &str) {
     let maps = ShadowMaps::build(scene);
-    let wide = render_with_maps(scene, Some(method), &maps);
-    let scalar = render_scalar(scene, Some(method), &maps);
+    if !maps.is_empty() {
+        // Without the maps, no pixel may differ beyond 1e-4: the flips are the shadows'.
+        compare_wide_and_scalar(scene, method, &ShadowMaps::none(), what);
+    }
+    compare_wide_and_scalar(scene, method, &maps, what);
+}
+
+fn compare_wide_and_scalar(scene: &Scene, method: Shading, maps: &ShadowMaps, what: &str) {
+    let wide = render_with_maps(scene, Some(method), maps);
+    let scalar = render_scalar(scene, Some(method), maps);
     let (dw, ds) = (wide.depths(), scalar.depths());
     let same_depth = dw.iter().zip(&ds).all(|(a, b)| a.to_bits() == b.to_bits());
     assert!(same_depth, "{what} {method:?}: depths differ");
-    let worst = (wide.pixels().iter().zip(scalar.pixels()))
+    let diff: Vec<f32> = (wide.pixels().iter().zip(scalar.pixels()))
         .map(|(a, b)| (*a - b).abs().max_element())
-        .fold(0.0f32, f32::max);
-    eprintln!("{what} {method:?}: max |wide − scalar| = {worst:e}");
-    assert!(worst <= 1e-4, "{what} {method:?}: wide vs scalar differ by {worst}");
-    let lit = ds.iter().filter(|d| d.is_finite()).count();
-    assert!(lit > ds.len() / 20, "{what}: the object covers the frame ({lit} pixels)");
+        .collect();
+    let covered = ds.iter().filter(|d| d.is_finite()).count();
+    assert!(covered > ds.len() / 20, "{what}: the object covers the frame ({covered} pixels)");
+    let beyond = diff.iter().filter(|d| **d > 1e-4).count();
+    let within = diff.iter().filter(|d| **d <= 1e-4).fold(0.0f32, |m, d| m.max(*d));
+    let with = if maps.is_empty() { "no shadow maps" } else { "shadow maps" };
+    eprintln!("{what} {method:?}, {with}: max |wide − scalar| = {within:e}; {beyond} beyond 1e-4");
+    let flips_allowed = if maps.is_empty() { 0 } else { covered / 2000 };
+    assert!(beyond <= flips_allowed, "{what} {method:?}: {beyond} pixels differ by more than 1e-4");
 }
 
 #[test]
@@ -152,11 +169,10 @@ fn wide_phong_matches_scalar_on_the_benchmark_sphere() {
 #[test]
 fn wide_phong_matches_scalar_on_the_gallery_scenes() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
-    // Shadow maps (shadows, default), a spot with flaps (spotlight), transparency.
+    // Shadow maps (shadows, default), a spot with flaps (spotlight), transparency; at
+    // their own sizes.
     for name in ["default", "shadows", "spotlight", "transparency"] {
-        let mut scene = scene::load(&root.join(format!("{name}.toml"))).expect(name);
-        scene.image.width = scene.image.width.min(320);
-        scene.image.height = scene.image.height.min(240);
+        let scene = scene::load(&root.join(format!("{name}.toml"))).expect(name);
         for method in [Shading::Phong, Shading::FastPhong] {
             assert_wide_matches_scalar(&scene, method, name);
         }

@@ -151,8 +151,10 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     let (width, height) = args.size;
     let frames = args.frames.max(1);
     println!(
-        "illum bench: {width}x{height}, median of {frames} frames, {} threads",
-        rayon::current_num_threads()
+        "illum bench: {width}x{height}, median of {frames} frames, {} threads, SIMD {} x {}",
+        rayon::current_num_threads(),
+        crate::simd::LANES,
+        crate::simd::BACKEND
     );
     println!("{:<24} {:>10} {:>10} {:>12}", "workload", "triangles", "ms/frame", "Mpixels/s");
     for w in workloads(width, height, args.filter.as_deref()) {

@@ -131,7 +131,7 @@ pub struct RenderArgs {
     #[arg(long, value_name = "DIR")]
     pub dump_shadow_maps: Option<PathBuf>,
     /// Rasterize through the scalar reference path (one pixel at a time) instead of the
-    /// four-pixel SIMD path; for checking the two against each other.
+    /// SIMD path (several pixels at once); for checking the two against each other.
     #[arg(long)]
     pub scalar: bool,
     /// How intensities are displayed (override the scene's `[display]`).

@@ -45,7 +45,7 @@ pub struct RenderOptions {
     /// A directory to write each shadow map into as a PNG ([`crate::shadow::dump`]).
     pub dump_shadow_maps: Option<PathBuf>,
     /// Shade pixel by pixel, through the scalar reference path ([`Scalar`]), instead of
-    /// four pixels at a time where a method can.
+    /// several pixels at a time where a method can.
     pub scalar: bool,
 }
 
@@ -82,7 +82,7 @@ pub fn render_with_maps(scene: &Scene, method: Option<Shading>, maps: &ShadowMap
 }
 
 /// As [`render_with_maps`], every method shading pixel by pixel: the scalar reference
-/// path ([`Scalar`]) that the four-pixel paths are tested against (`illum render --scalar`).
+/// path ([`Scalar`]) that the wide (SIMD) paths are tested against (`illum render --scalar`).
 pub fn render_scalar(scene: &Scene, method: Option<Shading>, maps: &ShadowMaps) -> Frame {
     let image = &scene.image;
     let mut frame = Frame::new(image.width, image.height, image.background);
