@@ -481,11 +481,6 @@ impl Vec3s {
     pub fn splat(v: Vec3) -> Self {
         Vec3s { x: F32s::splat(v.x), y: F32s::splat(v.y), z: F32s::splat(v.z) }
     }
-    /// All lanes zero.
-    #[inline(always)]
-    pub fn zero() -> Self {
-        Vec3s::splat(Vec3::ZERO)
-    }
     /// The vectors `c + k a` for lanes `k = 0..LANES`: a plane's value across pixels.
     #[inline(always)]
     pub fn ramp(c: Vec3, a: Vec3) -> Self {
@@ -548,16 +543,6 @@ impl Vec3s {
         let ok = rcp.gt(F32s::splat(0.0)) & rcp.lt(F32s::splat(f32::INFINITY));
         let s = ok.select(rcp, F32s::splat(0.0));
         (self.scale(s), d2 * s)
-    }
-    /// `m` lanes of `a`, the others of `b`.
-    #[inline(always)]
-    pub fn select(m: Mask, a: Self, b: Self) -> Self {
-        Vec3s { x: m.select(a.x, b.x), y: m.select(a.y, b.y), z: m.select(a.z, b.z) }
-    }
-    /// `s · v` with one vector `v` for all lanes and a factor per lane.
-    #[inline(always)]
-    pub fn splat_scaled(v: Vec3, s: F32s) -> Self {
-        Vec3s { x: F32s::splat(v.x) * s, y: F32s::splat(v.y) * s, z: F32s::splat(v.z) * s }
     }
 }
 

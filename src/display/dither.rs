@@ -2,7 +2,7 @@
 //! between two levels with a threshold from a matrix tiled over the image, so a flat
 //! region becomes a fixed, finely dispersed pattern at the image's own resolution.
 //!
-//! Bayer matrices of size 2^k by the standard recursion, M_1 = [0] and
+//! Bayer matrices of size 2^k by the standard recursion, M_1 = \[0\] and
 //!
 //! M_2N = [ 4 M_N      4 M_N + 2 ]
 //!        [ 4 M_N + 3  4 M_N + 1 ],

@@ -1,6 +1,6 @@
 //! The lecture's polygon rendering methods, each a shader for the rasterizer, with
 //! shadows from the frame's shadow maps ([`crate::shadow`]) and transparency blended by
-//! the rasterizer's A-buffer ([`render`]).
+//! the rasterizer's A-buffer ([`mod@render`]).
 //!
 //! Where each method tests shadows: flat at the polygon's centroid (one visibility per
 //! polygon, as its one intensity); Gouraud per pixel on the intensities interpolated from

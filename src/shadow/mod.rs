@@ -13,7 +13,7 @@
 //! - [`lookup`]: the test, with a constant plus slope-scaled bias, receiver-plane depth and
 //!   percentage-closer filtering;
 //! - [`dump`]: each map as a PNG (`illum render --dump-shadow-maps DIR`);
-//! - [`bench`]: the cost of shadow maps per light, for `illum bench`.
+//! - [`mod@bench`]: the cost of shadow maps per light, for `illum bench`.
 //!
 //! What the scene controls (`docs/scene-format.md`): per light `shadows`,
 //! `shadow_map_size`, `shadow_bias`, `shadow_slope_bias` and `pcf` ([`ShadowSettings`]);
