@@ -98,9 +98,9 @@ impl<S: Shadowing> TriangleShader for Phong<'_, S> {
 
     const WIDE: bool = true;
 
-    /// [`Phong::shade`] for [`crate::simd::LANES`] pixels, one per lane: the interpolants of pixel `k` are
-    /// the cursor's plus `k` steps (a multiply instead of `k` additions, so they may differ
-    /// from the scalar path's by a few ulps), then the same model.
+    /// [`Phong::shade`] for [`crate::simd::LANES`] pixels, one per lane: the interpolants
+    /// of pixel `k` are the cursor's plus `k` steps (a multiply instead of `k` additions,
+    /// so they may differ from the scalar path's by a few ulps), then the same model.
     #[inline]
     fn shade_wide(&self, s: &Self::Setup, c: &Cursor, mask: Mask) -> Vec3s {
         let k = F32s::lane_index();
