@@ -423,8 +423,9 @@ impl F32s {
     pub fn lerp_table(table: &[f32], t: F32s) -> F32s {
         assert!(table.len() >= 2 && table.len() < i32::MAX as usize);
         let last = F32s::splat((table.len() - 2) as f32);
-        let (k, index) = t.max(F32s::splat(0.0)).min(last).trunc_and_index();
-        let frac = t.max(F32s::splat(0.0)).min(last) - k;
+        let t = t.max(F32s::splat(0.0)).min(last);
+        let (k, index) = t.trunc_and_index();
+        let frac = t - k;
         let a = F32s::gather(table, index);
         let b = F32s::gather(&table[1..], index); // table[k + 1]
         a + (b - a) * frac

@@ -302,7 +302,7 @@ fn equal_energy_reflector_under_d65_renders_as_rgb_white() {
     assert!(spectral.spectral.as_ref().unwrap().materials[0].is_some());
     for method in METHODS {
         let want = render_with(&rgb, Some(method)).at(4, 4);
-        // Within 1e-6, not exactly: Phong's four-pixel path normalises by rsqrt (2⁻²²).
+        // Within 1e-6, not exactly: Phong's wide (SIMD) path normalises by rsqrt (2⁻²²).
         assert_close(want, Vec3::ONE, 1e-6, &format!("{method:?}: k_d = 1 under a white light"));
         let got = render_with(&spectral, Some(method)).at(4, 4);
         assert_close(got, want, 1e-3, &format!("{method:?}"));

@@ -4,6 +4,8 @@
 //! (Gouraud, perspective-correct and the lecture's screen-space recurrences); and fast
 //! Phong against exact Phong with stated tolerances.
 
+mod common;
+use common::ray;
 use glam::{Vec2, Vec3};
 use illum::lighting::attenuation::Attenuation;
 use illum::lighting::spot::{LightFrame, WarnSpot};
@@ -113,19 +115,6 @@ fn quad() -> Mesh {
     .to_vec();
     Mesh::from_polygons(positions, &[vec![0, 1, 2, 3]], Some(normals), NormalMode::Auto, false)
         .unwrap()
-}
-
-/// The primary ray through pixel centre `(col + ½, row + ½)`, as gluPerspective defines it.
-fn ray(scene: &Scene, col: u32, row: u32) -> (Vec3, Vec3) {
-    let c = &scene.camera;
-    let (w, h) = (scene.image.width as f32, scene.image.height as f32);
-    let f = (c.target - c.eye).normalize();
-    let s = f.cross(c.up).normalize();
-    let u = s.cross(f);
-    let t = (c.fov_y.to_radians() * 0.5).tan();
-    let x = ((col as f32 + 0.5) / w * 2.0 - 1.0) * t * w / h;
-    let y = (1.0 - (row as f32 + 0.5) / h * 2.0) * t;
-    (c.eye, (f + s * x + u * y).normalize())
 }
 
 /// The nearest triangle hit: (triangle, barycentric weights, point).

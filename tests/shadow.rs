@@ -6,6 +6,8 @@
 //! its base, with no gap wider than one texel (peter-panning), measured in the image; the
 //! four shading methods all show the shadow; bad geometry does not panic.
 
+mod common;
+use common::ray;
 use glam::{Mat4, Vec3};
 use illum::lighting::attenuation::Attenuation;
 use illum::lighting::spot::{LightFrame, WarnSpot};
@@ -103,19 +105,6 @@ fn scene(light: Light, settings: ShadowSettings, objects: Vec<Object>, size: u32
 
 fn shadows_on() -> ShadowSettings {
     ShadowSettings { enabled: true, ..ShadowSettings::default() }
-}
-
-/// The primary ray through pixel centre `(col + ½, row + ½)`, as gluPerspective defines it.
-fn ray(scene: &Scene, col: u32, row: u32) -> (Vec3, Vec3) {
-    let c = &scene.camera;
-    let (w, h) = (scene.image.width as f32, scene.image.height as f32);
-    let f = (c.target - c.eye).normalize();
-    let s = f.cross(c.up).normalize();
-    let u = s.cross(f);
-    let t = (c.fov_y.to_radians() * 0.5).tan();
-    let x = ((col as f32 + 0.5) / w * 2.0 - 1.0) * t * w / h;
-    let y = (1.0 - (row as f32 + 0.5) / h * 2.0) * t;
-    (c.eye, (f + s * x + u * y).normalize())
 }
 
 /// Where pixel `(col, row)`'s centre ray meets the floor `y = 0`.

@@ -32,7 +32,7 @@ impl Attenuation {
         }
     }
 
-    /// [`Attenuation::eval`] in all lanes.
+    /// `f(d) = min(1, 1/(a0 + a1 d + a2 d²))` ([`Attenuation::eval`]) in all lanes.
     #[inline(always)]
     pub fn eval_wide(&self, d: F32s) -> F32s {
         let s = F32s::splat;

@@ -41,7 +41,7 @@ impl PowTable {
         a + (b - a) * frac
     }
 
-    /// [`PowTable::eval`] in all lanes, lane for lane the same arithmetic.
+    /// `x^n` by table ([`PowTable::eval`]) in all lanes, lane for lane the same arithmetic.
     #[inline(always)]
     pub fn eval_wide(&self, x: F32s) -> F32s {
         let zero = F32s::splat(0.0);

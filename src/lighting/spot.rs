@@ -116,7 +116,8 @@ impl WarnSpot {
         ok(&flaps.x, q.x) && ok(&flaps.y, q.y) && ok(&flaps.z, q.z)
     }
 
-    /// [`WarnSpot::within_flaps`] in all lanes.
+    /// Whether each lane's `offset = P − P_light` passes the flaps, `x_min ≤ offset·x ≤
+    /// x_max` and so on for `y`, `z` in the light's frame ([`WarnSpot::within_flaps`]).
     #[inline(always)]
     pub fn within_flaps_wide(&self, offset: Vec3s) -> Mask {
         let mut inside = Mask::all_set();

@@ -79,8 +79,9 @@ impl Tile {
         if self.fragments.is_empty() {
             return;
         }
-        self.materialise(); // I_trans of an undrawn pixel is the background
-                            // Sorting by (pixel, depth) makes the result independent of submission order.
+        // I_trans of an undrawn pixel is the background; sorting by (pixel, depth) makes
+        // the result independent of submission order.
+        self.materialise();
         self.fragments.sort_unstable_by(|a, b| a.pixel.cmp(&b.pixel).then(b.z.total_cmp(&a.z)));
         for f in &self.fragments {
             let i = f.pixel as usize;

@@ -89,15 +89,7 @@ pub trait TriangleShader: Sync {
     /// pixel by pixel — the scalar reference every wide shader is tested against.
     #[inline]
     fn shade_wide(&self, setup: &Self::Setup, cursor: &Self::Cursor, mask: Mask) -> Vec3s {
-        let mut c = *cursor;
-        let mut out = [Rgb::ZERO; LANES];
-        for (k, o) in out.iter_mut().enumerate() {
-            if mask.test(k) {
-                *o = self.shade(setup, &c);
-            }
-            self.step(setup, &mut c);
-        }
-        Vec3s::from_lanes(out)
+        shade_lanes(self, setup, cursor, mask)
     }
 
     /// Advances the state `pixels` to the right.
@@ -107,6 +99,27 @@ pub trait TriangleShader: Sync {
             self.step(setup, cursor);
         }
     }
+}
+
+/// [`TriangleShader::shade`] for the lanes of `mask`, stepping a copy of `cursor` pixel
+/// by pixel: the default [`TriangleShader::shade_wide`], and what a wide shader falls back
+/// to where it has no SIMD form.
+#[inline]
+pub fn shade_lanes<S: TriangleShader + ?Sized>(
+    shader: &S,
+    setup: &S::Setup,
+    cursor: &S::Cursor,
+    mask: Mask,
+) -> Vec3s {
+    let mut c = *cursor;
+    let mut out = [Rgb::ZERO; LANES];
+    for (k, o) in out.iter_mut().enumerate() {
+        if mask.test(k) {
+            *o = shader.shade(setup, &c);
+        }
+        shader.step(setup, &mut c);
+    }
+    Vec3s::from_lanes(out)
 }
 
 /// Any shader driven pixel by pixel: `S` with its wide (SIMD) path switched off. This is

@@ -45,7 +45,7 @@ use super::shadowing::{Shadowing, Unshadowed};
 use super::ObjectView;
 use crate::lighting::pow_table::PowTable;
 use crate::lighting::{Light, Rgb, SpecularForm};
-use crate::raster::{Gradients, ScreenTriangle, TriangleShader};
+use crate::raster::{shade_lanes, Gradients, ScreenTriangle, TriangleShader};
 use crate::simd::{F32s, Mask, Vec3s};
 use glam::{Vec2, Vec3};
 
@@ -344,14 +344,7 @@ impl<const L: usize, S: Shadowing> TriangleShader for FastPhong<'_, L, S> {
             (Setup::Fast { lights, .. }, Cursor::Fast(f, _)) if !S::ENABLED => {
                 self.taylor_wide(lights, f, mask)
             }
-            _ => {
-                let mut c = *c;
-                Vec3s::from_lanes(std::array::from_fn(|k| {
-                    let colour = if mask.test(k) { self.shade(s, &c) } else { Rgb::ZERO };
-                    self.step(s, &mut c);
-                    colour
-                }))
-            }
+            _ => shade_lanes(self, s, c, mask),
         }
     }
 

@@ -75,18 +75,20 @@ pub fn render_with_options(scene: &Scene, options: &RenderOptions) -> anyhow::Re
 /// Renders `scene` with shadow maps already built (e.g. [`ShadowMaps::none`] to render
 /// without shadows, or maps timed separately).
 pub fn render_with_maps(scene: &Scene, method: Option<Shading>, maps: &ShadowMaps) -> Frame {
-    let image = &scene.image;
-    let mut frame = Frame::new(image.width, image.height, image.background);
-    draw_scene(&mut frame, scene, method, maps, false);
-    frame
+    render_new(scene, method, maps, false)
 }
 
 /// As [`render_with_maps`], every method shading pixel by pixel: the scalar reference
 /// path ([`Scalar`]) that the wide (SIMD) paths are tested against (`illum render --scalar`).
 pub fn render_scalar(scene: &Scene, method: Option<Shading>, maps: &ShadowMaps) -> Frame {
+    render_new(scene, method, maps, true)
+}
+
+/// A new frame of the scene's size with everything drawn into it.
+fn render_new(scene: &Scene, method: Option<Shading>, maps: &ShadowMaps, scalar: bool) -> Frame {
     let image = &scene.image;
     let mut frame = Frame::new(image.width, image.height, image.background);
-    draw_scene(&mut frame, scene, method, maps, true);
+    draw_scene(&mut frame, scene, method, maps, scalar);
     frame
 }
 
