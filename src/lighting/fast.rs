@@ -159,7 +159,7 @@ impl<'a> FastSurface<'a> {
 
     /// `I = k_a I_a + Σ_i f(d_i) I_li [k_d (N·L_i) + k_s (N·H_i)^n_s]` (or `(V·R_i)^n_s`)
     /// for [`crate::simd::LANES`] pixels at once, one per lane: [`FastSurface::eval_with`]
-    /// with the unit vectors `L`, `H` normalised by [`F32s::rsqrt`] (`tests/wide.rs` bounds
+    /// with the unit vectors `L`, `H` normalised by [`F32s::rsqrt`] (`tests/integration/wide.rs` bounds
     /// the difference). Only the lanes of `wanted` are meaningful (the others may hold
     /// anything); `visible(i, p, lit)` is asked only for wanted lanes where light `i`
     /// reaches on the lit side (the lanes of `lit`), and its other lanes are ignored.

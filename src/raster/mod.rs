@@ -124,7 +124,7 @@ pub fn shade_lanes<S: TriangleShader + ?Sized>(
 
 /// Any shader driven pixel by pixel: `S` with its wide (SIMD) path switched off. This is
 /// the scalar reference path that every wide shader's output is tested against
-/// (`tests/wide.rs`), and `illum render --scalar` renders through it.
+/// (`tests/integration/wide.rs`), and `illum render --scalar` renders through it.
 pub struct Scalar<'s, S>(pub &'s S);
 
 impl<S: TriangleShader> TriangleShader for Scalar<'_, S> {

@@ -103,7 +103,7 @@ pub const DEFAULT_SCENE: &str = include_str!("../../scenes/default.toml");
 
 /// The embedded default scene: procedural shapes only, so it renders anywhere.
 pub fn default_scene() -> Scene {
-    // The embedded text is tested to load (tests/scene.rs); failing here is a build defect.
+    // The embedded text is tested to load (tests/integration/scene.rs); failing here is a build defect.
     parse(DEFAULT_SCENE, Path::new("scenes/default.toml"), Format::Toml)
         .unwrap_or_else(|e| panic!("the embedded default scene is invalid: {e}"))
 }

@@ -31,7 +31,7 @@
 //!   triangle covers fewer than [`MIN_AREA`] pixels (the setup would cost more than it
 //!   saves), or when the scene has more than [`MAX_LIGHTS`] lights.
 //!
-//! Accuracy against exact Phong is measured by the tests (`tests/shading.rs`).
+//! Accuracy against exact Phong is measured by the tests (`tests/integration/shading.rs`).
 //!
 //! Shadows: with `S = `[`Shadowed`](super::shadowing::Shadowed) the cursor also steps the
 //! planes of `P/w` and `1/w`, and each light's term is scaled by its shadow-map visibility

@@ -3,7 +3,7 @@
 //! 1/255 (rounding of the last bit), except on at most 0.5% of the pixels (silhouette and
 //! shadow edges, where a last-bit change of a coordinate moves a pixel across an edge); the
 //! mean difference must stay below 0.2/255. On failure a diff image (|difference| × 16) is
-//! written to `target/golden-diff/`. `ILLUM_UPDATE_GOLDEN=1 cargo test --test golden`
+//! written to `target/golden-diff/`. `ILLUM_UPDATE_GOLDEN=1 cargo test --test integration golden::`
 //! rewrites the goldens (look at them before committing).
 
 use illum::output::{save, Image8};

@@ -11,7 +11,7 @@
 //! ulps: whole frames are asserted equal within 1e-4 of linear intensity (0.026/255), with
 //! exactly the same pixels covered and exactly the same depths — save the rare shadow-map
 //! comparison that those ulps flip (see `assert_wide_matches_scalar`). Measured on the
-//! scenes below (`cargo test --release --test wide -- --nocapture`): at most 1e-5.
+//! scenes below (`cargo test --release --test integration wide:: -- --nocapture`): at most 1e-5.
 
 use glam::Vec3;
 use illum::cli::bench::sphere_scene;

@@ -6,7 +6,7 @@
 //! its base, with no gap wider than one texel (peter-panning), measured in the image; the
 //! four shading methods all show the shadow; bad geometry does not panic.
 
-mod common;
+use crate::common;
 use common::ray;
 use glam::{Mat4, Vec3};
 use illum::lighting::attenuation::Attenuation;

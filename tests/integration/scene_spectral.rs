@@ -23,7 +23,7 @@ fn toml_error(text: &str) -> String {
     }
 }
 
-/// The same text as JSON (through `toml::Value`, as `tests/scene.rs` does).
+/// The same text as JSON (through `toml::Value`, as `tests/integration/scene.rs` does).
 fn as_json(text: &str) -> String {
     let value: toml::Value = toml::from_str(text).unwrap();
     serde_json::to_string_pretty(&value).unwrap()

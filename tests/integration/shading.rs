@@ -4,7 +4,7 @@
 //! (Gouraud, perspective-correct and the lecture's screen-space recurrences); and fast
 //! Phong against exact Phong with stated tolerances.
 
-mod common;
+use crate::common;
 use common::ray;
 use glam::{Vec2, Vec3};
 use illum::lighting::attenuation::Attenuation;

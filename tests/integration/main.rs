@@ -1,0 +1,21 @@
+//! The integration tests: one test binary with a module per area, so the library is
+//! linked once rather than once per file. Run one area with a filter, e.g.
+//! `cargo test --test integration shading::`.
+
+mod common;
+mod display;
+mod fast_surface;
+mod gallery_scenes;
+mod golden;
+mod lighting;
+mod mesh;
+mod plot;
+mod raster;
+mod scene;
+mod scene_spectral;
+mod shading;
+mod shadow;
+mod spectral;
+mod trace;
+mod transparency;
+mod wide;
