@@ -1,15 +1,31 @@
 //! **illum** — the classic illumination models and surface-rendering methods of computer
 //! graphics (after Hearn & Baker), implemented completely and fast.
 //!
-//! Dependencies flow one way: [`scene`] → [`lighting`] (models) → [`raster`], [`shade`],
-//! [`shadow`], [`trace`] (renderers) → [`display`] → [`output`].
+//! # Layers
+//!
+//! Dependencies flow one way: the scene feeds the models, the models the renderers, the
+//! renderers the display stage and the output. Each module uses only modules of lower
+//! layers (`tests/integration/layering.rs` reads this table and fails on an import
+//! against it); the command line (`src/main.rs`, `src/cli/`) is the binary, above them all.
+//!
+//! | layer | modules | what |
+//! |---|---|---|
+//! | 0 | [`range`], [`simd`] | documented ranges of settings; SIMD lanes |
+//! | 1 | [`lighting`] | the illumination models, one file per term |
+//! | 2 | [`spectral`], [`mesh`], [`output`], [`raster`] | spectra; meshes; image files; the rasterizer |
+//! | 3 | [`display`] | gamma, levels, halftone, dither |
+//! | 4 | [`scene`], [`plot`] | scenes as loaded and validated; the lecture's curves |
+//! | 5 | [`shadow`], [`trace`] | shadow maps; the ray tracer |
+//! | 6 | [`shade`] | the surface-rendering methods on the rasterizer |
+//! | 7 | [`bench`] | benchmark workloads |
 
-pub mod cli;
+pub mod bench;
 pub mod display;
 pub mod lighting;
 pub mod mesh;
 pub mod output;
 pub mod plot;
+pub mod range;
 pub mod raster;
 pub mod scene;
 pub mod shade;

@@ -1,7 +1,8 @@
 //! The `illum` command line: render scenes, compare the shading methods, benchmark.
 
+mod cli;
+
 use clap::{Parser, Subcommand};
-use illum::cli;
 
 /// illum — the classic illumination models and surface-rendering methods.
 #[derive(Parser)]

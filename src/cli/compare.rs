@@ -1,16 +1,19 @@
 //! `illum compare`: the four polygon-rendering methods side by side, labelled.
 
 use super::render::{check_output, SceneArgs};
-use crate::output::text::{draw_text, text_width};
-use crate::output::{save, Image8};
-use crate::shade::{render_with, Shading};
 use anyhow::{Context, Result};
+use illum::display;
+use illum::output::text::{draw_text, text_width};
+use illum::output::{save, Image8};
+use illum::scene::{Scene, Shading};
+use illum::shade::{render, Request};
 use std::path::PathBuf;
 
 /// Options of `illum compare`.
 #[derive(clap::Args, Debug, Clone)]
 pub struct CompareArgs {
-    /// The scene and its overrides (`--size` is the size of each cell).
+    /// The scene and its overrides (`--size` is the size of each cell; each cell goes
+    /// through the display stage, `[display]` or the flags, as `illum render` would).
     #[command(flatten)]
     pub scene: SceneArgs,
     /// Output image.
@@ -49,19 +52,19 @@ pub fn caption(method: Shading) -> &'static str {
 pub fn run(args: &CompareArgs) -> Result<()> {
     check_output(&args.output)?;
     let scene = args.scene.load()?;
-    let (w, h) = (scene.image.width, scene.image.height);
+    let cells = Shading::ALL.map(|method| cell(&scene, method));
+    let cells = cells.into_iter().collect::<Result<Vec<_>>>()?;
+    let (w, h) = (cells[0].width, cells[0].height);
     let bar = label_height(h);
     let cols = if args.layout == Layout::Row { 4 } else { 2 };
     let rows = 4 / cols;
     let (gw, gh) = (w * cols, (h + bar) * rows);
-    crate::scene::check_size(gw, gh).map_err(super::BadInput)?;
+    illum::scene::check_size(gw, gh).map_err(super::BadInput)?;
     let mut grid =
         Image8 { width: gw, height: gh, channels: 3, data: vec![24; (gw * gh * 3) as usize] };
-    for (k, method) in Shading::ALL.into_iter().enumerate() {
-        let frame = render_with(&scene, Some(method));
-        let cell = Image8::from_linear(w, h, &frame.pixels());
+    for (k, (method, cell)) in Shading::ALL.into_iter().zip(&cells).enumerate() {
         let (x0, y0) = ((k as u32 % cols) * w, (k as u32 / cols) * (h + bar));
-        blit(&mut grid, &cell, x0, y0 + bar);
+        blit(&mut grid, cell, x0, y0 + bar);
         let size = bar as f32 * 0.7;
         let text = caption(method);
         let tx = x0 as f32 + (w as f32 - text_width(text, size)).max(0.0) * 0.5;
@@ -70,6 +73,19 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     save(&args.output, &grid).with_context(|| format!("writing {}", args.output.display()))?;
     eprintln!("wrote {} ({gw}x{gh})", args.output.display());
     Ok(())
+}
+
+/// One method's image after the scene's display stage, as RGB.
+fn cell(scene: &Scene, method: Shading) -> Result<Image8> {
+    let scene = scene.with_shading(method);
+    let pixels = render(&scene, &Request::default())?.pixels();
+    let image = display::apply(&scene.display, scene.image.width, scene.image.height, &pixels)?;
+    Ok(match image.channels {
+        1 => {
+            Image8 { channels: 3, data: image.data.iter().flat_map(|&g| [g; 3]).collect(), ..image }
+        }
+        _ => image,
+    })
 }
 
 /// Copies `src` into `dst` with its top-left corner at `(x0, y0)`.

@@ -3,8 +3,8 @@
 //! plot it.
 
 use super::BadInput;
-use crate::display::levels::{levels_ladder, write_ladder};
-use crate::display::DisplayError;
+use illum::display::levels::{levels_ladder, write_ladder};
+use illum::display::DisplayError;
 use std::io::{self, Write};
 use std::path::PathBuf;
 
@@ -32,8 +32,8 @@ pub fn run(args: &LevelsArgs) -> anyhow::Result<()> {
         _ => {}
     }
     if let Some(path) = &args.plot {
-        let figure = crate::plot::levels::levels_figure(args.i0 as f32, args.n)?;
-        crate::plot::render(&figure, path, crate::plot::DEFAULT_SIZE)?;
+        let figure = illum::plot::levels::levels_figure(args.i0 as f32, args.n)?;
+        illum::plot::render(&figure, path, illum::plot::DEFAULT_SIZE)?;
     }
     Ok(())
 }

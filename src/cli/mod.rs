@@ -1,4 +1,4 @@
-//! Command-line subcommands of the `illum` binary.
+//! The subcommands of the `illum` binary: the command-line layer, above the library.
 
 pub mod bench;
 pub mod compare;
@@ -20,15 +20,15 @@ impl fmt::Display for BadInput {
 
 impl std::error::Error for BadInput {}
 
-/// The process exit code for an error: 2 for bad input, 1 otherwise.
+/// The process exit code for an error: 2 for bad input (a flag, a scene, a mesh), 1
+/// otherwise — an I/O error while writing the output (a full disk) is not bad input.
 pub fn exit_code(err: &anyhow::Error) -> i32 {
     let bad = err.chain().any(|e| {
         e.is::<BadInput>()
-            || e.is::<crate::scene::SceneError>()
-            || e.is::<crate::display::DisplayError>()
-            || e.is::<crate::trace::TraceError>()
-            || e.is::<crate::mesh::obj::MeshError>()
-            || e.is::<std::io::Error>()
+            || e.is::<illum::scene::SceneError>()
+            || e.is::<illum::scene::InvalidScene>()
+            || e.is::<illum::display::DisplayError>()
+            || e.is::<illum::mesh::MeshError>()
     });
     if bad {
         2
@@ -42,6 +42,6 @@ pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| format!("expected WxH, got {s:?}"))?;
     let parse = |v: &str| v.trim().parse::<u32>().map_err(|_| format!("expected WxH, got {s:?}"));
     let (w, h) = (parse(w)?, parse(h)?);
-    crate::scene::check_size(w, h)?;
+    illum::scene::check_size(w, h)?;
     Ok((w, h))
 }

@@ -1,12 +1,12 @@
 //! `illum plot KIND ... [-o FILE]`: the lecture's curves as PNG or SVG.
 
 use super::BadInput;
-use crate::lighting::attenuation::Attenuation;
-use crate::lighting::fresnel::METALS;
-use crate::plot::{
+use clap::{Args, Subcommand};
+use illum::lighting::attenuation::Attenuation;
+use illum::lighting::fresnel::METALS;
+use illum::plot::{
     self, attenuation, cos_power, fresnel, levels, scanline, spot, Figure, PlotError,
 };
-use clap::{Args, Subcommand};
 use std::path::PathBuf;
 
 /// Arguments of `illum plot`.

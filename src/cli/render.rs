@@ -1,78 +1,37 @@
 //! `illum render`: a scene file (or the embedded default scene) to an image file.
+//!
+//! Every flag that mirrors a scene key is applied to the loaded scene, then checked with
+//! the same rule as the key ([`Scene`]'s own checks), so the renderers see one scene.
 
 use super::BadInput;
-use crate::display::{self, DisplayArgs};
-use crate::lighting::SpecularForm;
-use crate::output::save;
-use crate::scene::Renderer;
-use crate::scene::{self, Scene};
-use crate::shade::render::{render_scalar, render_with_maps};
-use crate::shade::{Interpolation, Shading};
-use crate::shadow::ShadowMaps;
-use crate::trace::{self, TraceOptions};
 use anyhow::{Context, Result};
-use clap::ValueEnum;
+use illum::display::{self, DisplayArgs};
+use illum::lighting::SpecularForm;
+use illum::output::save;
+use illum::scene::{self, Interpolation, Renderer, Scene, Shading};
+use illum::shade::{render, PixelPath, Request};
+use illum::shadow::ShadowMaps;
+use illum::trace;
 use std::path::{Path, PathBuf};
 
-/// Shading methods as command-line values.
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ShadingArg {
-    /// Constant intensity per polygon.
-    Flat,
-    /// Interpolated vertex intensities.
-    Gouraud,
-    /// Interpolated normals, the model per pixel.
-    Phong,
-    /// Bishop & Weimer's Taylor-series Phong.
-    FastPhong,
-}
-
-impl From<ShadingArg> for Shading {
-    fn from(s: ShadingArg) -> Shading {
-        match s {
-            ShadingArg::Flat => Shading::Flat,
-            ShadingArg::Gouraud => Shading::Gouraud,
-            ShadingArg::Phong => Shading::Phong,
-            ShadingArg::FastPhong => Shading::FastPhong,
-        }
-    }
-}
-
-/// Specular forms as command-line values.
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum SpecularArg {
-    /// `(N·H)^n_s`.
-    Blinn,
-    /// `(V·R)^n_s`.
-    Phong,
-}
-
-/// Gouraud interpolation as command-line values.
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum InterpolationArg {
-    /// Perspective-correct.
-    Perspective,
-    /// The lecture's screen-space recurrences.
-    Screen,
-}
-
-/// Options shared by `render` and `compare`: the scene and what overrides it.
+/// Options shared by `render` and `compare`: the scene and what overrides it for every
+/// method.
 #[derive(clap::Args, Debug, Clone)]
 pub struct SceneArgs {
     /// Scene file (.toml or .json); the embedded default scene when omitted.
     pub scene: Option<PathBuf>,
-    /// Surface-rendering method for every object (overrides the scene).
+    /// Specular term (overrides `[render] specular`).
     #[arg(long, value_enum)]
-    pub shading: Option<ShadingArg>,
-    /// Specular term (overrides the scene).
+    pub specular: Option<SpecularForm>,
+    /// Gouraud interpolation (overrides `[render] interpolation`).
     #[arg(long, value_enum)]
-    pub specular: Option<SpecularArg>,
-    /// Gouraud interpolation (overrides the scene).
-    #[arg(long, value_enum)]
-    pub interpolation: Option<InterpolationArg>,
-    /// Image size WxH (overrides the scene).
+    pub interpolation: Option<Interpolation>,
+    /// Image size WxH (overrides `[image]`).
     #[arg(long, value_parser = super::parse_size)]
     pub size: Option<(u32, u32)>,
+    /// How intensities are displayed (overrides the scene's `[display]`).
+    #[command(flatten)]
+    pub display: DisplayArgs,
 }
 
 impl SceneArgs {
@@ -82,26 +41,17 @@ impl SceneArgs {
             Some(path) => scene::load(path)?,
             None => scene::default_scene(),
         };
-        if let Some(s) = self.shading {
-            scene.render.shading = s.into();
-            scene.objects.iter_mut().for_each(|o| o.shading = None);
-        }
-        if let Some(s) = self.specular {
-            scene.illumination.form = match s {
-                SpecularArg::Blinn => SpecularForm::Blinn,
-                SpecularArg::Phong => SpecularForm::Phong,
-            };
+        if let Some(form) = self.specular {
+            scene.illumination.form = form;
         }
         if let Some(i) = self.interpolation {
-            scene.render.interpolation = match i {
-                InterpolationArg::Perspective => Interpolation::Perspective,
-                InterpolationArg::Screen => Interpolation::Screen,
-            };
+            scene.render.interpolation = i;
         }
         if let Some((w, h)) = self.size {
-            scene.image.width = w;
-            scene.image.height = h;
+            (scene.image.width, scene.image.height) = (w, h);
         }
+        self.display.apply_to(&mut scene.display);
+        scene.display.validate()?;
         Ok(scene)
     }
 }
@@ -112,12 +62,15 @@ pub struct RenderArgs {
     /// The scene and its overrides.
     #[command(flatten)]
     pub scene: SceneArgs,
+    /// Surface-rendering method for every object (overrides the scene's and the objects').
+    #[arg(long, value_enum)]
+    pub shading: Option<Shading>,
     /// Output image (.png, .ppm, .pgm, .pbm).
     #[arg(short, long, default_value = "illum.png")]
     pub output: PathBuf,
-    /// Renderer (overrides the scene's `[render] renderer`).
+    /// Renderer (overrides `[render] renderer`).
     #[arg(long, value_enum)]
-    pub renderer: Option<RendererArg>,
+    pub renderer: Option<Renderer>,
     /// Ray tracer: `n` for `n × n` samples per pixel (overrides `[trace] samples`).
     #[arg(long)]
     pub samples: Option<u32>,
@@ -130,41 +83,35 @@ pub struct RenderArgs {
     /// Write every light's shadow map (each face) as a PNG into this directory.
     #[arg(long, value_name = "DIR")]
     pub dump_shadow_maps: Option<PathBuf>,
-    /// Rasterize through the scalar reference path (one pixel at a time) instead of the
-    /// SIMD path (several pixels at once); for checking the two against each other.
+    /// Rasterize through the scalar path, one pixel at a time (the reference the SIMD path,
+    /// several pixels at once, is tested against); the same model and tables.
     #[arg(long)]
     pub scalar: bool,
-    /// How intensities are displayed (override the scene's `[display]`).
-    #[command(flatten)]
-    pub display: DisplayArgs,
-}
-
-/// Renderers as command-line values.
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum RendererArg {
-    /// The polygon rasterizer.
-    Raster,
-    /// The ray tracer.
-    Raytrace,
 }
 
 impl RenderArgs {
-    /// The ray tracer's options: the scene's `[trace]` with the command line's overrides.
-    fn trace_options(&self, scene: &Scene) -> TraceOptions {
-        let t = &scene.trace;
-        TraceOptions {
-            max_depth: self.max_depth.unwrap_or(t.max_depth),
-            samples: self.samples.unwrap_or(t.samples),
-            frosted_samples: t.frosted_samples,
-            schlick: self.schlick || t.schlick,
-            progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
+    /// The scene with every override applied and checked.
+    pub fn load(&self) -> Result<Scene> {
+        let mut scene = self.scene.load()?;
+        if let Some(method) = self.shading {
+            scene.set_shading(method);
         }
+        if let Some(renderer) = self.renderer {
+            scene.render.renderer = renderer;
+        }
+        let t = &mut scene.trace;
+        t.samples = self.samples.unwrap_or(t.samples);
+        t.max_depth = self.max_depth.unwrap_or(t.max_depth);
+        t.schlick |= self.schlick;
+        // The file's values were checked when it loaded: what fails now is a flag's.
+        t.check().map_err(|e| BadInput(format!("--{}: {}", e.key.replace('_', "-"), e.message)))?;
+        Ok(scene)
     }
 }
 
 /// Checks the output path before any work is done.
 pub fn check_output(path: &Path) -> Result<()> {
-    crate::output::Format::from_path(path).map_err(|e| BadInput(e.to_string()))?;
+    illum::output::Format::from_path(path).map_err(|e| BadInput(e.to_string()))?;
     Ok(())
 }
 
@@ -184,36 +131,30 @@ pub fn with_spinner<T>(message: &'static str, work: impl FnOnce() -> T) -> T {
 /// Renders and writes the image.
 pub fn run(args: &RenderArgs) -> Result<()> {
     check_output(&args.output)?;
-    let scene = args.scene.load()?;
-    let mut spec = scene.display.clone();
-    args.display.apply_to(&mut spec);
-    spec.validate()?;
-    let renderer = match args.renderer {
-        Some(RendererArg::Raytrace) => Renderer::Raytrace,
-        Some(RendererArg::Raster) => Renderer::Raster,
-        None => scene.render.renderer,
-    };
+    let scene = args.load()?;
+    let renderer = scene.render.renderer;
     // Shadow maps are built once: the rasterizer uses them, and they are dumped if asked.
     let maps = match (renderer, &args.dump_shadow_maps) {
         (Renderer::Raster, _) | (_, Some(_)) => ShadowMaps::build(&scene),
         (Renderer::Raytrace, None) => ShadowMaps::none(),
     };
     if let Some(dir) = &args.dump_shadow_maps {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("{}: cannot create", dir.display()))?;
-        for path in crate::shadow::dump::dump(&maps, dir)? {
+        for path in illum::shadow::dump::dump(&maps, dir)? {
             eprintln!("wrote {}", path.display());
         }
     }
     let pixels = match renderer {
         Renderer::Raster => {
-            let render = if args.scalar { render_scalar } else { render_with_maps };
-            with_spinner("rasterizing", || render(&scene, None, &maps).pixels())
+            let path = if args.scalar { PixelPath::Scalar } else { PixelPath::Wide };
+            let request = Request { maps: Some(&maps), path };
+            with_spinner("rasterizing", || render(&scene, &request))?.pixels()
         }
-        Renderer::Raytrace => trace::render(&scene, &args.trace_options(&scene))?,
+        Renderer::Raytrace => {
+            trace::render(&scene, std::io::IsTerminal::is_terminal(&std::io::stderr()))?
+        }
     };
     let (w, h) = (scene.image.width, scene.image.height);
-    let image = display::apply(&spec, w, h, &pixels)?;
+    let image = display::apply(&scene.display, w, h, &pixels)?;
     save(&args.output, &image).with_context(|| format!("writing {}", args.output.display()))?;
     eprintln!("wrote {} ({}x{})", args.output.display(), image.width, image.height);
     Ok(())

@@ -5,7 +5,7 @@
 
 use super::pow_table::PowTable;
 use super::specular::{halfway, reflect};
-use super::{Light, LightTerms, Rgb, SpecularForm, Surface};
+use super::{Light, LightTerms, Rgb, Source, SpecularForm, Surface};
 use crate::simd::{F32s, Mask, Vec3s};
 use glam::Vec3;
 
@@ -26,8 +26,8 @@ impl<'a> FastSurface<'a> {
         let spot = surface
             .lights
             .iter()
-            .map(|l| match l {
-                Light::Spot { warn, .. } if warn.exponent != 0.0 => {
+            .map(|l| match &l.source {
+                Source::Spot { warn, .. } if warn.exponent != 0.0 => {
                     Some(PowTable::new(warn.exponent))
                 }
                 _ => None,
@@ -128,14 +128,14 @@ impl<'a> FastSurface<'a> {
     /// `L` and `f(d) cos^p γ` for light `k` at `p`, or `None` outside a spot.
     #[inline(always)]
     fn incident(&self, k: usize, light: &Light, p: Vec3) -> Option<(Vec3, f32)> {
-        match light {
-            Light::Directional { direction, .. } => Some((-*direction, 1.0)),
-            Light::Point { position, attenuation, .. } => {
+        match &light.source {
+            Source::Directional { direction } => Some((-*direction, 1.0)),
+            Source::Point { position, attenuation } => {
                 let to_light = *position - p;
                 let d = to_light.length();
                 (d > 0.0).then(|| (to_light / d, attenuation.eval(d)))
             }
-            Light::Spot { position, attenuation, warn, .. } => {
+            Source::Spot { position, attenuation, warn } => {
                 let to_light = *position - p;
                 let d = to_light.length();
                 if d <= 0.0 {
@@ -216,15 +216,15 @@ impl<'a> FastSurface<'a> {
     #[inline(always)]
     fn incident_wide(&self, k: usize, light: &Light, p: Vec3s) -> (Vec3s, F32s, Mask) {
         let zero = F32s::splat(0.0);
-        match light {
-            Light::Directional { direction, .. } => {
+        match &light.source {
+            Source::Directional { direction } => {
                 (Vec3s::splat(-*direction), F32s::splat(1.0), Mask::all_set())
             }
-            Light::Point { position, attenuation, .. } => {
+            Source::Point { position, attenuation } => {
                 let (l, d) = (Vec3s::splat(*position) - p).normalize_and_length();
                 (l, attenuation.eval_wide(d), d.gt(zero))
             }
-            Light::Spot { position, attenuation, warn, .. } => {
+            Source::Spot { position, attenuation, warn } => {
                 let to_light = Vec3s::splat(*position) - p;
                 let (l, d) = to_light.normalize_and_length();
                 let cos_gamma = -l.dot_splat(warn.frame.z);

@@ -2,6 +2,7 @@
 
 use super::colour::SurfaceColour;
 use super::Rgb;
+use crate::range::{unit_channels, within, SettingError};
 
 /// Which terms of the model a surface uses (MTL `illum` 0–2).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -70,6 +71,39 @@ impl Material {
             illum: None,
         }
     }
+}
+
+impl Material {
+    /// The largest roughness, radians: a cone half-angle below 90°.
+    pub const MAX_ROUGHNESS: f32 = std::f32::consts::FRAC_PI_2;
+
+    /// Checks the values the model and the renderers rely on against their ranges; the
+    /// error names the scene file's key (`kt`, `eta`, …). `k_a`, `k_d`, `k_s`, emission:
+    /// finite, ≥ 0; `n_s` ≥ 0; `k_t` in [0, 1]; `η` > 0; `k_r` and `Tf` in [0, 1] per
+    /// channel; roughness in [0, π/2) radians.
+    pub fn check(&self) -> Result<(), SettingError> {
+        for (key, k) in [("ka", self.k_a), ("kd", self.k_d), ("ks", self.k_s)] {
+            non_negative_channels(key, k)?;
+        }
+        non_negative_channels("emission", self.emission)?;
+        within("ns", self.n_s, "[0, inf)", |v| v >= 0.0)?;
+        within("kt", self.k_t, "[0, 1]", |v| (0.0..=1.0).contains(&v))?;
+        within("eta", self.eta, "(0, inf)", |v| v > 0.0)?;
+        unit_channels("kr", self.k_r)?;
+        unit_channels("tf", self.t_f)?;
+        let what = "[0, pi/2) radians";
+        within("roughness", self.roughness, what, |v| (0.0..Self::MAX_ROUGHNESS).contains(&v))
+    }
+}
+
+/// An error unless every channel is finite and `≥ 0`.
+fn non_negative_channels(key: &'static str, v: Rgb) -> Result<(), SettingError> {
+    let c = v.to_array();
+    if c.iter().all(|c| c.is_finite() && *c >= 0.0) {
+        return Ok(());
+    }
+    let shown = format!("[{}, {}, {}]", c[0], c[1], c[2]);
+    Err(SettingError::new(key, format!("must be finite and not negative, got {shown}")))
 }
 
 impl Default for Material {

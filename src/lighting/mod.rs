@@ -32,6 +32,6 @@ pub mod spot;
 pub type Rgb = glam::Vec3;
 
 pub use fast::FastSurface;
-pub use light::{Incident, Light};
+pub use light::{Incident, Light, ShadowSettings, Source};
 pub use material::{Material, ReflectionModel};
 pub use model::{Illumination, LightTerms, SpecularForm, Surface};

@@ -12,14 +12,15 @@ use super::specular;
 use super::{Light, Material, ReflectionModel, Rgb};
 use glam::Vec3;
 
-/// Which specular term the model uses.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+/// Which specular term the model uses (`specular = "blinn" | "phong"`, `--specular`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
 pub enum SpecularForm {
-    /// `k_s I_l (V·R)^n_s`, `R = 2(N·L)N − L`.
-    Phong,
-    /// `k_s I_l (N·H)^n_s`, `H = (L + V)/|L + V|`.
+    /// `k_s I_l (N·H)^n_s`, `H = (L + V)/|L + V|`: the halfway vector.
     #[default]
     Blinn,
+    /// `k_s I_l (V·R)^n_s`, `R = 2(N·L)N − L`: Phong's own form.
+    Phong,
 }
 
 /// The lights of a scene with the model's settings.
@@ -39,7 +40,7 @@ impl Illumination {
         let terms = self
             .lights
             .iter()
-            .map(|l| LightTerms { kd_il: m.k_d * l.intensity(), ks_il: m.k_s * l.intensity() })
+            .map(|l| LightTerms { kd_il: m.k_d * l.intensity, ks_il: m.k_s * l.intensity })
             .collect();
         Surface::from_terms(self, m, m.k_a * self.i_a, terms)
     }

@@ -1,7 +1,7 @@
 //! Polygon meshes: the file's polygons kept for the lecture's per-polygon rules,
 //! split into triangles for rasterization.
 //!
-//! - [`obj`]: OBJ loading through `tobj`; [`mtl`]: MTL materials.
+//! - [`obj`]: OBJ loading through `tobj`; [`mtl`]: MTL materials; [`error`]: their errors.
 //! - [`primitives`]: procedural shapes (spheres, cube, plane, cylinder, torus).
 //! - [`teapot`]: the Utah teapot from Newell's Bézier patches.
 //! - [`normals`]: Newell face normals and the averaged vertex normals
@@ -11,6 +11,7 @@
 //! - [`weld`]: which vertices share a position.
 
 pub mod build;
+pub mod error;
 pub mod mtl;
 pub mod normals;
 pub mod obj;
@@ -18,6 +19,8 @@ pub mod primitives;
 pub mod teapot;
 pub mod triangulate;
 pub mod weld;
+
+pub use error::MeshError;
 
 use glam::{Mat4, Vec3};
 
@@ -30,8 +33,9 @@ pub struct Polygon {
     pub count: u32,
 }
 
-/// How vertex normals are obtained.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+/// How vertex normals are obtained (`normals = "auto" | "average" | "area"`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum NormalMode {
     /// The file's own normals (a primitive's analytic ones) where present, else `Average`.
     #[default]
@@ -40,6 +44,7 @@ pub enum NormalMode {
     /// polygons sharing the vertex.
     Average,
     /// Always the same average weighted by polygon area.
+    #[serde(rename = "area")]
     AreaWeighted,
 }
 

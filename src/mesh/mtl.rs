@@ -38,7 +38,7 @@
 //! `d`, often inconsistently. This is tinyobjloader's rule since its issue 43 (whose test
 //! file, with `d 0.75` and `Tr 0.5` in both orders, loads as `k_t = 0.25` twice).
 
-use super::obj::MeshError;
+use super::error::MeshError;
 use crate::lighting::colour::SurfaceColour;
 use crate::lighting::{Material, ReflectionModel, Rgb};
 use std::path::Path;

@@ -19,10 +19,11 @@
 //! A missing MTL file (or an undefined `usemtl` name) gives parts with `material: None`,
 //! without a warning. MTL syntax: see [`super::mtl`].
 
+use super::error::MeshError;
 use super::{mtl, Mesh, NormalMode};
 use crate::lighting::Material;
 use std::cell::RefCell;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Options for loading an OBJ file.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -42,18 +43,6 @@ pub struct ObjPart {
     pub mesh: Mesh,
     /// Its MTL material, if the file gives one.
     pub material: Option<Material>,
-}
-
-/// A mesh-file error, naming the file and, where known, the line.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{}{}: {message}", file.display(), line.map(|l| format!(":{l}")).unwrap_or_default())]
-pub struct MeshError {
-    /// The file.
-    pub file: PathBuf,
-    /// The 1-based line, where known.
-    pub line: Option<usize>,
-    /// What is wrong.
-    pub message: String,
 }
 
 /// What [`check`] learnt about a valid file.

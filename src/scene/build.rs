@@ -3,16 +3,12 @@
 
 use super::check::{Checked, Ctx};
 use super::error::KeyPath;
-use super::file::{
-    BackFacesName, CameraFile, ImageFile, InterpolationName, RenderFile, RendererName, SceneFile,
-    ShadingName, SpecularName, TraceFile,
-};
+use super::file::{CameraFile, ImageFile, RenderFile, SceneFile};
 use super::{
-    check_size, lights, materials, objects, spectral, Camera, ImageSettings, RenderSettings,
-    Renderer, Scene, TraceSettings, MAX_DIMENSION,
+    check_size, lights, materials, objects, spectral, Camera, ImageSettings, RenderSettings, Scene,
+    MAX_DIMENSION,
 };
-use crate::lighting::{Illumination, SpecularForm};
-use crate::shade::{BackFaces, Interpolation, Shading};
+use crate::lighting::Illumination;
 
 /// The scene described by `file`.
 pub(crate) fn scene(ctx: &Ctx, file: SceneFile) -> Checked<Scene> {
@@ -25,47 +21,20 @@ pub(crate) fn scene(ctx: &Ctx, file: SceneFile) -> Checked<Scene> {
         Some(t) => ctx.rgb(&ambient, t)?,
         None => glam::Vec3::ZERO,
     };
-    let (lights, shadows) = lights::lights(ctx, &root.key("lights"), &file.lights)?;
+    let lights = lights::lights(ctx, &root.key("lights"), &file.lights)?;
     let mut materials = materials::materials(ctx, &root.key("materials"), &file.materials)?;
     let objects = objects::objects(ctx, &root.key("objects"), &file.objects, &mut materials)?;
-    let form = specular_form(file.render.specular);
+    let form = file.render.specular.unwrap_or_default();
     let mut illumination = Illumination { i_a, lights, form };
     let mut spectral = spectral::spectral(ctx, &file, &mut illumination, &mut materials)?;
     if let Some(s) = &mut spectral {
         s.materials.resize(materials.len(), None); // those objects' MTL files brought
     }
-    let trace = trace(ctx, &root.key("trace"), &file.trace)?;
+    let trace = file.trace;
+    trace.check().map_err(|e| ctx.error(&root.key("trace").key(e.key), e.message))?;
     let display = file.display;
     display.validate().map_err(|e| ctx.error(&root.key("display"), e.to_string()))?;
-    Ok(Scene {
-        image,
-        camera,
-        render,
-        illumination,
-        materials,
-        objects,
-        shadows,
-        trace,
-        display,
-        spectral,
-    })
-}
-
-fn trace(ctx: &Ctx, path: &KeyPath, f: &TraceFile) -> Checked<TraceSettings> {
-    use crate::trace::{MAX_DEPTH_LIMIT, MAX_FROSTED_SAMPLES, MAX_SAMPLES};
-    let d = TraceSettings::default();
-    let max_depth = f.max_depth.unwrap_or(d.max_depth);
-    ctx.int_within(&path.key("max_depth"), max_depth, 0..=MAX_DEPTH_LIMIT)?;
-    let samples = f.samples.unwrap_or(d.samples);
-    ctx.int_within(&path.key("samples"), samples, 1..=MAX_SAMPLES)?;
-    let frosted_samples = f.frosted_samples.unwrap_or(d.frosted_samples);
-    ctx.int_within(&path.key("frosted_samples"), frosted_samples, 1..=MAX_FROSTED_SAMPLES)?;
-    Ok(TraceSettings {
-        max_depth,
-        samples,
-        frosted_samples,
-        schlick: f.schlick.unwrap_or(d.schlick),
-    })
+    Ok(Scene { image, camera, render, illumination, materials, objects, trace, display, spectral })
 }
 
 fn image(ctx: &Ctx, path: &KeyPath, f: &ImageFile) -> Checked<ImageSettings> {
@@ -113,49 +82,13 @@ fn render(ctx: &Ctx, path: &KeyPath, f: &RenderFile) -> Checked<RenderSettings> 
     let d = RenderSettings::default();
     let key = path.key("fast_phong_max_angle");
     let max_angle = f.fast_phong_max_angle.unwrap_or(d.fast_phong_max_angle);
-    ctx.within(&key, max_angle, "[0, 180] degrees", |v| (0.0..=180.0).contains(&v))?;
+    let angles = RenderSettings::MAX_ANGLES;
+    ctx.within(&key, max_angle, "[0, 180] degrees", |v| angles.contains(&v))?;
     Ok(RenderSettings {
-        shading: f.shading.map_or(d.shading, shading),
-        interpolation: f.interpolation.map_or(d.interpolation, interpolation),
-        back_faces: f.back_faces.map_or(d.back_faces, back_faces),
+        shading: f.shading.unwrap_or(d.shading),
+        interpolation: f.interpolation.unwrap_or(d.interpolation),
+        back_faces: f.back_faces.unwrap_or(d.back_faces),
         fast_phong_max_angle: max_angle,
-        renderer: match f.renderer {
-            Some(RendererName::Raytrace) => Renderer::Raytrace,
-            Some(RendererName::Raster) | None => Renderer::Raster,
-        },
+        renderer: f.renderer.unwrap_or(d.renderer),
     })
-}
-
-/// The renderer's method for a scene-file name.
-pub(crate) fn shading(name: ShadingName) -> Shading {
-    match name {
-        ShadingName::Flat => Shading::Flat,
-        ShadingName::Gouraud => Shading::Gouraud,
-        ShadingName::Phong => Shading::Phong,
-        ShadingName::FastPhong => Shading::FastPhong,
-    }
-}
-
-/// The back-face rule for a scene-file name.
-pub(crate) fn back_faces(name: BackFacesName) -> BackFaces {
-    match name {
-        BackFacesName::Auto => BackFaces::Auto,
-        BackFacesName::TwoSided => BackFaces::TwoSided,
-        BackFacesName::Cull => BackFaces::Cull,
-    }
-}
-
-fn interpolation(name: InterpolationName) -> Interpolation {
-    match name {
-        InterpolationName::Perspective => Interpolation::Perspective,
-        InterpolationName::Screen => Interpolation::Screen,
-    }
-}
-
-fn specular_form(name: Option<SpecularName>) -> SpecularForm {
-    match name {
-        None => SpecularForm::default(),
-        Some(SpecularName::Blinn) => SpecularForm::Blinn,
-        Some(SpecularName::Phong) => SpecularForm::Phong,
-    }
 }

@@ -3,6 +3,9 @@
 //! Absent keys are `None`; their defaults live in the validation (`build` and friends)
 //! and in `docs/scene-format.md`.
 
+use super::{BackFaces, Interpolation, Renderer, Shading, TraceSettings};
+use crate::lighting::SpecularForm;
+use crate::mesh::NormalMode;
 use crate::spectral::SpectrumSpec;
 use serde::de::{self, Deserialize, Deserializer, SeqAccess, Visitor};
 use serde::Deserialize as DeriveDeserialize;
@@ -82,7 +85,7 @@ pub(crate) struct SceneFile {
     #[serde(default)]
     pub objects: Vec<ObjectFile>,
     #[serde(default)]
-    pub trace: TraceFile,
+    pub trace: TraceSettings,
     #[serde(default)]
     pub display: crate::display::DisplaySpec,
     pub spectral: Option<SpectralFile>,
@@ -95,24 +98,6 @@ pub(crate) struct SceneFile {
 pub(crate) struct SpectralFile {
     pub samples: Option<u32>,
     pub ambient: Option<SpectrumSpec>,
-}
-
-/// `[trace]`.
-#[derive(DeriveDeserialize, Debug, Default)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct TraceFile {
-    pub max_depth: Option<u32>,
-    pub samples: Option<u32>,
-    pub frosted_samples: Option<u32>,
-    pub schlick: Option<bool>,
-}
-
-/// `renderer = ...`
-#[derive(DeriveDeserialize, Debug, Clone, Copy)]
-#[serde(rename_all = "kebab-case")]
-pub(crate) enum RendererName {
-    Raster,
-    Raytrace,
 }
 
 /// `[image]`.
@@ -136,51 +121,16 @@ pub(crate) struct CameraFile {
     pub far: Option<f32>,
 }
 
-/// `shading = ...`
-#[derive(DeriveDeserialize, Debug, Clone, Copy)]
-#[serde(rename_all = "kebab-case")]
-pub(crate) enum ShadingName {
-    Flat,
-    Gouraud,
-    Phong,
-    FastPhong,
-}
-
-/// `specular = ...`
-#[derive(DeriveDeserialize, Debug, Clone, Copy)]
-#[serde(rename_all = "kebab-case")]
-pub(crate) enum SpecularName {
-    Blinn,
-    Phong,
-}
-
-/// `interpolation = ...`
-#[derive(DeriveDeserialize, Debug, Clone, Copy)]
-#[serde(rename_all = "kebab-case")]
-pub(crate) enum InterpolationName {
-    Perspective,
-    Screen,
-}
-
-/// `back_faces = ...`
-#[derive(DeriveDeserialize, Debug, Clone, Copy)]
-#[serde(rename_all = "kebab-case")]
-pub(crate) enum BackFacesName {
-    Auto,
-    TwoSided,
-    Cull,
-}
-
 /// `[render]`.
 #[derive(DeriveDeserialize, Debug, Default)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RenderFile {
-    pub shading: Option<ShadingName>,
-    pub specular: Option<SpecularName>,
-    pub interpolation: Option<InterpolationName>,
-    pub back_faces: Option<BackFacesName>,
+    pub shading: Option<Shading>,
+    pub specular: Option<SpecularForm>,
+    pub interpolation: Option<Interpolation>,
+    pub back_faces: Option<BackFaces>,
     pub fast_phong_max_angle: Option<f32>,
-    pub renderer: Option<RendererName>,
+    pub renderer: Option<Renderer>,
 }
 
 /// `[ambient]`.
@@ -268,15 +218,6 @@ pub(crate) enum PrimitiveKind {
     Teapot,
 }
 
-/// `normals = ...`
-#[derive(DeriveDeserialize, Debug, Clone, Copy)]
-#[serde(rename_all = "kebab-case")]
-pub(crate) enum NormalsName {
-    Auto,
-    Average,
-    Area,
-}
-
 /// One `[[objects]]` entry.
 #[derive(DeriveDeserialize, Debug)]
 #[serde(deny_unknown_fields)]
@@ -296,10 +237,10 @@ pub(crate) struct ObjectFile {
     pub translate: Option<[f32; 3]>,
     pub rotate: Option<[f32; 3]>,
     pub scale: Option<Triple>,
-    pub normals: Option<NormalsName>,
+    pub normals: Option<NormalMode>,
     pub weld: Option<bool>,
-    pub shading: Option<ShadingName>,
-    pub back_faces: Option<BackFacesName>,
+    pub shading: Option<Shading>,
+    pub back_faces: Option<BackFaces>,
     pub cast_shadows: Option<bool>,
     pub receive_shadows: Option<bool>,
 }

@@ -3,26 +3,18 @@
 use super::check::{Checked, Ctx};
 use super::error::KeyPath;
 use super::file::{FlapsFile, LightFile, LightKind, Triple};
-use super::ShadowSettings;
 use crate::lighting::attenuation::Attenuation;
 use crate::lighting::spot::{Flaps, LightFrame, Range, WarnSpot};
-use crate::lighting::{Light, Rgb};
+use crate::lighting::{Light, Rgb, ShadowSettings};
 use glam::Vec3;
 
-/// Every light with its shadow settings (the two vectors are parallel).
-pub(crate) fn lights(
-    ctx: &Ctx,
-    path: &KeyPath,
-    files: &[LightFile],
-) -> Checked<(Vec<Light>, Vec<ShadowSettings>)> {
-    let mut lights = Vec::with_capacity(files.len());
-    let mut shadows = Vec::with_capacity(files.len());
-    for (i, f) in files.iter().enumerate() {
+/// Every light, with its shadow settings.
+pub(crate) fn lights(ctx: &Ctx, path: &KeyPath, files: &[LightFile]) -> Checked<Vec<Light>> {
+    let lights = files.iter().enumerate().map(|(i, f)| {
         let path = path.index(i);
-        lights.push(light(ctx, &path, f)?);
-        shadows.push(shadow(ctx, &path, f)?);
-    }
-    Ok((lights, shadows))
+        Ok(light(ctx, &path, f)?.with_shadow(shadow(ctx, &path, f)?))
+    });
+    lights.collect()
 }
 
 fn light(ctx: &Ctx, path: &KeyPath, f: &LightFile) -> Checked<Light> {
@@ -32,11 +24,11 @@ fn light(ctx: &Ctx, path: &KeyPath, f: &LightFile) -> Checked<Light> {
         LightKind::Directional => {
             let direction = required(ctx, path, "direction", f.direction)?;
             let direction = ctx.direction(&path.key("direction"), direction)?;
-            Light::Directional { direction, intensity }
+            Light::directional(direction, intensity)
         }
         LightKind::Point => {
             let position = position(ctx, path, f)?;
-            Light::Point { position, intensity, attenuation: attenuation(ctx, path, f)? }
+            Light::point(position, intensity, attenuation(ctx, path, f)?)
         }
         LightKind::Spot => spot(ctx, path, f, intensity)?,
     })
@@ -74,7 +66,7 @@ fn spot(ctx: &Ctx, path: &KeyPath, f: &LightFile, intensity: Rgb) -> Checked<Lig
         None => None,
     };
     let warn = WarnSpot { frame: LightFrame::new(axis), exponent, cos_cone, flaps };
-    Ok(Light::Spot { position, intensity, attenuation: attenuation(ctx, path, f)?, warn })
+    Ok(Light::spot(position, intensity, attenuation(ctx, path, f)?, warn))
 }
 
 fn flaps(ctx: &Ctx, path: &KeyPath, f: &FlapsFile) -> Checked<Flaps> {
@@ -147,16 +139,13 @@ fn reject_foreign_keys(ctx: &Ctx, path: &KeyPath, f: &LightFile) -> Checked<()> 
 
 fn shadow(ctx: &Ctx, path: &KeyPath, f: &LightFile) -> Checked<ShadowSettings> {
     let d = ShadowSettings::default();
-    let map_size = f.shadow_map_size.unwrap_or(d.map_size);
-    let pcf = f.pcf.unwrap_or(d.pcf);
-    Ok(ShadowSettings {
+    let s = ShadowSettings {
         enabled: f.shadows.unwrap_or(d.enabled),
-        map_size: ctx.int_within(&path.key("shadow_map_size"), map_size, 16..=8192)?,
-        bias: ctx.non_negative(&path.key("shadow_bias"), f.shadow_bias.unwrap_or(d.bias))?,
-        slope_bias: ctx.non_negative(
-            &path.key("shadow_slope_bias"),
-            f.shadow_slope_bias.unwrap_or(d.slope_bias),
-        )?,
-        pcf: ctx.int_within(&path.key("pcf"), pcf, 0..=7)?,
-    })
+        map_size: f.shadow_map_size.unwrap_or(d.map_size),
+        bias: f.shadow_bias.unwrap_or(d.bias),
+        slope_bias: f.shadow_slope_bias.unwrap_or(d.slope_bias),
+        pcf: f.pcf.unwrap_or(d.pcf),
+    };
+    s.check().map_err(|e| ctx.error(&path.key(e.key), e.message))?;
+    Ok(s)
 }

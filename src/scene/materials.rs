@@ -50,6 +50,7 @@ pub(crate) fn material(
         m.illum = Some(illum as u8);
     }
     transmission(ctx, path, f, &mut m)?;
+    m.check().map_err(|e| ctx.error(&path.key(e.key), e.message))?;
     Ok(m)
 }
 
@@ -119,14 +120,11 @@ fn scalar(ctx: &Ctx, path: &KeyPath, t: Option<Triple>, default: f32) -> Checked
     }
 }
 
-/// `k_t`, `η`, `k_r`, `Tf`, emission, Fresnel and roughness.
+/// `k_t`, `η`, `k_r`, `Tf`, emission, Fresnel and roughness (given in degrees).
 fn transmission(ctx: &Ctx, path: &KeyPath, f: &MaterialFile, m: &mut Material) -> Checked<()> {
-    if let Some(k_t) = f.kt {
-        m.k_t = ctx.within(&path.key("kt"), k_t, "[0, 1]", |v| (0.0..=1.0).contains(&v))?;
-    }
-    if let Some(eta) = f.eta {
-        m.eta = ctx.within(&path.key("eta"), eta, "(0, inf)", |v| v > 0.0)?;
-    }
+    // Ranges (`k_t` in [0, 1], `η` > 0, ...) are `Material::check`'s, after this.
+    m.k_t = f.kt.unwrap_or(m.k_t);
+    m.eta = f.eta.unwrap_or(m.eta);
     let rgb = |key: &str, t: Option<Triple>, default: Rgb| match t {
         Some(t) => ctx.rgb(&path.key(key), t),
         None => Ok(default),

@@ -8,6 +8,10 @@
 //! - [`default_scene`]: the embedded `scenes/default.toml` (procedural shapes only).
 //! - [`Scene::surface`]: a material's prepared illumination model, in whichever colour
 //!   form the scene gives it (RGB, or spectral with `[spectral]`, [`SpectralScene`]).
+//! - [`settings`](Shading): what the scene asks of the renderers — the method, the
+//!   interpolation, the back-face rule, the renderer, the ray tracer's limits — each a
+//!   single type with its default and range, shared by the file, the command line and the
+//!   renderers.
 //!
 //! Inside: `file` (the keys as written, deserialised by serde with unknown keys
 //! rejected), `build`, `lights`, `materials`, `objects` (defaults and validation, one
@@ -23,15 +27,18 @@ mod lights;
 mod locate;
 mod materials;
 mod objects;
+mod settings;
 mod spectral;
+mod validate;
 
 pub use camera::Camera;
 pub use error::SceneError;
+pub use settings::{BackFaces, Interpolation, RenderSettings, Renderer, Shading, TraceSettings};
 pub use spectral::SpectralScene;
+pub use validate::InvalidScene;
 
 use crate::lighting::{Illumination, Material, Rgb};
 use crate::mesh::Mesh;
-use crate::shade::{BackFaces, Interpolation, Shading};
 use std::path::Path;
 
 /// The largest image width or height accepted, in pixels.
@@ -125,85 +132,6 @@ impl Default for ImageSettings {
     }
 }
 
-/// How the rasterizer renders, unless an object overrides it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RenderSettings {
-    /// The surface-rendering method.
-    pub shading: Shading,
-    /// Interpolation of Gouraud intensities: perspective-correct or screen-space.
-    pub interpolation: Interpolation,
-    /// What happens to back faces.
-    pub back_faces: BackFaces,
-    /// Fast Phong falls back to exact Phong on a triangle whose vertex normals differ by
-    /// more than this angle (degrees).
-    pub fast_phong_max_angle: f32,
-    /// The rasterizer or the ray tracer.
-    pub renderer: Renderer,
-}
-
-impl Default for RenderSettings {
-    fn default() -> Self {
-        RenderSettings {
-            shading: Shading::default(),
-            interpolation: Interpolation::default(),
-            back_faces: BackFaces::default(),
-            fast_phong_max_angle: 30.0,
-            renderer: Renderer::default(),
-        }
-    }
-}
-
-/// Which renderer draws the scene.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Renderer {
-    /// The polygon rasterizer with the lecture's surface-rendering methods.
-    #[default]
-    Raster,
-    /// The ray tracer (reflection and Snell refraction).
-    Raytrace,
-}
-
-/// The ray tracer's settings (`[trace]`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct TraceSettings {
-    /// Recursion depth limit (reflections and refractions along a path).
-    pub max_depth: u32,
-    /// `n` for `n × n` samples per pixel.
-    pub samples: u32,
-    /// Directions averaged at the first frosted surface along a path.
-    pub frosted_samples: u32,
-    /// Schlick's approximation instead of the exact Fresnel reflectance.
-    pub schlick: bool,
-}
-
-impl Default for TraceSettings {
-    fn default() -> Self {
-        TraceSettings { max_depth: 8, samples: 1, frosted_samples: 16, schlick: false }
-    }
-}
-
-/// One light's shadow-map settings (the lecture's hidden-surface method with the light
-/// at the view position).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ShadowSettings {
-    /// Whether the light casts shadows (`shadows`).
-    pub enabled: bool,
-    /// The depth map's width and height in texels (`shadow_map_size`, 16..=8192).
-    pub map_size: u32,
-    /// Constant depth bias (`shadow_bias`, ≥ 0).
-    pub bias: f32,
-    /// Slope-scaled depth bias (`shadow_slope_bias`, ≥ 0).
-    pub slope_bias: f32,
-    /// Percentage-closer filtering radius in texels (`pcf`, 0..=7; kernel `2·pcf + 1`).
-    pub pcf: u32,
-}
-
-impl Default for ShadowSettings {
-    fn default() -> Self {
-        ShadowSettings { enabled: false, map_size: 1024, bias: 0.002, slope_bias: 2.0, pcf: 1 }
-    }
-}
-
 /// One object: a world-space mesh and its material.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Object {
@@ -223,6 +151,38 @@ pub struct Object {
     pub receive_shadows: bool,
 }
 
+impl Object {
+    /// An object of `mesh` with material index `material`, using the scene's shading
+    /// method and back-face rule, casting and receiving shadows.
+    pub fn new(name: &str, mesh: Mesh, material: usize) -> Self {
+        Object {
+            name: name.to_string(),
+            mesh,
+            material,
+            shading: None,
+            back_faces: None,
+            cast_shadows: true,
+            receive_shadows: true,
+        }
+    }
+}
+
+impl Scene {
+    /// Renders every object with `method`, the scene's and the objects' own choices
+    /// replaced (what `--shading` does).
+    pub fn set_shading(&mut self, method: Shading) {
+        self.render.shading = method;
+        self.objects.iter_mut().for_each(|o| o.shading = None);
+    }
+
+    /// A copy of the scene with every object rendered by `method`.
+    pub fn with_shading(&self, method: Shading) -> Scene {
+        let mut scene = self.clone();
+        scene.set_shading(method);
+        scene
+    }
+}
+
 /// A complete, validated scene in world space.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Scene {
@@ -232,14 +192,12 @@ pub struct Scene {
     pub camera: Camera,
     /// Rendering settings.
     pub render: RenderSettings,
-    /// Ambient level, lights and specular form.
+    /// Ambient level, lights (with their shadow settings) and specular form.
     pub illumination: Illumination,
     /// Materials, referenced by index from objects.
     pub materials: Vec<Material>,
     /// The objects.
     pub objects: Vec<Object>,
-    /// Shadow settings, one per light, parallel to `illumination.lights`.
-    pub shadows: Vec<ShadowSettings>,
     /// The ray tracer's settings.
     pub trace: TraceSettings,
     /// How intensities are displayed (`[display]`).

@@ -1,10 +1,9 @@
 //! `[[objects]]`: a mesh file or a procedural primitive, its material, its transform to
 //! world space and its per-object overrides.
 
-use super::build::{back_faces, shading};
 use super::check::{show_triple, Checked, Ctx};
 use super::error::KeyPath;
-use super::file::{NormalsName, ObjectFile, PrimitiveKind, Triple};
+use super::file::{ObjectFile, PrimitiveKind, Triple};
 use super::Object;
 use crate::lighting::Material;
 use crate::mesh::obj::{self, ObjOptions};
@@ -86,7 +85,7 @@ fn object(
         None => None,
     };
     let transform = transform(ctx, path, f)?;
-    let normals = normal_mode(f.normals);
+    let normals = f.normals.unwrap_or_default();
     let weld = f.weld.unwrap_or(false);
     let parts = match (&f.mesh, f.primitive) {
         (Some(_), Some(_)) => {
@@ -111,14 +110,13 @@ fn object(
             (None, Some(mtl)) => table.add(mtl),
             (None, None) => table.fallback(),
         };
+        let name = if several { format!("{name}/{part}") } else { name.clone() };
         objects.push(Object {
-            name: if several { format!("{name}/{part}") } else { name.clone() },
-            mesh,
-            material,
-            shading: f.shading.map(shading),
-            back_faces: f.back_faces.map(back_faces),
+            shading: f.shading,
+            back_faces: f.back_faces,
             cast_shadows: f.cast_shadows.unwrap_or(true),
             receive_shadows: f.receive_shadows.unwrap_or(true),
+            ..Object::new(&name, mesh, material)
         });
     }
     Ok(objects)
@@ -161,14 +159,6 @@ fn default_name(f: &ObjectFile) -> String {
         }
         (None, Some(kind)) => kind_name(kind).to_string(),
         (None, None) => "object".to_string(),
-    }
-}
-
-fn normal_mode(name: Option<NormalsName>) -> NormalMode {
-    match name {
-        None | Some(NormalsName::Auto) => NormalMode::Auto,
-        Some(NormalsName::Average) => NormalMode::Average,
-        Some(NormalsName::Area) => NormalMode::AreaWeighted,
     }
 }
 

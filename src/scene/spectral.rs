@@ -23,7 +23,7 @@ use super::error::KeyPath;
 use super::file::{MaterialFile, SceneFile, Triple};
 use super::materials::{is_spectral, scalar_ks};
 use super::Scene;
-use crate::lighting::{Illumination, Light, Material, Rgb, Surface};
+use crate::lighting::{Illumination, Material, Rgb, Surface};
 use crate::spectral::{self, Sampling, SpectralLights, SpectralMaterial, Spectrum, SpectrumSpec};
 
 /// A spectral scene's spectra: the lights' and the spectral materials'.
@@ -42,15 +42,16 @@ impl Scene {
     /// [`Scene::materials`]; out of range panics, as indexing does): the spectral products
     /// for a material with spectra, else [`Illumination::surface`].
     ///
-    /// If the scene was edited after loading so that its light spectra no longer match its
-    /// lights, the material falls back to its RGB stand-ins rather than failing mid-frame.
-    pub fn surface(&self, material: usize) -> Surface<'_> {
+    /// Fails if the scene was edited after loading so that its light spectra no longer
+    /// match its lights ([`Scene::validate`] asks every material before a frame).
+    pub fn surface(&self, material: usize) -> Result<Surface<'_>, spectral::SpectralError> {
         let m = &self.materials[material];
-        let spectral = self.spectral.as_ref().and_then(|s| {
-            let sm = s.materials.get(material)?.as_ref()?;
-            spectral::surface(&self.illumination, m, sm, &s.lights).ok()
-        });
-        spectral.unwrap_or_else(|| self.illumination.surface(m))
+        let spectral =
+            self.spectral.as_ref().and_then(|s| Some((s.materials.get(material)?.as_ref()?, s)));
+        match spectral {
+            Some((sm, s)) => spectral::surface(&self.illumination, m, sm, &s.lights),
+            None => Ok(self.illumination.surface(m)),
+        }
     }
 }
 
@@ -76,7 +77,7 @@ pub(crate) fn spectral(
     let white = Spectrum::from_values(vec![1.0; sampling.len()]);
     illumination.i_a = lights.rgb(&white, &lights.ambient);
     for (light, i_l) in illumination.lights.iter_mut().zip(&lights.lights) {
-        set_intensity(light, lights.rgb(&white, i_l));
+        light.intensity = lights.rgb(&white, i_l);
     }
     let d65 = Spectrum::light(&SpectrumSpec::D65, &sampling)
         .map_err(|e| ctx.error(&root.key("spectral"), e.to_string()))?;
@@ -171,14 +172,5 @@ fn reject_spectra(ctx: &Ctx, file: &SceneFile) -> Checked<()> {
             Err(ctx.error(&path, message))
         }
         None => Ok(()),
-    }
-}
-
-/// Replaces a light's RGB intensity `I_l`.
-fn set_intensity(light: &mut Light, rgb: Rgb) {
-    match light {
-        Light::Point { intensity, .. }
-        | Light::Directional { intensity, .. }
-        | Light::Spot { intensity, .. } => *intensity = rgb,
     }
 }

@@ -44,7 +44,7 @@ use super::phong::{self, Phong};
 use super::shadowing::{Shadowing, Unshadowed};
 use super::ObjectView;
 use crate::lighting::pow_table::PowTable;
-use crate::lighting::{Light, Rgb, SpecularForm};
+use crate::lighting::{Light, Rgb, Source, SpecularForm};
 use crate::raster::{shade_lanes, Gradients, ScreenTriangle, TriangleShader};
 use crate::simd::{F32s, Mask, Vec3s};
 use glam::{Vec2, Vec3};
@@ -175,7 +175,7 @@ impl<'a, const L: usize, S: Shadowing> FastPhong<'a, L, S> {
         let s = &self.view.surface;
         let light = &s.lights[i];
         let p_c = Vec3::new(g.p.0[0].v, g.p.0[1].v, g.p.0[2].v);
-        if let Light::Spot { position, warn, .. } = light {
+        if let Source::Spot { position, warn, .. } = &light.source {
             match light_region::spot_reach(*position, warn, &g.corners) {
                 Region::Cut => return None,
                 Region::Nowhere => return Some(LightPoly::default()),
@@ -221,12 +221,12 @@ fn light_jets(
     corners: &[Vec3; 3],
     p_c: Vec3,
 ) -> Option<(JetVec3, Jet)> {
-    let (position, attenuation, warn) = match light {
-        Light::Directional { direction, .. } => {
+    let (position, attenuation, warn) = match &light.source {
+        Source::Directional { direction } => {
             return Some((JetVec3::constant(-*direction), Jet::constant(1.0)))
         }
-        Light::Point { position, attenuation, .. } => (*position, attenuation, None),
-        Light::Spot { position, attenuation, warn, .. } => (*position, attenuation, Some(warn)),
+        Source::Point { position, attenuation } => (*position, attenuation, None),
+        Source::Spot { position, attenuation, warn } => (*position, attenuation, Some(warn)),
     };
     let clamped = |q: Vec3| {
         let d = (position - q).length();

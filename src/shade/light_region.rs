@@ -237,16 +237,12 @@ mod tests {
         // The regression this module fixes: a floor of two triangles, a spot's pool well
         // inside them. Fast Phong must fall back to exact Phong there, pixel for pixel.
         use crate::lighting::{Illumination, Light, Material, Rgb};
-        use crate::scene::{Camera, ImageSettings, Object, Scene};
-        use crate::shade::{render_with, Shading};
+        use crate::scene::{Camera, ImageSettings, Object, Scene, Shading};
+        use crate::shade::{render, Request};
         let mut mesh = crate::mesh::primitives::plane(1);
         mesh.transform(glam::Mat4::from_scale(Vec3::splat(10.0)));
-        let light = Light::Spot {
-            position: Vec3::new(1.0, 4.0, 0.5),
-            intensity: Rgb::ONE,
-            attenuation: Attenuation::NONE,
-            warn: WarnSpot { exponent: 4.0, ..spot(20.0, 0.0, None) },
-        };
+        let warn = WarnSpot { exponent: 4.0, ..spot(20.0, 0.0, None) };
+        let light = Light::spot(Vec3::new(1.0, 4.0, 0.5), Rgb::ONE, Attenuation::NONE, warn);
         let scene = Scene {
             image: ImageSettings { width: 120, height: 90, background: Rgb::ZERO },
             camera: Camera { eye: Vec3::new(0.0, 9.0, 0.01), ..Camera::default() },
@@ -256,19 +252,11 @@ mod tests {
                 form: Default::default(),
             },
             materials: vec![Material::default()],
-            objects: vec![Object {
-                name: "floor".into(),
-                mesh,
-                material: 0,
-                shading: None,
-                back_faces: None,
-                cast_shadows: false,
-                receive_shadows: false,
-            }],
+            objects: vec![Object::new("floor", mesh, 0)],
             ..Scene::default()
         };
-        let exact = render_with(&scene, Some(Shading::Phong)).pixels();
-        let fast = render_with(&scene, Some(Shading::FastPhong)).pixels();
+        let frame = |m| render(&scene.with_shading(m), &Request::default()).unwrap().pixels();
+        let (exact, fast) = (frame(Shading::Phong), frame(Shading::FastPhong));
         let worst = (exact.iter().zip(&fast)).map(|(a, b)| (*a - *b).abs().max_element());
         assert!(worst.fold(0.0, f32::max) < 1e-6);
         assert!(exact.iter().any(|p| p.x > 0.5), "the pool is lit");

@@ -28,102 +28,155 @@ use super::gouraud::Gouraud;
 use super::gouraud_shadowed::{GouraudShadowed, MAX_SHADOWED};
 use super::phong::Phong;
 use super::shadowing::{Shadowed, Shadowing, Unshadowed};
-use super::{BackFaces, Interpolation, ObjectView, Shading};
-use crate::lighting::FastSurface;
+use super::ObjectView;
+use crate::lighting::{FastSurface, Surface};
 use crate::raster::{draw, draw_transparent, Cull, Frame, Scalar, TriangleShader};
-use crate::scene::{Object, Scene};
+use crate::scene::{BackFaces, Interpolation, InvalidScene, Object, Scene, Shading};
 use crate::shadow::ShadowMaps;
 use glam::{Mat4, Vec4};
 use rayon::prelude::*;
-use std::path::PathBuf;
 
-/// What [`render_with_options`] does beyond [`render`].
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct RenderOptions {
-    /// A method replacing every object's shading method.
-    pub shading: Option<Shading>,
-    /// A directory to write each shadow map into as a PNG ([`crate::shadow::dump`]).
-    pub dump_shadow_maps: Option<PathBuf>,
-    /// Shade pixel by pixel, through the scalar reference path ([`Scalar`]), instead of
-    /// several pixels at a time where a method can.
-    pub scalar: bool,
+/// How a frame is rendered, beyond what the scene says (the scene says everything else:
+/// to render with another method, set it on the scene, e.g. [`Scene::set_shading`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Request<'a> {
+    /// Shadow maps built beforehand (to time them apart, to dump them, or to keep them
+    /// between frames while neither the lights nor the casters move); `None` builds the
+    /// scene's maps for this frame.
+    pub maps: Option<&'a ShadowMaps>,
+    /// Which per-pixel path shades.
+    pub path: PixelPath,
 }
 
-/// Renders `scene` with each object's own method (or the scene's).
-pub fn render(scene: &Scene) -> Frame {
-    render_with(scene, None)
+/// The per-pixel path of the rasterizer's shaders.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PixelPath {
+    /// Several pixels at a time ([`crate::simd::LANES`]) where a method has a SIMD form.
+    #[default]
+    Wide,
+    /// Pixel by pixel through the same shaders ([`Scalar`]): the scalar reference the
+    /// wide path is tested against (`illum render --scalar`).
+    Scalar,
 }
 
-/// Renders `scene`, with `method` (if given) replacing every object's shading method.
-pub fn render_with(scene: &Scene, method: Option<Shading>) -> Frame {
-    render_with_maps(scene, method, &ShadowMaps::build(scene))
-}
-
-/// As [`render_with`], also writing the shadow maps if asked: for
-/// `illum render --dump-shadow-maps DIR`. Fails only if a map cannot be written.
-pub fn render_with_options(scene: &Scene, options: &RenderOptions) -> anyhow::Result<Frame> {
-    let maps = ShadowMaps::build(scene);
-    if let Some(dir) = &options.dump_shadow_maps {
-        crate::shadow::dump::dump(&maps, dir)?;
-    }
-    Ok(match options.scalar {
-        true => render_scalar(scene, options.shading, &maps),
-        false => render_with_maps(scene, options.shading, &maps),
-    })
-}
-
-/// Renders `scene` with shadow maps already built (e.g. [`ShadowMaps::none`] to render
-/// without shadows, or maps timed separately).
-pub fn render_with_maps(scene: &Scene, method: Option<Shading>, maps: &ShadowMaps) -> Frame {
-    render_new(scene, method, maps, false)
-}
-
-/// As [`render_with_maps`], every method shading pixel by pixel: the scalar reference
-/// path ([`Scalar`]) that the wide (SIMD) paths are tested against (`illum render --scalar`).
-pub fn render_scalar(scene: &Scene, method: Option<Shading>, maps: &ShadowMaps) -> Frame {
-    render_new(scene, method, maps, true)
-}
-
-/// A new frame of the scene's size with everything drawn into it.
-fn render_new(scene: &Scene, method: Option<Shading>, maps: &ShadowMaps, scalar: bool) -> Frame {
+/// Renders `scene` into a new frame of its size.
+pub fn render(scene: &Scene, request: &Request) -> Result<Frame, InvalidScene> {
     let image = &scene.image;
     let mut frame = Frame::new(image.width, image.height, image.background);
-    draw_scene(&mut frame, scene, method, maps, scalar);
-    frame
+    render_into(&mut frame, scene, request)?;
+    Ok(frame)
 }
 
-/// As [`render_with`], into an existing frame of the scene's size (cleared first), so
-/// that repeated renders reuse its memory. The shadow maps are built anew.
-pub fn render_into(frame: &mut Frame, scene: &Scene, method: Option<Shading>) {
-    let image = &scene.image;
-    assert_eq!((frame.width, frame.height), (image.width, image.height), "frame size");
-    frame.clear(image.background);
-    draw_scene(frame, scene, method, &ShadowMaps::build(scene), false);
-}
-
-/// Every object into `frame`: the opaque ones, then the transparent ones, then the blend.
-fn draw_scene(
+/// Renders `scene` into `frame`, reusing its memory when it already has the scene's size
+/// (repeated renders: a benchmark, an interactive view).
+pub fn render_into(
     frame: &mut Frame,
     scene: &Scene,
-    method: Option<Shading>,
-    maps: &ShadowMaps,
-    scalar: bool,
-) {
+    request: &Request,
+) -> Result<(), InvalidScene> {
+    scene.validate()?;
     let image = &scene.image;
-    let view_projection = scene.camera.view_projection(image.width as f32 / image.height as f32);
-    let k_t = |o: &Object| scene.materials[o.material].k_t;
-    let (transparent, opaque): (Vec<&Object>, Vec<&Object>) =
-        scene.objects.iter().partition(|o| k_t(o) > 0.0);
-    for object in opaque {
-        let pass = Pass::Opaque(back_face_rule(scene, object));
-        draw_object(frame, scene, object, method, (view_projection, scalar), maps, pass);
+    if (frame.width, frame.height) == (image.width, image.height) {
+        frame.clear(image.background);
+    } else {
+        *frame = Frame::new(image.width, image.height, image.background);
     }
-    for object in &transparent {
-        let pass = Pass::Transparent { k_t: k_t(object) };
-        draw_object(frame, scene, object, method, (view_projection, scalar), maps, pass);
+    let built;
+    let maps = match request.maps {
+        Some(maps) => maps,
+        None => {
+            built = ShadowMaps::build(scene);
+            &built
+        }
+    };
+    let surfaces =
+        (0..scene.materials.len()).map(|m| scene.surface(m)).collect::<Result<Vec<_>, _>>()?;
+    let tables: Vec<FastSurface> = surfaces.iter().map(FastSurface::new).collect();
+    let frame_ctx = FrameCtx {
+        scene,
+        maps,
+        surfaces: &surfaces,
+        tables: &tables,
+        scalar: request.path == PixelPath::Scalar,
+    };
+    frame_ctx.draw(frame);
+    Ok(())
+}
+
+/// What every object of a frame shares: the scene, its shadow maps, each material's
+/// prepared model and its tables.
+struct FrameCtx<'a> {
+    scene: &'a Scene,
+    maps: &'a ShadowMaps,
+    surfaces: &'a [Surface<'a>],
+    tables: &'a [FastSurface<'a>],
+    scalar: bool,
+}
+
+impl FrameCtx<'_> {
+    /// Every object into `frame`: the opaque ones, then the transparent ones, then the blend.
+    fn draw(&self, frame: &mut Frame) {
+        let scene = self.scene;
+        let image = &scene.image;
+        let view_projection =
+            scene.camera.view_projection(image.width as f32 / image.height as f32);
+        let k_t = |o: &Object| scene.materials[o.material].k_t;
+        let (transparent, opaque): (Vec<&Object>, Vec<&Object>) =
+            scene.objects.iter().partition(|o| k_t(o) > 0.0);
+        for object in opaque {
+            let pass = Pass::Opaque(back_face_rule(scene, object));
+            self.draw_object(frame, object, view_projection, pass);
+        }
+        for object in &transparent {
+            self.draw_object(
+                frame,
+                object,
+                view_projection,
+                Pass::Transparent { k_t: k_t(object) },
+            );
+        }
+        if !transparent.is_empty() {
+            frame.resolve_transparency();
+        }
     }
-    if !transparent.is_empty() {
-        frame.resolve_transparency();
+
+    fn draw_object(&self, frame: &mut Frame, object: &Object, vp: Mat4, pass: Pass) {
+        let scene = self.scene;
+        let method = object.shading.unwrap_or(scene.render.shading);
+        let two_sided = match pass {
+            Pass::Opaque((_, two_sided)) => two_sided,
+            Pass::Transparent { .. } => true,
+        };
+        let surface = &self.surfaces[object.material];
+        let maps = self.maps;
+        let receives = object.receive_shadows && !maps.is_empty() && surface.constant.is_none();
+        let view = ObjectView {
+            mesh: &object.mesh,
+            surface,
+            fast: &self.tables[object.material],
+            eye: scene.camera.eye,
+            two_sided,
+            shadows: receives.then_some(maps),
+        };
+        let clip: Vec<Vec4> =
+            object.mesh.positions.par_iter().map(|p| vp * p.extend(1.0)).collect();
+        let batch = Batch { clip: &clip, tris: &object.mesh.triangles, pass, scalar: self.scalar };
+        let shadowed = view.shadows.map(|maps| Shadowed { maps });
+        let perspective = scene.render.interpolation == Interpolation::Perspective;
+        let a = scene.render.fast_phong_max_angle;
+        match (method, shadowed) {
+            (Shading::Flat, _) => batch.draw(frame, &Flat::new(&view)),
+            (Shading::Gouraud, None) if perspective => {
+                batch.draw(frame, &Gouraud::<true>::new(&view))
+            }
+            (Shading::Gouraud, None) => batch.draw(frame, &Gouraud::<false>::new(&view)),
+            (Shading::Gouraud, Some(s)) if perspective => gouraud::<true>(frame, &view, s, &batch),
+            (Shading::Gouraud, Some(s)) => gouraud::<false>(frame, &view, s, &batch),
+            (Shading::Phong, None) => batch.draw(frame, &Phong::new(&view)),
+            (Shading::Phong, Some(s)) => batch.draw(frame, &Phong::with_shadows(&view, s)),
+            (Shading::FastPhong, None) => fast_phong(frame, &view, a, Unshadowed, &batch),
+            (Shading::FastPhong, Some(s)) => fast_phong(frame, &view, a, s, &batch),
+        }
     }
 }
 
@@ -173,47 +226,6 @@ impl Batch<'_> {
     }
 }
 
-fn draw_object(
-    frame: &mut Frame,
-    scene: &Scene,
-    object: &Object,
-    method: Option<Shading>,
-    (vp, scalar): (Mat4, bool),
-    maps: &ShadowMaps,
-    pass: Pass,
-) {
-    let method = method.or(object.shading).unwrap_or(scene.render.shading);
-    let two_sided = match pass {
-        Pass::Opaque((_, two_sided)) => two_sided,
-        Pass::Transparent { .. } => true,
-    };
-    let surface = scene.surface(object.material);
-    let receives = object.receive_shadows && !maps.is_empty() && surface.constant.is_none();
-    let view = ObjectView {
-        mesh: &object.mesh,
-        fast: FastSurface::new(&surface),
-        surface,
-        eye: scene.camera.eye,
-        two_sided,
-        shadows: receives.then_some(maps),
-    };
-    let clip: Vec<Vec4> = object.mesh.positions.par_iter().map(|p| vp * p.extend(1.0)).collect();
-    let batch = Batch { clip: &clip, tris: &object.mesh.triangles, pass, scalar };
-    let shadowed = view.shadows.map(|maps| Shadowed { maps });
-    let perspective = scene.render.interpolation == Interpolation::Perspective;
-    match (method, shadowed) {
-        (Shading::Flat, _) => batch.draw(frame, &Flat::new(&view)),
-        (Shading::Gouraud, None) if perspective => batch.draw(frame, &Gouraud::<true>::new(&view)),
-        (Shading::Gouraud, None) => batch.draw(frame, &Gouraud::<false>::new(&view)),
-        (Shading::Gouraud, Some(s)) if perspective => gouraud::<true>(frame, &view, s, &batch),
-        (Shading::Gouraud, Some(s)) => gouraud::<false>(frame, &view, s, &batch),
-        (Shading::Phong, None) => batch.draw(frame, &Phong::new(&view)),
-        (Shading::Phong, Some(s)) => batch.draw(frame, &Phong::with_shadows(&view, s)),
-        (Shading::FastPhong, None) => fast_phong(frame, &view, scene, Unshadowed, &batch),
-        (Shading::FastPhong, Some(s)) => fast_phong(frame, &view, scene, s, &batch),
-    }
-}
-
 /// Gouraud with per-pixel shadows, monomorphised over the number of lights with maps.
 fn gouraud<const P: bool>(frame: &mut Frame, view: &ObjectView, s: Shadowed, batch: &Batch) {
     let lights = s.maps.shadowed_lights();
@@ -232,11 +244,10 @@ fn gouraud<const P: bool>(frame: &mut Frame, view: &ObjectView, s: Shadowed, bat
 fn fast_phong<S: Shadowing + Copy>(
     frame: &mut Frame,
     view: &ObjectView,
-    scene: &Scene,
+    a: f32,
     s: S,
     batch: &Batch,
 ) {
-    let a = scene.render.fast_phong_max_angle;
     match view.surface.lights.len() {
         0 => batch.draw(frame, &FastPhong::<0, S>::with_shadows(view, a, s)),
         1 => batch.draw(frame, &FastPhong::<1, S>::with_shadows(view, a, s)),

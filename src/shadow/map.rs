@@ -20,10 +20,10 @@
 //! bytes a texel of the colour buffer, which a map never reads.
 
 use super::frustum::{self, Projection, View};
-use crate::lighting::{Light, Rgb};
+use crate::lighting::{Light, Rgb, ShadowSettings, Source};
 use crate::mesh::Mesh;
 use crate::raster::{draw, Cull, Frame, Gradients, ScreenTriangle, TriangleShader, TILE};
-use crate::scene::{Object, Scene, ShadowSettings};
+use crate::scene::{Object, Scene};
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 
@@ -224,19 +224,16 @@ impl<'a> Geometry<'a> {
 }
 
 impl LightMap {
-    /// Renders `light`'s map for `scene`; `None` when nothing casts a shadow or there is
-    /// nothing to fit the map to.
-    pub fn build(scene: &Scene, light: &Light, settings: ShadowSettings) -> Option<LightMap> {
-        Self::build_with(scene, light, settings, &mut Scratch::default())
+    /// Renders `light`'s map for `scene` with the light's shadow settings (whether or not
+    /// they are enabled); `None` when nothing casts a shadow or there is nothing to fit
+    /// the map to.
+    pub fn build(scene: &Scene, light: &Light) -> Option<LightMap> {
+        Self::build_with(scene, light, &mut Scratch::default())
     }
 
     /// As [`LightMap::build`], drawing in `scratch`'s frame.
-    pub fn build_with(
-        scene: &Scene,
-        light: &Light,
-        settings: ShadowSettings,
-        scratch: &mut Scratch,
-    ) -> Option<LightMap> {
+    pub fn build_with(scene: &Scene, light: &Light, scratch: &mut Scratch) -> Option<LightMap> {
+        let settings = light.shadow;
         let geometry = Geometry::of(scene);
         if geometry.casters.iter().all(|m| m.triangles.is_empty()) {
             return None;
@@ -256,13 +253,13 @@ fn views(
     settings: ShadowSettings,
 ) -> Option<(MapKind, Vec<View>, Vec3)> {
     let margin = frustum::margin_factor(settings.map_size, settings.pcf);
-    let (origin, cone) = match light {
-        Light::Directional { direction, .. } => {
+    let (origin, cone) = match &light.source {
+        Source::Directional { direction } => {
             let view = frustum::directional_view(*direction, geometry.points(), margin)?;
             return Some((MapKind::Directional, vec![view], Vec3::ZERO));
         }
-        Light::Point { position, .. } => (*position, None),
-        Light::Spot { position, warn, .. } => {
+        Source::Point { position, .. } => (*position, None),
+        Source::Spot { position, warn, .. } => {
             let cone = warn.cos_cone.map(|c| (warn.frame.z, c.clamp(-1.0, 1.0).acos()));
             (*position, cone)
         }

@@ -12,11 +12,13 @@
 //!   with a depth-only shader;
 //! - [`lookup`]: the test, with a constant plus slope-scaled bias, receiver-plane depth and
 //!   percentage-closer filtering;
-//! - [`dump`]: each map as a PNG (`illum render --dump-shadow-maps DIR`);
-//! - [`mod@bench`]: the cost of shadow maps per light, for `illum bench`.
+//! - [`dump`]: each map as a PNG (`illum render --dump-shadow-maps DIR`).
+//!
+//! What shadows cost per light is measured by `illum bench` ([`crate::bench::shadow`]).
 //!
 //! What the scene controls (`docs/scene-format.md`): per light `shadows`,
-//! `shadow_map_size`, `shadow_bias`, `shadow_slope_bias` and `pcf` ([`ShadowSettings`]);
+//! `shadow_map_size`, `shadow_bias`, `shadow_slope_bias` and `pcf` ([`ShadowSettings`],
+//! on the [`Light`](crate::lighting::Light));
 //! per object `cast_shadows` (drawn into the maps) and `receive_shadows` (tested against
 //! them). Maps are built once per frame, before shading, only for lights with shadows
 //! enabled ([`ShadowMaps::build`]); the shaders then ask [`ShadowMaps::visibility`].
@@ -27,7 +29,6 @@
 //! to let the light pass. Geometry nearer to a light than [`frustum::MIN_NEAR_FRACTION`]
 //! of its farthest object is clipped from its map.
 
-pub mod bench;
 pub mod dump;
 pub mod frustum;
 pub mod lookup;
@@ -35,7 +36,8 @@ pub mod map;
 
 pub use map::{Face, LightMap, MapKind};
 
-use crate::scene::{Scene, ShadowSettings};
+use crate::lighting::ShadowSettings;
+use crate::scene::Scene;
 use glam::Vec3;
 
 /// The shadow maps of a frame: one optional [`LightMap`] per light of the scene.
@@ -50,8 +52,7 @@ impl ShadowMaps {
         ShadowMaps::default()
     }
 
-    /// Renders the map of every light whose [`ShadowSettings::enabled`] is set (a light
-    /// without settings — `scene.shadows` shorter than the lights — has none).
+    /// Renders the map of every light whose [`ShadowSettings::enabled`] is set.
     pub fn build(scene: &Scene) -> Self {
         Self::build_for(scene, |_| true)
     }
@@ -59,14 +60,14 @@ impl ShadowMaps {
     /// As [`ShadowMaps::build`], for only the lights `i` with `wanted(i)`.
     pub fn build_for(scene: &Scene, wanted: impl Fn(usize) -> bool) -> Self {
         let lights = &scene.illumination.lights;
-        let enabled = |i: usize| scene.shadows.get(i).filter(|s| s.enabled && wanted(i));
+        let enabled = |i: usize| Some(&lights[i].shadow).filter(|s| s.enabled && wanted(i));
         if !(0..lights.len()).any(|i| enabled(i).is_some()) {
             return ShadowMaps::none();
         }
         let mut scratch = map::Scratch::default();
         let lights = (lights.iter().enumerate())
             .map(|(i, light)| {
-                enabled(i).and_then(|s| LightMap::build_with(scene, light, *s, &mut scratch))
+                enabled(i).and_then(|_| LightMap::build_with(scene, light, &mut scratch))
             })
             .collect();
         ShadowMaps { lights }

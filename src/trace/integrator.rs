@@ -8,7 +8,7 @@
 //! - `I_refl = I_local + k_r w(θ_i) I(R)`, `R = 2(N·V)N − V` — the lecture's reflecting
 //!   light sources: what the mirror direction sees lights the surface. `w = 1` unless
 //!   `m.fresnel`; then `w` is the Fresnel reflectance of the interface `(η_i, η_t)`
-//!   ([`fresnel::dielectric`], or [`fresnel::schlick`] with `TraceOptions::schlick`). A
+//!   ([`fresnel::dielectric`], or [`fresnel::schlick`] with `[trace] schlick`). A
 //!   Fresnel material with `η = 1` defines no dielectric interface (it would reflect
 //!   nothing); its mirror weight is Schlick's curve through `k_r` at normal incidence,
 //!   `k_r + (1 − k_r)(1 − cos θ_i)^5` — the MTL specification's `Fr(N·V, Ks)` for illum 5.
@@ -38,9 +38,9 @@ use super::ray::Ray;
 use super::refract;
 use super::sampling::{stratified, Pcg32};
 use super::world::{Interface, World};
-use super::TraceOptions;
 use crate::lighting::{fresnel, specular, Material, Rgb, Surface};
-use crate::scene::Scene;
+use crate::scene::{Scene, TraceSettings};
+use crate::spectral::SpectralError;
 use glam::Vec3;
 use std::cell::Cell;
 
@@ -80,12 +80,13 @@ pub struct Tracer<'s> {
     /// Per BVH primitive: the fraction of light a shadow ray keeps crossing it
     /// (0 opaque, `k_t · mean(t_f)` transparent, 1 if its object casts no shadow).
     shadow_pass: Vec<f32>,
-    options: TraceOptions,
+    settings: TraceSettings,
 }
 
 impl<'s> Tracer<'s> {
-    /// Prepares an already validated scene.
-    pub fn new(scene: &'s Scene, options: &TraceOptions) -> Self {
+    /// Prepares an already validated scene ([`Scene::validate`]) with its `[trace]`
+    /// settings.
+    pub fn new(scene: &'s Scene) -> Result<Self, SpectralError> {
         let world = World::new(scene);
         let shadow_pass = world
             .refs
@@ -100,18 +101,14 @@ impl<'s> Tracer<'s> {
                 }
             })
             .collect();
-        Tracer {
-            scene,
-            world,
-            surfaces: (0..scene.materials.len()).map(|m| scene.surface(m)).collect(),
-            shadow_pass,
-            options: options.clone(),
-        }
+        let surfaces =
+            (0..scene.materials.len()).map(|m| scene.surface(m)).collect::<Result<_, _>>()?;
+        Ok(Tracer { scene, world, surfaces, shadow_pass, settings: scene.trace })
     }
 
     /// `n` of the `n × n` samples per pixel.
     pub fn samples(&self) -> u32 {
-        self.options.samples
+        self.settings.samples
     }
 
     /// The intensity arriving along `ray` from hits with `t_min < t < t_max`.
@@ -133,7 +130,7 @@ impl<'s> Tracer<'s> {
         let m = &self.scene.materials[s.material];
         let v = -ray.dir;
         let local = self.local(&s, v, ctx);
-        if depth >= self.options.max_depth {
+        if depth >= self.settings.max_depth {
             return (1.0 - m.k_t) * local;
         }
         // Silhouettes: an interpolated normal facing away cannot reflect or refract V.
@@ -167,19 +164,19 @@ impl<'s> Tracer<'s> {
     /// `w(θ_i)` of the interface: exact Fresnel, or Schlick's approximation if asked.
     #[inline]
     fn fresnel(&self, cos_i: f32, eta_i: f32, eta_t: f32) -> f32 {
-        if self.options.schlick {
+        if self.settings.schlick {
             fresnel::schlick(cos_i, eta_i, eta_t)
         } else {
             fresnel::dielectric(cos_i, eta_i, eta_t)
         }
     }
 
-    /// The local model at the hit with shadow rays as the visibility (for the lights whose
-    /// `shadows` setting is on — as in the rasterizer — or every light of a scene built
-    /// without shadow settings).
+    /// The local model at the hit with shadow rays as the visibility, for the lights whose
+    /// shadows are on ([`crate::lighting::ShadowSettings::enabled`], as in the rasterizer).
     fn local(&self, s: &Interface, v: Vec3, ctx: &Ctx) -> Rgb {
         let receives = self.scene.objects[s.object].receive_shadows;
-        let casts = |i: usize| self.scene.shadows.get(i).is_none_or(|s| s.enabled);
+        let lights = &self.scene.illumination.lights;
+        let casts = |i: usize| lights[i].shadow.enabled;
         self.surfaces[s.material].eval_with(s.p, s.n, v, |i, _| {
             if receives && casts(i) {
                 self.visibility(i, s.p_shadow, s.n_g, ctx)
@@ -249,7 +246,7 @@ impl<'s> Tracer<'s> {
             ctx.secondary += 1;
             return self.radiance(&s.spawn(t), 0.0, f32::INFINITY, depth + 1, ctx);
         }
-        let n = if ctx.branched { 1 } else { self.options.frosted_samples.max(1) };
+        let n = if ctx.branched { 1 } else { self.settings.frosted_samples.max(1) };
         let was_branched = std::mem::replace(&mut ctx.branched, true);
         let mut sum = Rgb::ZERO;
         for k in 0..n {

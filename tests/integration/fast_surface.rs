@@ -13,26 +13,23 @@ fn illumination(form: SpecularForm) -> Illumination {
         i_a: Rgb::splat(0.1),
         form,
         lights: vec![
-            Light::Point {
-                position: Vec3::new(2.0, 3.0, 1.0),
-                intensity: Rgb::new(1.0, 0.9, 0.8),
-                attenuation: Attenuation { a0: 0.5, a1: 0.1, a2: 0.05, clamp: true },
-            },
-            Light::Directional {
-                direction: Vec3::new(-0.2, -1.0, -0.3).normalize(),
-                intensity: Rgb::splat(0.3),
-            },
-            Light::Spot {
-                position: Vec3::new(-1.0, 2.0, 2.0),
-                intensity: Rgb::new(0.5, 0.6, 0.9),
-                attenuation: Attenuation::NONE,
-                warn: WarnSpot {
+            Light::point(
+                Vec3::new(2.0, 3.0, 1.0),
+                Rgb::new(1.0, 0.9, 0.8),
+                Attenuation { a0: 0.5, a1: 0.1, a2: 0.05, clamp: true },
+            ),
+            Light::directional(Vec3::new(-0.2, -1.0, -0.3).normalize(), Rgb::splat(0.3)),
+            Light::spot(
+                Vec3::new(-1.0, 2.0, 2.0),
+                Rgb::new(0.5, 0.6, 0.9),
+                Attenuation::NONE,
+                WarnSpot {
                     frame: LightFrame::new(Vec3::new(1.0, -2.0, -2.0)),
                     exponent: 12.0,
                     cos_cone: Some(30f32.to_radians().cos()),
                     flaps: Some(Flaps { x: Some(Range { min: -1.0, max: 1.0 }), y: None, z: None }),
                 },
-            },
+            ),
         ],
     }
 }

@@ -4,10 +4,9 @@
 //! where the scene exists to show a difference: the same transparent scene agrees in both
 //! renderers away from the glass, and Gouraud and Phong differ on the coarse cylinder.
 
+use crate::common;
 use illum::lighting::Rgb;
 use illum::scene::{self, Renderer, Scene};
-use illum::shade::render;
-use illum::trace::{self, TraceOptions};
 use std::path::PathBuf;
 
 /// One 8-bit output level.
@@ -24,24 +23,16 @@ fn small(name: &str) -> Scene {
     scene
 }
 
-/// One sample per pixel and few frosted directions: the images only have to be right,
-/// not smooth.
-fn fast_options(scene: &Scene) -> TraceOptions {
-    TraceOptions {
-        max_depth: scene.trace.max_depth,
-        samples: 1,
-        frosted_samples: scene.trace.frosted_samples.min(4),
-        schlick: scene.trace.schlick,
-        progress: false,
-    }
-}
-
-/// The scene drawn by `renderer`.
+/// The scene drawn by `renderer`; the tracer with one sample per pixel and few frosted
+/// directions: the images only have to be right, not smooth.
 fn draw(scene: &Scene, renderer: Renderer) -> Vec<Rgb> {
     match renderer {
-        Renderer::Raster => render(scene).pixels(),
+        Renderer::Raster => common::frame(scene).pixels(),
         Renderer::Raytrace => {
-            trace::render(scene, &fast_options(scene)).unwrap_or_else(|e| panic!("trace: {e}"))
+            let mut fast = scene.clone();
+            fast.trace.samples = 1;
+            fast.trace.frosted_samples = scene.trace.frosted_samples.min(4);
+            common::traced(&fast)
         }
     }
 }
@@ -111,7 +102,7 @@ fn glass_pair_renders_alike_in_both_renderers_away_from_the_glass() {
 fn mach_bands_gouraud_and_phong_differ_on_the_coarse_cylinder() {
     let (mut scene, gouraud) = draw_named("mach-bands.toml", Renderer::Raster);
     assert_not_blank("mach-bands gouraud", &scene, &gouraud, 0.3);
-    scene.render.shading = illum::shade::Shading::Phong;
+    scene.render.shading = illum::scene::Shading::Phong;
     scene.objects.iter_mut().for_each(|o| o.shading = None);
     let phong = draw(&scene, Renderer::Raster);
     assert_not_blank("mach-bands phong", &scene, &phong, 0.3);

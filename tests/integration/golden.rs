@@ -6,9 +6,10 @@
 //! written to `target/golden-diff/`. `ILLUM_UPDATE_GOLDEN=1 cargo test --test integration golden::`
 //! rewrites the goldens (look at them before committing).
 
+use crate::common;
 use illum::output::{save, Image8};
 use illum::scene::default_scene;
-use illum::shade::{render_with, Shading};
+use illum::scene::Shading;
 use std::path::{Path, PathBuf};
 
 const SIZE: (u32, u32) = (200, 150);
@@ -16,7 +17,7 @@ const SIZE: (u32, u32) = (200, 150);
 fn render(method: Shading) -> Image8 {
     let mut scene = default_scene();
     (scene.image.width, scene.image.height) = SIZE;
-    let frame = render_with(&scene, Some(method));
+    let frame = common::frame_as(&scene, method);
     Image8::from_linear(frame.width, frame.height, &frame.pixels())
 }
 

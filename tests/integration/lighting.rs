@@ -396,20 +396,19 @@ fn spot_exponent_zero_is_uniform_in_front_of_the_light() {
 #[test]
 fn point_light_incident_gives_unit_l_distance_and_attenuation() {
     let att = Attenuation { a0: 1.0, a1: 0.5, a2: 0.25, clamp: true };
-    let light =
-        Light::Point { position: Vec3::new(2.0, 3.0, 3.0), intensity: Rgb::ONE, attenuation: att };
+    let light = Light::point(Vec3::new(2.0, 3.0, 3.0), Rgb::ONE, att);
     // From p = (1, 1, 1): P_l − p = (1, 2, 2), d = 3, L = (1, 2, 2)/3, f(3) = 1/(1 + 1.5 + 2.25).
     let inc = light.incident(Vec3::ONE).expect("a point light always arrives");
     assert_vec_eq(inc.l, Vec3::new(1.0, 2.0, 2.0) / 3.0, EPS);
     assert_relative_eq!(inc.d, 3.0, max_relative = EPS);
     assert_relative_eq!(inc.factor, 1.0 / 4.75, max_relative = EPS);
-    assert_eq!(light.intensity(), Rgb::ONE);
+    assert_eq!(light.intensity, Rgb::ONE);
     assert_eq!(light.position(), Some(Vec3::new(2.0, 3.0, 3.0)));
 }
 
 #[test]
 fn directional_light_incident_is_not_attenuated() {
-    let light = Light::Directional { direction: Vec3::new(0.0, -0.6, -0.8), intensity: Rgb::ONE };
+    let light = Light::directional(Vec3::new(0.0, -0.6, -0.8), Rgb::ONE);
     for p in [Vec3::ZERO, Vec3::new(1e4, -3e3, 5.0), Vec3::splat(-1e5)] {
         let inc = light.incident(p).expect("a directional light always arrives");
         // L points back toward the light: −direction.
@@ -423,17 +422,17 @@ fn directional_light_incident_is_not_attenuated() {
 #[test]
 fn spot_light_incident_gives_l_distance_and_attenuated_spot_factor() {
     let att = Attenuation { a0: 0.5, a1: 0.0, a2: 0.125, clamp: true };
-    let light = Light::Spot {
-        position: Vec3::new(0.0, 4.0, 0.0),
-        intensity: Rgb::new(1.0, 0.5, 0.25),
-        attenuation: att,
-        warn: WarnSpot {
+    let light = Light::spot(
+        Vec3::new(0.0, 4.0, 0.0),
+        Rgb::new(1.0, 0.5, 0.25),
+        att,
+        WarnSpot {
             frame: LightFrame::new(-Vec3::Y),
             exponent: 2.0,
             cos_cone: Some(cosd(40.0)),
             flaps: None,
         },
-    };
+    );
     // p = (3, 0, 0): P_l − p = (−3, 4, 0), d = 5, L = (−0.6, 0.8, 0);
     // the light-to-point direction (0.6, −0.8, 0) is at γ with cos γ = 0.8 (36.87° < 40°);
     // f(5) = 1/(0.5 + 0.125·25) = 1/3.625; factor = f(5)·0.8².
@@ -513,12 +512,12 @@ const N_S: f32 = 20.0;
 /// 2. a directional light from +45°: `N·L_2 = cos 45°`, `H_2` at +7.5°
 ///    (`N·H_2 = cos 7.5°`), `R_2` at −45° (`V·R_2 = cos 15°`).
 fn two_light_scene(form: SpecularForm) -> Illumination {
-    let point = Light::Point {
-        position: Vec3::new(0.0, 2.0, 0.0),
-        intensity: I_L1,
-        attenuation: Attenuation { a0: 1.0, a1: 0.5, a2: 0.25, clamp: true },
-    };
-    let directional = Light::Directional { direction: -in_plane(45.0), intensity: I_L2 };
+    let point = Light::point(
+        Vec3::new(0.0, 2.0, 0.0),
+        I_L1,
+        Attenuation { a0: 1.0, a1: 0.5, a2: 0.25, clamp: true },
+    );
+    let directional = Light::directional(-in_plane(45.0), I_L2);
     Illumination { i_a: I_A, lights: vec![point, directional], form }
 }
 
@@ -560,7 +559,7 @@ fn full_model_lambert_at_60_degrees_is_half_kd_il() {
     // One directional light at 60°, no ambient or specular: I = 0.5 k_d I_l per channel.
     let illum = Illumination {
         i_a: Rgb::ZERO,
-        lights: vec![Light::Directional { direction: -in_plane(60.0), intensity: I_L1 }],
+        lights: vec![Light::directional(-in_plane(60.0), I_L1)],
         form: SpecularForm::Blinn,
     };
     let m = Material::new(
@@ -618,11 +617,7 @@ fn full_model_light_behind_the_surface_adds_nothing() {
     let l = in_plane(100.0);
     let v = specular::reflect(Vec3::Y, l);
     for form in [SpecularForm::Blinn, SpecularForm::Phong] {
-        let illum = Illumination {
-            i_a: I_A,
-            lights: vec![Light::Directional { direction: -l, intensity: I_L1 }],
-            form,
-        };
+        let illum = Illumination { i_a: I_A, lights: vec![Light::directional(-l, I_L1)], form };
         assert_vec_eq(illum.eval(&full_material(), Vec3::ZERO, Vec3::Y, v), K_A * I_A, EPS);
     }
 }
@@ -633,7 +628,7 @@ fn full_model_degenerate_halfway_leaves_only_diffuse() {
     let l = in_plane(60.0);
     let illum = Illumination {
         i_a: Rgb::ZERO,
-        lights: vec![Light::Directional { direction: -l, intensity: I_L1 }],
+        lights: vec![Light::directional(-l, I_L1)],
         form: SpecularForm::Blinn,
     };
     let got = illum.eval(&full_material(), Vec3::ZERO, Vec3::Y, -l);
@@ -644,17 +639,17 @@ fn full_model_degenerate_halfway_leaves_only_diffuse() {
 fn full_model_with_spot_light_matches_hand_evaluation() {
     // The spot of `spot_light_incident_…` lighting p = (3, 0, 0), N = Y, V = L (so H = L,
     // N·H = N·L = 0.8): I = k_a I_a + f(5) 0.8² I_l [k_d 0.8 + k_s 0.8^n_s].
-    let light = Light::Spot {
-        position: Vec3::new(0.0, 4.0, 0.0),
-        intensity: I_L2,
-        attenuation: Attenuation { a0: 0.5, a1: 0.0, a2: 0.125, clamp: true },
-        warn: WarnSpot {
+    let light = Light::spot(
+        Vec3::new(0.0, 4.0, 0.0),
+        I_L2,
+        Attenuation { a0: 0.5, a1: 0.0, a2: 0.125, clamp: true },
+        WarnSpot {
             frame: LightFrame::new(-Vec3::Y),
             exponent: 2.0,
             cos_cone: Some(cosd(40.0)),
             flaps: None,
         },
-    };
+    );
     let illum = Illumination { i_a: I_A, lights: vec![light], form: SpecularForm::Blinn };
     let v = Vec3::new(-0.6, 0.8, 0.0);
     let got = illum.eval(&full_material(), Vec3::new(3.0, 0.0, 0.0), Vec3::Y, v);

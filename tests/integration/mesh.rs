@@ -487,7 +487,7 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     path
 }
 
-fn load(path: &Path) -> Result<Vec<obj::ObjPart>, obj::MeshError> {
+fn load(path: &Path) -> Result<Vec<obj::ObjPart>, illum::mesh::MeshError> {
     obj::load(path, &ObjOptions::default())
 }
 
@@ -620,7 +620,7 @@ fn mtl_d_wins_over_tr_in_either_order() {
 }
 
 /// Loads `text` as `bad.obj` and returns the error.
-fn obj_error(dir: &Path, text: &str) -> obj::MeshError {
+fn obj_error(dir: &Path, text: &str) -> illum::mesh::MeshError {
     let path = write(dir, "bad.obj", text);
     let err = load(&path).unwrap_err();
     assert_eq!(err.file, path);

@@ -5,12 +5,11 @@
 use approx::assert_relative_eq;
 use glam::Vec3;
 use illum::lighting::attenuation::Attenuation;
-use illum::lighting::{Light, Material, ReflectionModel, SpecularForm};
+use illum::lighting::{Light, Material, ReflectionModel, ShadowSettings, Source, SpecularForm};
 use illum::scene::{
-    check_size, default_scene, load, parse, Format, Scene, SceneError, ShadowSettings,
-    MAX_DIMENSION, MAX_PIXELS,
+    check_size, default_scene, load, parse, BackFaces, Format, Interpolation, Scene, SceneError,
+    Shading, MAX_DIMENSION, MAX_PIXELS,
 };
-use illum::shade::{BackFaces, Interpolation, Shading};
 use std::path::{Path, PathBuf};
 
 fn manifest_dir() -> PathBuf {
@@ -59,7 +58,6 @@ fn every_shipped_scene_loads() {
         assert!(!scene.objects.is_empty(), "{}: no objects", path.display());
         assert!(scene.objects.iter().all(|o| o.mesh.triangle_count() > 0), "{}", path.display());
         assert!(scene.objects.iter().all(|o| o.material < scene.materials.len()));
-        assert_eq!(scene.shadows.len(), scene.illumination.lights.len());
     }
 }
 
@@ -71,11 +69,12 @@ fn default_scene_is_the_shipped_file_and_a_showcase() {
     assert!(scene.illumination.i_a.min_element() > 0.0, "ambient light");
     let lights = &scene.illumination.lights;
     let attenuated_point = lights.iter().any(
-        |l| matches!(l, Light::Point { attenuation, .. } if *attenuation != Attenuation::NONE),
+        |l| matches!(&l.source, Source::Point { attenuation, .. } if *attenuation != Attenuation::NONE),
     );
     assert!(attenuated_point, "an attenuated point light");
-    let spot_with_cone =
-        lights.iter().any(|l| matches!(l, Light::Spot { warn, .. } if warn.cos_cone.is_some()));
+    let spot_with_cone = lights
+        .iter()
+        .any(|l| matches!(&l.source, Source::Spot { warn, .. } if warn.cos_cone.is_some()));
     assert!(spot_with_cone, "a Warn spotlight with a cone");
     let names: Vec<&str> = scene.objects.iter().map(|o| o.name.as_str()).collect();
     for name in ["teapot", "sphere", "torus", "floor"] {
@@ -98,7 +97,7 @@ fn defaults_of_an_almost_empty_scene() {
     assert_eq!(scene.render.fast_phong_max_angle, 30.0);
     assert_eq!(scene.illumination.form, SpecularForm::Blinn);
     assert_eq!(scene.illumination.i_a, Vec3::ZERO);
-    assert!(scene.illumination.lights.is_empty() && scene.shadows.is_empty());
+    assert!(scene.illumination.lights.is_empty());
     // An object without a material gets the default one.
     assert_eq!(scene.materials, vec![Material::default()]);
     let object = &scene.objects[0];
@@ -115,15 +114,11 @@ fn light_and_material_defaults() {
          [[objects]]\nprimitive = \"cube\"\nmaterial = \"m\"\n",
     )
     .unwrap();
-    let expected = Light::Point {
-        position: Vec3::new(1.0, 2.0, 3.0),
-        intensity: Vec3::ONE,
-        attenuation: Attenuation::NONE,
-    };
+    let expected = Light::point(Vec3::new(1.0, 2.0, 3.0), Vec3::ONE, Attenuation::NONE);
     assert_eq!(scene.illumination.lights, vec![expected]);
     let shadow =
         ShadowSettings { enabled: false, map_size: 1024, bias: 0.002, slope_bias: 2.0, pcf: 1 };
-    assert_eq!(scene.shadows, vec![shadow]);
+    assert_eq!(scene.illumination.lights[0].shadow, shadow);
     let m = &scene.materials[0];
     // k_a defaults to k_d (the lecture's ambient term k_d I_a), k_s to 0.
     assert_eq!(
@@ -224,11 +219,11 @@ normals = "area"
     );
     assert_eq!(r.fast_phong_max_angle, 12.5);
     assert_eq!(scene.illumination.form, SpecularForm::Phong);
-    let Light::Spot { position, intensity, attenuation, warn } = scene.illumination.lights[0]
-    else {
+    let spot = &scene.illumination.lights[0];
+    let Source::Spot { position, attenuation, warn } = spot.source.clone() else {
         panic!("a spot light")
     };
-    assert_eq!((position, intensity), (Vec3::new(0.0, 4.0, 0.0), Vec3::splat(2.0)));
+    assert_eq!((position, spot.intensity), (Vec3::new(0.0, 4.0, 0.0), Vec3::splat(2.0)));
     assert_eq!(attenuation, Attenuation { a0: 1.0, a1: 0.1, a2: 0.01, clamp: false });
     assert_eq!(warn.frame.z, -Vec3::Y, "the direction is normalised");
     assert_eq!(warn.exponent, 20.0);
@@ -238,13 +233,10 @@ normals = "area"
     assert_eq!(flaps.y, None);
     assert_eq!(flaps.z.map(|r| (r.min, r.max)), Some((0.5, 10.0)));
     assert_eq!(
-        scene.shadows[0],
+        spot.shadow,
         ShadowSettings { enabled: true, map_size: 2048, bias: 0.01, slope_bias: 1.5, pcf: 3 }
     );
-    assert_eq!(
-        scene.illumination.lights[1],
-        Light::Directional { direction: -Vec3::Z, intensity: Vec3::ONE }
-    );
+    assert_eq!(scene.illumination.lights[1], Light::directional(-Vec3::Z, Vec3::ONE));
     let m = &scene.materials[0];
     assert_eq!(
         (m.model, m.illum, m.k_t, m.eta, m.fresnel),

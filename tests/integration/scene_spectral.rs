@@ -2,14 +2,14 @@
 //! errors (file, line, key), [`Scene::surface`]'s dispatch, and renders by every shading
 //! method and the ray tracer.
 
+use crate::common;
 use approx::assert_abs_diff_eq;
 use glam::{DVec3, Vec3};
 use illum::lighting::Rgb;
+use illum::scene::Shading;
 use illum::scene::{parse, Format, Scene, SceneError};
-use illum::shade::{render_with, Shading};
 use illum::spectral::xyz::{linear_srgb_to_xyz, xyz_to_linear_srgb};
 use illum::spectral::{self, Spectrum};
-use illum::trace::TraceOptions;
 use std::path::Path;
 
 fn toml(text: &str) -> Result<Scene, SceneError> {
@@ -94,11 +94,11 @@ fn spectral_scene_parses() {
     // The RGB intensities RGB materials see: M⁻¹ XYZ of each spectrum.
     let rgb_of = |i: &Spectrum| xyz_to_linear_srgb(grid.xyz(i.values())).as_vec3();
     let lights = &scene.illumination.lights;
-    assert_eq!(lights[0].intensity(), rgb_of(&s.lights.lights[0]));
-    assert!(lights[0].intensity().x > 1.5 * lights[0].intensity().z, "3200 K is warm");
-    let y_rgb = linear_srgb_to_xyz(lights[0].intensity().as_dvec3()).y;
+    assert_eq!(lights[0].intensity, rgb_of(&s.lights.lights[0]));
+    assert!(lights[0].intensity.x > 1.5 * lights[0].intensity.z, "3200 K is warm");
+    let y_rgb = linear_srgb_to_xyz(lights[0].intensity.as_dvec3()).y;
     assert_abs_diff_eq!(y_rgb, 0.9, epsilon = 1e-6);
-    assert_close(lights[1].intensity(), Vec3::splat(0.5), 1e-3, "D65 light at Y = 0.5");
+    assert_close(lights[1].intensity, Vec3::splat(0.5), 1e-3, "D65 light at Y = 0.5");
     assert_close(scene.illumination.i_a, Vec3::splat(0.2), 1e-3, "D65 ambient at Y = 0.2");
     // Materials, parallel to scene.materials: paint spectral, rgb not.
     let (paint, rgb) = (material(&scene, "paint"), material(&scene, "rgb"));
@@ -250,22 +250,25 @@ fn scene_surface_dispatches_by_colour_form() {
     let (paint, rgb) = (material(&scene, "paint"), material(&scene, "rgb"));
     let sm = s.materials[paint].as_ref().unwrap();
     let direct = spectral::surface(&scene.illumination, &scene.materials[paint], sm, &s.lights);
-    assert_eq!(scene.surface(paint), direct.unwrap());
-    assert_eq!(scene.surface(rgb), scene.illumination.surface(&scene.materials[rgb]));
+    assert_eq!(scene.surface(paint), direct);
+    assert_eq!(scene.surface(rgb), Ok(scene.illumination.surface(&scene.materials[rgb])));
     // The spectral products are not the RGB stand-ins': the dispatch matters.
     let stand_in = scene.illumination.surface(&scene.materials[paint]);
-    let (a, b) = (scene.surface(paint).terms[0].kd_il, stand_in.terms[0].kd_il);
+    let (a, b) = (scene.surface(paint).unwrap().terms[0].kd_il, stand_in.terms[0].kd_il);
     assert!((a - b).abs().max_element() > 0.01, "spectral {a} vs stand-in {b}");
-    // A scene edited after loading so that its spectra no longer match its lights falls
-    // back to the RGB stand-ins instead of failing mid-frame.
+    // A scene edited after loading so that its spectra no longer match its lights is an
+    // error, from the surface and from both renderers, not a silent fallback to RGB.
     let mut edited = scene.clone();
     edited.illumination.lights.pop();
-    let fallback = edited.illumination.surface(&edited.materials[paint]);
-    assert_eq!(edited.surface(paint), fallback);
+    let e = edited.surface(paint).unwrap_err().to_string();
+    assert!(e.contains("1 lights but 2 light spectra"), "{e}");
+    let e = illum::shade::render(&edited, &Default::default()).unwrap_err().to_string();
+    assert!(e.contains("1 lights but 2 light spectra"), "{e}");
+    assert!(illum::trace::render(&edited, false).is_err());
     // An RGB scene is unchanged.
     let plain =
         toml("[[lights]]\ntype = \"point\"\nposition = [0, 1, 0]\n[materials.m]\n").unwrap();
-    assert_eq!(plain.surface(0), plain.illumination.surface(&plain.materials[0]));
+    assert_eq!(plain.surface(0), Ok(plain.illumination.surface(&plain.materials[0])));
 }
 
 /// A 9 × 9 view of a plane facing the camera (normal +Z), lit head-on by a directional
@@ -284,7 +287,7 @@ fn plane_scene(light: &str, material: &str, spectral: bool) -> Scene {
 const METHODS: [Shading; 4] = [Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::FastPhong];
 
 fn traced_centre(scene: &Scene) -> Rgb {
-    let pixels = illum::trace::render(scene, &TraceOptions::default()).unwrap();
+    let pixels = illum::trace::render(scene, false).unwrap();
     pixels[4 * 9 + 4]
 }
 
@@ -301,10 +304,10 @@ fn equal_energy_reflector_under_d65_renders_as_rgb_white() {
     let rgb = plane_scene("intensity = 1", "ka = 0\nkd = 1\nks = 0", false);
     assert!(spectral.spectral.as_ref().unwrap().materials[0].is_some());
     for method in METHODS {
-        let want = render_with(&rgb, Some(method)).at(4, 4);
+        let want = common::frame_as(&rgb, method).at(4, 4);
         // Within 1e-6, not exactly: Phong's wide (SIMD) path normalises by rsqrt (2⁻²²).
         assert_close(want, Vec3::ONE, 1e-6, &format!("{method:?}: k_d = 1 under a white light"));
-        let got = render_with(&spectral, Some(method)).at(4, 4);
+        let got = common::frame_as(&spectral, method).at(4, 4);
         assert_close(got, want, 1e-3, &format!("{method:?}"));
     }
     assert_close(traced_centre(&spectral), traced_centre(&rgb), 1e-3, "ray tracer");
@@ -329,7 +332,7 @@ fn metamer_scene(light: &str, which: usize) -> Scene {
 
 /// The model at the centre pixel: the origin, normal and view direction +Z.
 fn model_at_centre(scene: &Scene) -> Rgb {
-    scene.surface(0).eval(Vec3::ZERO, Vec3::Z, Vec3::Z)
+    scene.surface(0).unwrap().eval(Vec3::ZERO, Vec3::Z, Vec3::Z)
 }
 
 #[test]
@@ -354,7 +357,7 @@ fn rasterizer_shades_with_spectral_products() {
     let scenes: Vec<Scene> =
         (0..2).map(|i| metamer_scene("spectrum = { blackbody = 2856 }", i)).collect();
     for method in METHODS {
-        let a: Vec<Rgb> = scenes.iter().map(|s| render_with(s, Some(method)).at(4, 4)).collect();
+        let a: Vec<Rgb> = scenes.iter().map(|s| common::frame_as(s, method).at(4, 4)).collect();
         assert!((a[0] - a[1]).abs().max_element() > 0.3, "{method:?}: {a:?}");
         for (scene, got) in scenes.iter().zip(&a) {
             assert_close(*got, model_at_centre(scene), 1e-5, "the spectral model");

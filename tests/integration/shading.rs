@@ -9,11 +9,11 @@ use common::ray;
 use glam::{Vec2, Vec3};
 use illum::lighting::attenuation::Attenuation;
 use illum::lighting::spot::{LightFrame, WarnSpot};
-use illum::lighting::{Illumination, Light, Material, Rgb};
+use illum::lighting::{Illumination, Light, Material, Rgb, Source};
 use illum::mesh::{Mesh, NormalMode};
 use illum::scene::{Camera, ImageSettings, Object, RenderSettings, Scene};
+use illum::scene::{Interpolation, Shading};
 use illum::shade::fast_phong::MIN_AREA;
-use illum::shade::{render_with, Interpolation, Shading};
 
 const TOL: f32 = 1.0 / 255.0;
 
@@ -23,18 +23,19 @@ fn formula(scene: &Scene, m: &Material, p: Vec3, n: Vec3) -> Rgb {
     let v = (scene.camera.eye - p).normalize();
     let mut i = m.k_a * scene.illumination.i_a;
     for light in &scene.illumination.lights {
-        let (l, f, i_l) = match light {
-            Light::Directional { direction, intensity } => (-*direction, 1.0, *intensity),
-            Light::Point { position, intensity, attenuation: a } => {
+        let i_l = light.intensity;
+        let (l, f) = match &light.source {
+            Source::Directional { direction } => (-*direction, 1.0),
+            Source::Point { position, attenuation: a } => {
                 let d = (*position - p).length();
-                let f = (1.0 / (a.a0 + a.a1 * d + a.a2 * d * d)).min(1.0);
-                ((*position - p) / d, f, *intensity)
+                let f: f32 = (1.0 / (a.a0 + a.a1 * d + a.a2 * d * d)).min(1.0);
+                ((*position - p) / d, f)
             }
-            Light::Spot { position, intensity, attenuation: a, warn } => {
+            Source::Spot { position, attenuation: a, warn } => {
                 let d = (*position - p).length();
-                let f = (1.0 / (a.a0 + a.a1 * d + a.a2 * d * d)).min(1.0);
+                let f: f32 = (1.0 / (a.a0 + a.a1 * d + a.a2 * d * d)).min(1.0);
                 let cos_gamma = (p - *position).normalize().dot(warn.frame.z);
-                ((*position - p) / d, f * cos_gamma.max(0.0).powf(warn.exponent), *intensity)
+                ((*position - p) / d, f * cos_gamma.max(0.0).powf(warn.exponent))
             }
         };
         let n_dot_l = n.dot(l);
@@ -49,26 +50,23 @@ fn formula(scene: &Scene, m: &Material, p: Vec3, n: Vec3) -> Rgb {
 
 fn lights() -> Vec<Light> {
     vec![
-        Light::Point {
-            position: Vec3::new(1.5, 2.0, 3.0),
-            intensity: Rgb::new(0.9, 0.8, 0.7),
-            attenuation: Attenuation { a0: 1.0, a1: 0.05, a2: 0.02, clamp: true },
-        },
-        Light::Directional {
-            direction: Vec3::new(0.3, -0.2, -1.0).normalize(),
-            intensity: Rgb::new(0.2, 0.3, 0.4),
-        },
-        Light::Spot {
-            position: Vec3::new(-2.0, 1.0, 2.5),
-            intensity: Rgb::new(0.3, 0.3, 0.2),
-            attenuation: Attenuation { a0: 1.0, a1: 0.0, a2: 0.05, clamp: true },
-            warn: WarnSpot {
+        Light::point(
+            Vec3::new(1.5, 2.0, 3.0),
+            Rgb::new(0.9, 0.8, 0.7),
+            Attenuation { a0: 1.0, a1: 0.05, a2: 0.02, clamp: true },
+        ),
+        Light::directional(Vec3::new(0.3, -0.2, -1.0).normalize(), Rgb::new(0.2, 0.3, 0.4)),
+        Light::spot(
+            Vec3::new(-2.0, 1.0, 2.5),
+            Rgb::new(0.3, 0.3, 0.2),
+            Attenuation { a0: 1.0, a1: 0.0, a2: 0.05, clamp: true },
+            WarnSpot {
                 frame: LightFrame::new(Vec3::new(2.0, -1.0, -2.5)),
                 exponent: 6.0,
                 cos_cone: None,
                 flaps: None,
             },
-        },
+        ),
     ]
 }
 
@@ -85,13 +83,9 @@ fn scene_with(mesh: Mesh, width: u32, height: u32, eye: Vec3) -> Scene {
         },
         materials: vec![material],
         objects: vec![Object {
-            name: "test".into(),
-            mesh,
-            material: 0,
-            shading: None,
-            back_faces: None,
             cast_shadows: false,
             receive_shadows: false,
+            ..Object::new("test", mesh, 0)
         }],
         ..Scene::default()
     }
@@ -175,7 +169,7 @@ fn phong_matches_formula_at_exact_surface_point() {
         [(quad(), Vec3::new(0.3, 0.4, 3.2)), (sphere(24, 12), Vec3::new(0.5, 0.8, 3.5))]
     {
         let scene = scene_with(mesh, 120, 90, eye);
-        let frame = render_with(&scene, Some(Shading::Phong));
+        let frame = common::frame_as(&scene, Shading::Phong);
         let (mesh, m) = (&scene.objects[0].mesh, &scene.materials[0]);
         let pts = samples(&scene, 5, 0.02);
         assert!(pts.len() > 40, "enough samples: {}", pts.len());
@@ -197,7 +191,7 @@ fn gouraud_matches_interpolated_vertex_intensities() {
         [(quad(), Vec3::new(0.3, 0.4, 3.2)), (sphere(24, 12), Vec3::new(0.5, 0.8, 3.5))]
     {
         let scene = scene_with(mesh, 120, 90, eye);
-        let frame = render_with(&scene, Some(Shading::Gouraud));
+        let frame = common::frame_as(&scene, Shading::Gouraud);
         let (mesh, m) = (&scene.objects[0].mesh, &scene.materials[0]);
         for (col, row, k, bary, _) in samples(&scene, 5, 0.02) {
             let i = vertex_values(mesh, k, |v| {
@@ -236,7 +230,7 @@ fn scanline_gouraud(p: [Vec2; 3], i: [Rgb; 3], x: f32, y: f32) -> Option<Rgb> {
 fn screen_space_gouraud_matches_the_lectures_recurrences() {
     let mut scene = scene_with(quad(), 120, 90, Vec3::new(0.6, 0.9, 2.4));
     scene.render.interpolation = Interpolation::Screen;
-    let frame = render_with(&scene, Some(Shading::Gouraud));
+    let frame = common::frame_as(&scene, Shading::Gouraud);
     let (mesh, m) = (&scene.objects[0].mesh, &scene.materials[0]);
     let vp = scene.camera.view_projection(120.0 / 90.0);
     let screen = |p: Vec3| {
@@ -257,7 +251,7 @@ fn screen_space_gouraud_matches_the_lectures_recurrences() {
     assert!(checked > 100, "checked {checked} pixels");
     // And it is not the perspective-correct result (the test would be vacuous otherwise).
     scene.render.interpolation = Interpolation::Perspective;
-    let persp = render_with(&scene, Some(Shading::Gouraud));
+    let persp = common::frame_as(&scene, Shading::Gouraud);
     let diff = frame
         .pixels()
         .iter()
@@ -273,7 +267,7 @@ fn flat_is_one_intensity_per_polygon_at_its_centroid() {
         [(quad(), Vec3::new(0.3, 0.4, 3.2)), (sphere(16, 8), Vec3::new(0.5, 0.8, 3.5))]
     {
         let scene = scene_with(mesh, 120, 90, eye);
-        let frame = render_with(&scene, Some(Shading::Flat));
+        let frame = common::frame_as(&scene, Shading::Flat);
         let (mesh, m) = (&scene.objects[0].mesh, &scene.materials[0]);
         for (col, row, k, _, _) in samples(&scene, 5, 0.02) {
             let poly = mesh.triangle_polygon[k] as usize;
@@ -314,8 +308,8 @@ fn fast_phong_error(segments: u32, rings: u32, n_s: f32, width: u32) -> (f32, f3
     let height = width * 3 / 4;
     let mut scene = scene_with(sphere(segments, rings), width, height, Vec3::new(0.4, 0.6, 3.0));
     scene.materials[0].n_s = n_s;
-    let exact = render_with(&scene, Some(Shading::Phong));
-    let fast = render_with(&scene, Some(Shading::FastPhong));
+    let exact = common::frame_as(&scene, Shading::Phong);
+    let fast = common::frame_as(&scene, Shading::FastPhong);
     let depths = exact.depths();
     let errs: Vec<f32> = exact
         .pixels()

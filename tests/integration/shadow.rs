@@ -11,12 +11,13 @@ use common::ray;
 use glam::{Mat4, Vec3};
 use illum::lighting::attenuation::Attenuation;
 use illum::lighting::spot::{LightFrame, WarnSpot};
+use illum::lighting::ShadowSettings;
 use illum::lighting::{Illumination, Light, Material, Rgb};
 use illum::mesh::primitives::{cube, plane};
 use illum::mesh::Mesh;
 use illum::raster::Frame;
-use illum::scene::{Camera, ImageSettings, Object, Scene, ShadowSettings};
-use illum::shade::{render_with, render_with_maps, render_with_options, RenderOptions, Shading};
+use illum::scene::{Camera, ImageSettings, Object, Scene, Shading};
+use illum::shade::PixelPath;
 use illum::shadow::{MapKind, ShadowMaps};
 
 const LEVEL: f32 = 1.0 / 255.0;
@@ -32,15 +33,7 @@ fn material() -> Material {
 }
 
 fn object(name: &str, mesh: Mesh) -> Object {
-    Object {
-        name: name.into(),
-        mesh,
-        material: 0,
-        shading: None,
-        back_faces: None,
-        cast_shadows: true,
-        receive_shadows: true,
-    }
+    Object::new(name, mesh, 0)
 }
 
 /// The floor `[−4, 4]²` at `y = 0` with `subdivisions²` quads.
@@ -58,25 +51,25 @@ fn block(centre: Vec3, half: f32) -> Object {
 }
 
 fn spot(position: Vec3, axis: Vec3, cone_deg: f32) -> Light {
-    Light::Spot {
+    Light::spot(
         position,
-        intensity: Rgb::splat(0.8),
-        attenuation: Attenuation::NONE,
-        warn: WarnSpot {
+        Rgb::splat(0.8),
+        Attenuation::NONE,
+        WarnSpot {
             frame: LightFrame::new(axis),
             exponent: 0.0,
             cos_cone: Some(cone_deg.to_radians().cos()),
             flaps: None,
         },
-    }
+    )
 }
 
 fn point(position: Vec3) -> Light {
-    Light::Point { position, intensity: Rgb::splat(0.8), attenuation: Attenuation::NONE }
+    Light::point(position, Rgb::splat(0.8), Attenuation::NONE)
 }
 
 fn directional(direction: Vec3) -> Light {
-    Light::Directional { direction: direction.normalize(), intensity: Rgb::splat(0.8) }
+    Light::directional(direction.normalize(), Rgb::splat(0.8))
 }
 
 /// A top-down view of the floor (`size²` pixels), one light with shadows `settings`.
@@ -93,18 +86,17 @@ fn scene(light: Light, settings: ShadowSettings, objects: Vec<Object>, size: u32
         },
         illumination: Illumination {
             i_a: Rgb::splat(I_A),
-            lights: vec![light],
+            lights: vec![light.with_shadow(settings)],
             form: Default::default(),
         },
         materials: vec![material()],
         objects,
-        shadows: vec![settings],
         ..Scene::default()
     }
 }
 
 fn shadows_on() -> ShadowSettings {
-    ShadowSettings { enabled: true, ..ShadowSettings::default() }
+    ShadowSettings::on()
 }
 
 /// Where pixel `(col, row)`'s centre ray meets the floor `y = 0`.
@@ -140,7 +132,7 @@ fn close(a: Rgb, b: Rgb, tol: f32) -> bool {
 /// visibility and in the image of `method`.
 fn check_points(s: &Scene, method: Shading, occluded: &[Vec3], lit: &[Vec3]) {
     let maps = ShadowMaps::build(s);
-    let frame = render_with_maps(s, Some(method), &maps);
+    let frame = common::frame_with(&s.with_shading(method), &maps, PixelPath::Wide);
     for (points, dark) in [(occluded, true), (lit, false)] {
         for &p in points {
             let (col, row) = pixel_of(s, p);
@@ -225,12 +217,13 @@ fn every_shading_method_shows_the_shadow() {
     let objects = vec![floor(32), block(Vec3::new(0.0, 1.5, 0.0), 0.35)];
     let s = scene(light, shadows_on(), objects, 200);
     for method in Shading::ALL {
-        let frame = render_with(&s, Some(method));
+        let frame = common::frame_as(&s, method);
         let (col, row) = pixel_of(&s, Vec3::new(1.2, 0.0, 0.01));
         let dark = frame.at(col, row);
         assert!(close(dark, ambient(&s), 2.0 * LEVEL), "{method:?}: {dark} not dark");
         // Lit: as the same method renders it without shadows.
-        let unshadowed = render_with_maps(&s, Some(method), &ShadowMaps::none());
+        let unshadowed =
+            common::frame_with(&s.with_shading(method), &ShadowMaps::none(), PixelPath::Wide);
         let (col, row) = pixel_of(&s, Vec3::new(-0.8, 0.0, 0.6));
         let (got, lit) = (frame.at(col, row), unshadowed.at(col, row));
         assert!(close(got, lit, LEVEL) && lit.x > 0.3, "{method:?}: {got} not lit ({lit})");
@@ -250,8 +243,9 @@ fn grazing_lights() -> [Light; 3] {
 /// more than one level, and the largest difference.
 fn acne(light: &Light, settings: ShadowSettings) -> (usize, f32) {
     let s = scene(light.clone(), settings, vec![floor(16)], 160);
-    let with = render_with(&s, Some(Shading::Phong));
-    let without = render_with_maps(&s, Some(Shading::Phong), &ShadowMaps::none());
+    let with = common::frame_as(&s, Shading::Phong);
+    let without =
+        common::frame_with(&s.with_shading(Shading::Phong), &ShadowMaps::none(), PixelPath::Wide);
     let d: Vec<f32> = (with.pixels().iter().zip(without.pixels()))
         .map(|(a, b)| (*a - b).abs().max_element())
         .collect();
@@ -335,7 +329,7 @@ fn a_cube_on_the_floor_shadows_it_from_its_base_no_peter_panning() {
             let settings = ShadowSettings { map_size: 256, pcf, ..shadows_on() };
             let s = beside(scene(light.clone(), settings, cube_on_floor(), 640));
             let maps = ShadowMaps::build(&s);
-            let frame = render_with_maps(&s, Some(Shading::Phong), &maps);
+            let frame = common::frame_with(&s.with_shading(Shading::Phong), &maps, PixelPath::Wide);
             let texel = texel_on_floor(&maps, Vec3::new(0.5, 0.0, 0.0), down.normalize().y.abs());
             let gap = shadow_gap(&s, &frame).expect("no shadow found beside the cube");
             assert!(gap <= texel, "{light:?} pcf {pcf}: gap {gap} wider than a texel {texel}");
@@ -352,7 +346,7 @@ fn the_gap_measure_sees_peter_panning_from_an_excessive_bias() {
     let objects = vec![floor(4), block(Vec3::new(0.0, 0.5, 0.0), 0.5)];
     let s = beside(scene(directional(down), settings, objects, 400));
     let maps = ShadowMaps::build(&s);
-    let frame = render_with_maps(&s, Some(Shading::Phong), &maps);
+    let frame = common::frame_with(&s.with_shading(Shading::Phong), &maps, PixelPath::Wide);
     let texel = texel_on_floor(&maps, Vec3::new(0.5, 0.0, 0.0), down.normalize().y.abs());
     assert!(shadow_gap(&s, &frame).is_none_or(|gap| gap > 4.0 * texel));
 }
@@ -365,15 +359,14 @@ fn objects_that_do_not_cast_or_receive_are_left_out() {
     let (col, row) = pixel_of(&s, Vec3::ZERO);
     let lit = unshadowed(&s, floor_point(&s, col, row));
     s.objects[1].cast_shadows = false;
-    assert!(close(render_with(&s, None).at(col, row), lit, 2.0 * LEVEL), "non-caster casts");
+    assert!(close(common::frame(&s).at(col, row), lit, 2.0 * LEVEL), "non-caster casts");
     s.objects[1].cast_shadows = true;
     s.objects[0].receive_shadows = false;
-    assert!(close(render_with(&s, None).at(col, row), lit, 2.0 * LEVEL), "non-receiver dark");
+    assert!(close(common::frame(&s).at(col, row), lit, 2.0 * LEVEL), "non-receiver dark");
     s.objects[0].receive_shadows = true;
-    s.shadows[0].enabled = false;
+    s.illumination.lights[0].shadow.enabled = false;
     assert!(ShadowMaps::build(&s).is_empty());
-    s.shadows.clear(); // fewer settings than lights: no shadows, no panic
-    assert!(close(render_with(&s, None).at(col, row), lit, 2.0 * LEVEL), "disabled light");
+    assert!(close(common::frame(&s).at(col, row), lit, 2.0 * LEVEL), "disabled light");
 }
 
 #[test]
@@ -415,7 +408,7 @@ fn lights_at_or_among_the_geometry_do_not_panic() {
             assert!((0.0..=1.0).contains(&v), "{light:?} at {p}: {v}");
             assert!((0.0..=1.0).contains(&maps.visibility(0, p, Vec3::ZERO)));
         }
-        let frame = render_with_maps(&s, None, &maps);
+        let frame = common::frame_with(&s, &maps, PixelPath::Wide);
         assert!(frame.pixels().iter().all(|p| p.is_finite()), "{light:?}");
     }
     let degenerate = Mesh {
@@ -425,7 +418,7 @@ fn lights_at_or_among_the_geometry_do_not_panic() {
         ..Mesh::default()
     };
     let s = scene(directional(-Vec3::Y), shadows_on(), vec![object("dot", degenerate)], 32);
-    assert!(render_with(&s, None).pixels().iter().all(|p| p.is_finite()));
+    assert!(common::frame(&s).pixels().iter().all(|p| p.is_finite()));
 }
 
 #[test]
@@ -438,11 +431,10 @@ fn shadow_maps_are_dumped_as_png_files() {
         floating_block(),
         32,
     );
-    s.illumination.lights.push(point(Vec3::new(0.0, 3.0, 0.0)));
-    s.shadows.push(ShadowSettings { map_size: 32, ..shadows_on() });
+    let second = point(Vec3::new(0.0, 3.0, 0.0));
+    s.illumination.lights.push(second.with_shadow(ShadowSettings { map_size: 32, ..shadows_on() }));
     let dir = std::env::temp_dir().join(format!("illum-shadow-dump-{}", std::process::id()));
-    let options = RenderOptions { dump_shadow_maps: Some(dir.clone()), ..Default::default() };
-    render_with_options(&s, &options).unwrap();
+    illum::shadow::dump::dump(&ShadowMaps::build(&s), &dir).unwrap();
     let mut names: Vec<String> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -462,9 +454,8 @@ fn shadow_maps_are_dumped_as_png_files() {
     // An unwritable directory is an error naming it, not a panic.
     let blocked = std::env::temp_dir().join(format!("illum-shadow-file-{}", std::process::id()));
     std::fs::write(&blocked, b"a file").unwrap();
-    let options =
-        RenderOptions { dump_shadow_maps: Some(blocked.join("maps")), ..Default::default() };
-    let e = render_with_options(&s, &options).unwrap_err().to_string();
+    let e = illum::shadow::dump::dump(&ShadowMaps::build(&s), &blocked.join("maps"));
+    let e = e.unwrap_err().to_string();
     assert!(e.contains("illum-shadow-file"), "{e}");
     std::fs::remove_file(&blocked).unwrap();
 }

@@ -194,8 +194,8 @@ fn spectral_surface_equals_per_wavelength_model() {
     let illum = Illumination {
         i_a: Vec3::splat(0.1),
         lights: vec![
-            Light::Point { position: point, intensity: Vec3::ONE, attenuation },
-            Light::Directional { direction, intensity: Vec3::ONE },
+            Light::point(point, Vec3::ONE, attenuation),
+            Light::directional(direction, Vec3::ONE),
         ],
         ..Default::default()
     };

@@ -10,12 +10,12 @@ use illum::lighting::attenuation::Attenuation;
 use illum::lighting::colour::SurfaceColour;
 use illum::lighting::fresnel;
 use illum::lighting::spot::{LightFrame, WarnSpot};
-use illum::lighting::{Light, Material, ReflectionModel, Rgb};
-use illum::scene::{Camera, Object, Scene};
+use illum::lighting::{Light, Material, ReflectionModel, Rgb, ShadowSettings};
+use illum::scene::{Camera, Object, Scene, TraceSettings};
 use illum::trace::bvh::Bvh;
 use illum::trace::refract::{critical_angle, snell, transmit};
 use illum::trace::triangle::Triangle;
-use illum::trace::{self, Ray, TraceOptions, Tracer};
+use illum::trace::{self, Ray, Tracer};
 use proptest::prelude::*;
 
 /// One 8-bit output level.
@@ -147,7 +147,7 @@ fn glass_slab_shifts_a_ray_parallel_to_itself() {
             glass(eta, 0.0),
         )],
     );
-    let tracer = Tracer::new(&s, &TraceOptions::default());
+    let tracer = Tracer::new(&s).unwrap();
     for deg in [0.0f32, 20.0, 45.0, 70.0] {
         let theta = deg.to_radians();
         let dir = Vec3::new(theta.sin(), -theta.cos(), 0.0);
@@ -190,7 +190,7 @@ fn ball_lens_paraxial_focus() {
         vec![],
         vec![(object("ball", sphere(Vec3::ZERO, radius, 256, 128), 0), glass(eta, 0.0))],
     );
-    let tracer = Tracer::new(&s, &TraceOptions::default());
+    let tracer = Tracer::new(&s).unwrap();
     for h in [0.02f32, 0.05] {
         // Off the mesh's meridians and equator, so not along triangle edges.
         let start = Vec3::new(h * 0.3f32.cos(), h * 0.3f32.sin(), 5.0);
@@ -212,7 +212,7 @@ fn total_internal_reflection_inside_a_slab() {
             glass(1.5, 0.0),
         )],
     );
-    let tracer = Tracer::new(&s, &TraceOptions::default());
+    let tracer = Tracer::new(&s).unwrap();
     let dir = Vec3::new(60f32.to_radians().sin(), 60f32.to_radians().cos(), 0.0); // 60° > θ_c ≈ 41.8°
     let path = tracer.refraction_path(Ray::new(Vec3::new(0.0, -1.0, 0.0), dir), 2);
     assert!(close(path[1].dir, Vec3::new(dir.x, -dir.y, 0.0), 1e-5), "{}", path[1].dir);
@@ -280,7 +280,7 @@ fn hit_sphere(ray: &Ray, centre: Vec3, r: f32) -> Option<Vec3> {
 
 #[test]
 fn diffuse_sphere_matches_the_local_model() {
-    let light = point_light(Vec3::new(3.0, 4.0, 5.0), 0.9);
+    let light = point_light(Vec3::new(3.0, 4.0, 5.0), 0.9).with_shadow(ShadowSettings::default());
     let colour = SurfaceColour::PerChannel {
         k_a: Rgb::new(0.1, 0.05, 0.05),
         k_d: Rgb::new(0.7, 0.4, 0.2),
@@ -293,7 +293,7 @@ fn diffuse_sphere_matches_the_local_model() {
         vec![light],
         vec![(object("ball", sphere(Vec3::ZERO, 1.0, 128, 64), 0), m.clone())],
     );
-    let img = trace::render(&s, &TraceOptions::default()).unwrap();
+    let img = trace::render(&s, false).unwrap();
     write_png("diffuse-sphere.png", &s, &img);
     let mut checked = 0;
     for row in (2..72).step_by(5) {
@@ -366,17 +366,12 @@ fn shadowed_point_is_dark_and_lit_point_is_lit_for_each_light_kind() {
     };
     let lights = [
         point_light(above, 0.8),
-        Light::Directional { direction: -Vec3::Y, intensity: Rgb::splat(0.8) },
-        Light::Spot {
-            position: above,
-            intensity: Rgb::splat(0.8),
-            attenuation: Attenuation::NONE,
-            warn: spot,
-        },
+        Light::directional(-Vec3::Y, Rgb::splat(0.8)),
+        Light::spot(above, Rgb::splat(0.8), Attenuation::NONE, spot),
     ];
     for light in lights {
-        let s = shadow_scene(light.clone());
-        let img = trace::render(&s, &TraceOptions::default()).unwrap();
+        let s = shadow_scene(light.clone().with_shadow(ShadowSettings::on()));
+        let img = trace::render(&s, false).unwrap();
         let floor = &s.materials[0];
         let (col, row, p) = floor_pixel(&s, Vec3::ZERO);
         let ambient = floor.k_a * s.illumination.i_a;
@@ -420,7 +415,7 @@ fn lens_scene(eta: f32) -> Scene {
 #[test]
 fn glass_sphere_inverts_the_background() {
     let s = lens_scene(1.5);
-    let img = trace::render(&s, &TraceOptions::default()).unwrap();
+    let img = trace::render(&s, false).unwrap();
     write_png("glass-sphere-inverts.png", &s, &img);
     let (above, below) = (px(&s, &img, 32, 26), px(&s, &img, 32, 37));
     // Outside the ball the backdrop is upright; through it, inverted.
@@ -430,7 +425,7 @@ fn glass_sphere_inverts_the_background() {
     assert!(below.x > 0.5 && below.z < 0.1, "below the centre sees red: {below}");
     // Without the lens (η = 1) the view through the ball is upright.
     let s = lens_scene(1.0);
-    let img = trace::render(&s, &TraceOptions::default()).unwrap();
+    let img = trace::render(&s, false).unwrap();
     assert!(px(&s, &img, 32, 26).x > 0.5 && px(&s, &img, 32, 37).z > 0.5);
 }
 
@@ -472,20 +467,24 @@ fn variance(s: &Scene, img: &[Rgb], cols: std::ops::Range<u32>, rows: std::ops::
 
 #[test]
 fn frosted_glass_with_zero_roughness_equals_clear_glass() {
-    let options = |frosted_samples| TraceOptions { frosted_samples, ..TraceOptions::default() };
+    let frosted = |s: &Scene, frosted_samples| {
+        let mut s = s.clone();
+        s.trace.frosted_samples = frosted_samples;
+        trace::render(&s, false).unwrap()
+    };
     let s = checker_scene(-2.0, pane(0.0));
-    let clear = trace::render(&s, &options(1)).unwrap();
+    let clear = frosted(&s, 1);
     write_png("pane-clear.png", &s, &clear);
-    assert_eq!(trace::render(&s, &options(16)).unwrap(), clear);
+    assert_eq!(frosted(&s, 16), clear);
     // The cone sampler itself converges to the clear direction.
     let s_tiny = checker_scene(-2.0, pane(1e-6));
-    let tiny = trace::render(&s_tiny, &options(8)).unwrap();
+    let tiny = frosted(&s_tiny, 8);
     let worst =
         tiny.iter().zip(&clear).map(|(a, b)| (*a - *b).abs().max_element()).fold(0.0, f32::max);
     assert!(worst <= ONE_LEVEL, "roughness 1e-6 differs from clear by {worst}");
     // A real roughness blurs the checkerboard behind the pane, and only there.
     let s_rough = checker_scene(-2.0, pane(0.25));
-    let frosted = trace::render(&s_rough, &options(32)).unwrap();
+    let frosted = frosted(&s_rough, 32);
     write_png("pane-frosted.png", &s_rough, &frosted);
     let (v_clear, v_frosted) =
         (variance(&s, &clear, 36..60, 24..40), variance(&s, &frosted, 36..60, 24..40));
@@ -496,14 +495,14 @@ fn frosted_glass_with_zero_roughness_equals_clear_glass() {
 #[test]
 fn glass_sphere_in_front_of_a_checkerboard() {
     let ball = |eta| (object("ball", sphere(Vec3::ZERO, 1.0, 96, 48), 0), glass(eta, 0.0));
-    let s = checker_scene(-8.0, ball(1.5));
-    let img = trace::render(&s, &TraceOptions { samples: 3, ..TraceOptions::default() }).unwrap();
+    let supersampled = |mut s: Scene| {
+        s.trace.samples = 3;
+        let img = trace::render(&s, false).unwrap();
+        (s, img)
+    };
+    let (s, img) = supersampled(checker_scene(-8.0, ball(1.5)));
     write_png("glass-sphere-checkerboard.png", &s, &img);
-    let plain = trace::render(
-        &checker_scene(-8.0, ball(1.0)),
-        &TraceOptions { samples: 3, ..TraceOptions::default() },
-    )
-    .unwrap();
+    let (_, plain) = supersampled(checker_scene(-8.0, ball(1.0)));
     // Away from the ball the two images agree; through it the lens changes the view but
     // still shows both colours of the (shrunken, inverted) board.
     assert_eq!(px(&s, &img, 4, 4), px(&s, &plain, 4, 4));
@@ -552,7 +551,7 @@ fn mirror_reflection_weighted_by_fresnel() {
         (mirror(0.9, true, 1.0), |c| 0.9 + 0.1 * (1.0 - c).powi(5)),
     ] {
         let s = mirror_scene(m, e);
-        let img = trace::render(&s, &TraceOptions::default()).unwrap();
+        let img = trace::render(&s, false).unwrap();
         for (col, row) in [(24, 16), (40, 8), (2, 30), (0, 0)] {
             let cos = pixel_ray(&s, col, row).dir.dot(-Vec3::Z);
             let (got, expected) = (px(&s, &img, col, row).x, w(cos) * e);
@@ -560,8 +559,9 @@ fn mirror_reflection_weighted_by_fresnel() {
         }
         // Reflection grows toward grazing (the corner pixel is the most oblique).
         assert!(px(&s, &img, 0, 0).x >= px(&s, &img, 24, 16).x);
-        let local_only =
-            trace::render(&s, &TraceOptions { max_depth: 0, ..TraceOptions::default() }).unwrap();
+        let mut local = s.clone();
+        local.trace.max_depth = 0;
+        let local_only = trace::render(&local, false).unwrap();
         assert_eq!(px(&s, &local_only, 24, 16), Rgb::ZERO);
     }
 }
@@ -580,7 +580,7 @@ fn transparency_blend_and_transparent_shadows() {
     };
     let mut s = mirror_scene(sheet.clone(), 2.0);
     s.objects[0].mesh.transform(glam::Mat4::from_translation(Vec3::new(0.0, 0.0, -20.0)));
-    let img = trace::render(&s, &TraceOptions::default()).unwrap();
+    let img = trace::render(&s, false).unwrap();
     let expected = 0.4 * Rgb::splat(0.2) + 0.6 * t_f * 2.0;
     assert!(close(px(&s, &img, 24, 16), expected, 1e-5), "{} vs {expected}", px(&s, &img, 24, 16));
     // The same sheet between a light and the floor passes k_t · mean(t_f) of the light.
@@ -592,7 +592,7 @@ fn transparency_blend_and_transparent_shadows() {
         Vec3::new(-1.0, 1.5, -1.0),
     );
     s.materials[1] = sheet;
-    let img = trace::render(&s, &TraceOptions::default()).unwrap();
+    let img = trace::render(&s, false).unwrap();
     let (col, row, p) = floor_pixel(&s, Vec3::new(0.2, 0.0, 0.1));
     let floor = &s.materials[0];
     let (ambient, direct) = (
@@ -622,19 +622,17 @@ fn rays_are_counted() {
         vec![(object("floor", floor, 0), matte("f", Rgb::ONE, Rgb::ZERO))],
     );
     for n in [1u32, 3] {
-        let (img, counts) = trace::render_counted(
-            &s,
-            &TraceOptions { samples: n, ..TraceOptions::default() },
-            20,
-            10,
-        )
-        .unwrap();
+        let mut s = s.clone();
+        s.trace.samples = n;
+        let (img, counts) = trace::render_counted(&s, false).unwrap();
         assert_eq!(img.len(), 200);
         assert_eq!(counts.primary, 200 * (n * n) as u64);
         assert_eq!(counts.shadow, counts.primary, "every sample hits the lit floor");
         assert_eq!(counts.secondary, 0);
     }
-    let bench = trace::bench_rays(&s, 40, 30).unwrap();
+    let mut s = s.clone();
+    (s.image.width, s.image.height) = (40, 30);
+    let bench = trace::bench_rays(&s).unwrap();
     assert_eq!((bench.rays.primary, bench.rays.shadow), (1200, 1200));
     assert!(bench.seconds > 0.0 && bench.primary_shadow_per_second() > 0.0);
 }
@@ -642,39 +640,37 @@ fn rays_are_counted() {
 #[test]
 fn bad_values_are_clear_errors() {
     let base = shadow_scene(point_light(Vec3::Y, 1.0));
-    let err = |s: &Scene, o: &TraceOptions| trace::render(s, o).unwrap_err().to_string();
-    let ok = TraceOptions::default();
+    let err = |s: &Scene| trace::render(s, false).unwrap_err().to_string();
     let mut s = base.clone();
     s.materials[1].eta = 0.0;
-    assert!(err(&s, &ok).contains("material 'ball': eta = 0"), "{}", err(&s, &ok));
+    assert_eq!(err(&s), "material 'ball': eta: must be in (0, inf), got 0");
     s.materials[1].eta = -1.5;
-    assert!(err(&s, &ok).contains("eta = -1.5 must be > 0"));
+    assert!(err(&s).contains("eta: must be in (0, inf), got -1.5"), "{}", err(&s));
     let mut s = base.clone();
     s.materials[0].k_t = 1.5;
-    assert!(err(&s, &ok).contains("material 'floor': k_t = 1.5 must be in [0, 1]"));
+    assert_eq!(err(&s), "material 'floor': kt: must be in [0, 1], got 1.5");
     s.materials[0].k_t = -0.1;
-    assert!(err(&s, &ok).contains("k_t = -0.1"));
-    let deep = TraceOptions { max_depth: trace::MAX_DEPTH_LIMIT + 1, ..ok.clone() };
-    assert!(err(&base, &deep).contains("max_depth = 65: beyond the limit 64"));
-    assert!(trace::render(
-        &base,
-        &TraceOptions { max_depth: trace::MAX_DEPTH_LIMIT, ..ok.clone() }
-    )
-    .is_ok());
+    assert!(err(&s).contains("got -0.1"));
+    let mut deep = base.clone();
+    deep.trace.max_depth = TraceSettings::MAX_DEPTHS.end() + 1;
+    assert_eq!(err(&deep), "trace.max_depth: must be in 0..=64, got 65");
+    deep.trace.max_depth = *TraceSettings::MAX_DEPTHS.end();
+    assert!(trace::render(&deep, false).is_ok());
     for samples in [0, 17] {
-        let e = err(&base, &TraceOptions { samples, ..ok.clone() });
-        assert!(e.contains(&format!("samples = {samples}: must be 1 to 16")), "{e}");
+        let mut s = base.clone();
+        s.trace.samples = samples;
+        assert_eq!(err(&s), format!("trace.samples: must be in 1..=16, got {samples}"));
     }
     let mut s = base.clone();
     s.objects[0].material = 7;
-    assert!(err(&s, &ok).contains("object 'floor': material index 7 out of range"));
+    assert!(err(&s).contains("object 'floor': material index 7 out of range"));
 }
 
 #[test]
 fn tracer_agrees_with_the_rasterizer_pixel_for_pixel() {
     // One lit sphere, nothing to cast shadows: both renderers evaluate the same model with
     // Phong-interpolated normals at the same pixel centres.
-    let light = point_light(Vec3::new(3.0, 4.0, 5.0), 0.9);
+    let light = point_light(Vec3::new(3.0, 4.0, 5.0), 0.9).with_shadow(ShadowSettings::default());
     let colour = SurfaceColour::PerChannel {
         k_a: Rgb::new(0.1, 0.05, 0.05),
         k_d: Rgb::new(0.7, 0.4, 0.2),
@@ -687,8 +683,8 @@ fn tracer_agrees_with_the_rasterizer_pixel_for_pixel() {
         vec![light],
         vec![(ball, Material::new("plastic", colour, 20.0))],
     );
-    let traced = trace::render(&s, &TraceOptions::default()).unwrap();
-    let raster = illum::shade::render::render(&s);
+    let traced = trace::render(&s, false).unwrap();
+    let raster = crate::common::frame(&s);
     let (mut inside, mut edge_mismatch) = (0, 0);
     for row in 0..90 {
         for col in 0..120 {

@@ -5,13 +5,14 @@
 //! (two-sided: its back wall shows through its front), `k_t = 1` (invisible), and a lit
 //! transparent surface whose `I_refl` is the illumination model.
 
+use crate::common;
 use glam::{Mat4, Vec3};
 use illum::lighting::attenuation::Attenuation;
 use illum::lighting::{Illumination, Light, Material, ReflectionModel, Rgb};
 use illum::mesh::primitives::{cube, plane};
 use illum::mesh::Mesh;
+use illum::scene::Shading;
 use illum::scene::{Camera, ImageSettings, Object, Scene};
-use illum::shade::{render_with, Shading};
 
 const SIZE: u32 = 64;
 const BACKGROUND: Rgb = Rgb::new(0.1, 0.2, 0.3);
@@ -32,15 +33,8 @@ fn constant(c: Rgb, k_t: f32) -> Material {
 }
 
 fn object(mesh: Mesh, material: usize) -> Object {
-    Object {
-        name: format!("object {material}"),
-        mesh,
-        material,
-        shading: None,
-        back_faces: None,
-        cast_shadows: false,
-        receive_shadows: false,
-    }
+    let name = format!("object {material}");
+    Object { cast_shadows: false, receive_shadows: false, ..Object::new(&name, mesh, material) }
 }
 
 /// The camera at z = 5 looking down −Z; `items` are (mesh, material) in submission order.
@@ -51,11 +45,11 @@ fn scene(items: Vec<(Mesh, Material)>) -> Scene {
         camera: Camera { eye: Vec3::new(0.0, 0.0, 5.0), target: Vec3::ZERO, ..Camera::default() },
         illumination: Illumination {
             i_a: Rgb::splat(0.3),
-            lights: vec![Light::Point {
-                position: Vec3::new(2.0, 3.0, 6.0),
-                intensity: Rgb::splat(0.8),
-                attenuation: Attenuation::NONE,
-            }],
+            lights: vec![Light::point(
+                Vec3::new(2.0, 3.0, 6.0),
+                Rgb::splat(0.8),
+                Attenuation::NONE,
+            )],
             form: Default::default(),
         },
         materials,
@@ -68,7 +62,7 @@ fn scene(items: Vec<(Mesh, Material)>) -> Scene {
 /// up to Gouraud's rounding in interpolating a constant).
 fn centre(scene: &Scene) -> Rgb {
     let values: Vec<Rgb> =
-        Shading::ALL.iter().map(|&m| render_with(scene, Some(m)).at(SIZE / 2, SIZE / 2)).collect();
+        Shading::ALL.iter().map(|&m| common::frame_as(scene, m).at(SIZE / 2, SIZE / 2)).collect();
     let agree = values.windows(2).all(|w| (w[0] - w[1]).abs().max_element() < 1e-6);
     assert!(agree, "methods differ: {values:?}");
     values[0]
@@ -182,7 +176,7 @@ fn a_lit_transparent_surface_reflects_by_the_model() {
     let p = Vec3::ZERO;
     let v = (s.camera.eye - p).normalize();
     let i_refl = s.illumination.eval(&m, p, Vec3::Z, v);
-    let got = render_with(&s, Some(Shading::Phong)).at(SIZE / 2, SIZE / 2);
+    let got = common::frame_as(&s, Shading::Phong).at(SIZE / 2, SIZE / 2);
     let expected = blend(BACKGROUND, &[(i_refl, m.k_t)]);
     assert!((got - expected).abs().max_element() < 2e-3, "{got} vs {expected}");
 }

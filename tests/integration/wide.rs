@@ -13,14 +13,16 @@
 //! comparison that those ulps flip (see `assert_wide_matches_scalar`). Measured on the
 //! scenes below (`cargo test --release --test integration wide:: -- --nocapture`): at most 1e-5.
 
+use crate::common;
 use glam::Vec3;
-use illum::cli::bench::sphere_scene;
+use illum::bench::scenes::sphere_scene;
 use illum::lighting::attenuation::Attenuation;
 use illum::lighting::pow_table::PowTable;
 use illum::lighting::spot::{Flaps, LightFrame, Range, WarnSpot};
 use illum::lighting::{FastSurface, Illumination, Light, Material, Rgb, SpecularForm};
+use illum::scene::Shading;
 use illum::scene::{self, Scene};
-use illum::shade::{render_scalar, render_with_maps, Shading};
+use illum::shade::PixelPath;
 use illum::shadow::ShadowMaps;
 use illum::simd::{F32s, Mask, Vec3s, LANES};
 use proptest::prelude::*;
@@ -32,26 +34,23 @@ use std::path::Path;
 fn lights(clamp: bool, exponent: f32, cone: bool, flaps: bool) -> Vec<Light> {
     let range = |min, max| Some(Range { min, max });
     vec![
-        Light::Point {
-            position: Vec3::new(1.5, 2.0, 1.0),
-            intensity: Rgb::new(1.0, 0.9, 0.8),
-            attenuation: Attenuation { a0: 0.3, a1: 0.1, a2: 0.2, clamp },
-        },
-        Light::Spot {
-            position: Vec3::new(-0.5, 1.5, 1.5),
-            intensity: Rgb::new(0.5, 0.6, 0.9),
-            attenuation: Attenuation { a0: 1.0, a1: 0.0, a2: 0.05, clamp: true },
-            warn: WarnSpot {
+        Light::point(
+            Vec3::new(1.5, 2.0, 1.0),
+            Rgb::new(1.0, 0.9, 0.8),
+            Attenuation { a0: 0.3, a1: 0.1, a2: 0.2, clamp },
+        ),
+        Light::spot(
+            Vec3::new(-0.5, 1.5, 1.5),
+            Rgb::new(0.5, 0.6, 0.9),
+            Attenuation { a0: 1.0, a1: 0.0, a2: 0.05, clamp: true },
+            WarnSpot {
                 frame: LightFrame::new(Vec3::new(0.3, -1.0, -1.0)),
                 exponent,
                 cos_cone: cone.then(|| 35f32.to_radians().cos()),
                 flaps: flaps.then_some(Flaps { x: range(-0.6, 0.8), y: None, z: range(0.5, 3.0) }),
             },
-        },
-        Light::Directional {
-            direction: Vec3::new(-0.2, -1.0, -0.3).normalize(),
-            intensity: Rgb::splat(0.3),
-        },
+        ),
+        Light::directional(Vec3::new(-0.2, -1.0, -0.3).normalize(), Rgb::splat(0.3)),
     ]
 }
 
@@ -140,8 +139,9 @@ fn assert_wide_matches_scalar(scene: &Scene, method: Shading, what: &str) {
 }
 
 fn compare_wide_and_scalar(scene: &Scene, method: Shading, maps: &ShadowMaps, what: &str) {
-    let wide = render_with_maps(scene, Some(method), maps);
-    let scalar = render_scalar(scene, Some(method), maps);
+    let scene = scene.with_shading(method);
+    let wide = common::frame_with(&scene, maps, PixelPath::Wide);
+    let scalar = common::frame_with(&scene, maps, PixelPath::Scalar);
     let (dw, ds) = (wide.depths(), scalar.depths());
     let same_depth = dw.iter().zip(&ds).all(|(a, b)| a.to_bits() == b.to_bits());
     assert!(same_depth, "{what} {method:?}: depths differ");

@@ -16,3 +16,28 @@ pub fn ray(scene: &Scene, col: u32, row: u32) -> (Vec3, Vec3) {
     let y = (1.0 - (row as f32 + 0.5) / h * 2.0) * t;
     (c.eye, (f + s * x + u * y).normalize())
 }
+
+/// The rasterizer's frame of `scene` (shadow maps built, the wide path).
+pub fn frame(scene: &Scene) -> illum::raster::Frame {
+    illum::shade::render(scene, &illum::shade::Request::default()).expect("a valid scene")
+}
+
+/// The rasterizer's frame of `scene` with every object shaded by `method`.
+pub fn frame_as(scene: &Scene, method: illum::scene::Shading) -> illum::raster::Frame {
+    frame(&scene.with_shading(method))
+}
+
+/// The rasterizer's frame of `scene` with the given shadow maps and path.
+pub fn frame_with(
+    scene: &Scene,
+    maps: &illum::shadow::ShadowMaps,
+    path: illum::shade::PixelPath,
+) -> illum::raster::Frame {
+    let request = illum::shade::Request { maps: Some(maps), path };
+    illum::shade::render(scene, &request).expect("a valid scene")
+}
+
+/// The ray tracer's image of `scene` with its own `[trace]` settings.
+pub fn traced(scene: &Scene) -> Vec<illum::lighting::Rgb> {
+    illum::trace::render(scene, false).expect("a valid scene")
+}

@@ -4,7 +4,7 @@
 use glam::Vec3;
 use illum::lighting::attenuation::Attenuation;
 use illum::lighting::colour::SurfaceColour;
-use illum::lighting::{Illumination, Light, Material, ReflectionModel, Rgb};
+use illum::lighting::{Illumination, Light, Material, ReflectionModel, Rgb, ShadowSettings};
 use illum::mesh::{Mesh, Polygon};
 use illum::output::{save, Image8};
 use illum::scene::{Camera, ImageSettings, Object, Scene};
@@ -101,15 +101,7 @@ pub fn glass(eta: f32, roughness: f32) -> Material {
 }
 
 pub fn object(name: &str, mesh: Mesh, material: usize) -> Object {
-    Object {
-        name: name.into(),
-        mesh,
-        material,
-        shading: None,
-        back_faces: None,
-        cast_shadows: true,
-        receive_shadows: true,
-    }
+    Object::new(name, mesh, material)
 }
 
 pub fn scene(
@@ -140,8 +132,9 @@ pub fn look(eye: Vec3, target: Vec3, fov_y: f32) -> Camera {
     Camera { eye, target, up: Vec3::Y, fov_y, near: 0.1, far: 100.0 }
 }
 
+/// A point light of intensity `i` casting shadows (shadow rays, in the tracer).
 pub fn point_light(position: Vec3, i: f32) -> Light {
-    Light::Point { position, intensity: Rgb::splat(i), attenuation: Attenuation::NONE }
+    Light::point(position, Rgb::splat(i), Attenuation::NONE).with_shadow(ShadowSettings::on())
 }
 
 pub fn write_png(name: &str, s: &Scene, pixels: &[Rgb]) {

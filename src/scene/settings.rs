@@ -1,0 +1,151 @@
+//! What a scene asks of the renderers: the surface-rendering method, the interpolation,
+//! the back-face rule, the renderer and the ray tracer's settings. Each setting is one
+//! type, read from scene files (serde), from the command line (clap) and by the renderers,
+//! with its default and its range written once, here.
+
+use crate::range::{int_within, SettingError};
+use serde::Deserialize;
+use std::ops::RangeInclusive;
+
+/// A surface-rendering method (`shading = ...`, `--shading`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Shading {
+    /// Constant intensity per polygon, evaluated at its centroid with its face normal.
+    Flat,
+    /// Intensities computed at the vertices and interpolated.
+    Gouraud,
+    /// Normals interpolated, the full model per pixel.
+    #[default]
+    Phong,
+    /// Bishop & Weimer's second-order Taylor expansion of Phong shading.
+    FastPhong,
+}
+
+impl Shading {
+    /// All four methods, in the lecture's order.
+    pub const ALL: [Shading; 4] =
+        [Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::FastPhong];
+
+    /// The name used in scene files and on the command line (`fast-phong`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Shading::Flat => "flat",
+            Shading::Gouraud => "gouraud",
+            Shading::Phong => "phong",
+            Shading::FastPhong => "fast-phong",
+        }
+    }
+}
+
+/// How Gouraud intensities are interpolated across a triangle (`interpolation = ...`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Interpolation {
+    /// Perspective-correct (linear in eye space).
+    #[default]
+    Perspective,
+    /// Linear in screen space, the lecture's edge-then-scanline recurrences.
+    Screen,
+}
+
+/// What happens to triangles facing away from the viewer (`back_faces = ...`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum BackFaces {
+    /// Cull on closed meshes, two-sided lighting on open ones.
+    #[default]
+    Auto,
+    /// Draw them with the normal flipped toward the viewer.
+    TwoSided,
+    /// Do not draw them.
+    Cull,
+}
+
+/// Which renderer draws the scene (`renderer = ...`, `--renderer`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Renderer {
+    /// The polygon rasterizer with the lecture's surface-rendering methods.
+    #[default]
+    Raster,
+    /// The ray tracer (reflection and Snell refraction).
+    Raytrace,
+}
+
+/// How the rasterizer renders, unless an object overrides it (`[render]`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RenderSettings {
+    /// The surface-rendering method.
+    pub shading: Shading,
+    /// Interpolation of Gouraud intensities: perspective-correct or screen-space.
+    pub interpolation: Interpolation,
+    /// What happens to back faces.
+    pub back_faces: BackFaces,
+    /// Fast Phong falls back to exact Phong on a triangle whose vertex normals differ by
+    /// more than this angle (degrees, in [`RenderSettings::MAX_ANGLES`]).
+    pub fast_phong_max_angle: f32,
+    /// The rasterizer or the ray tracer.
+    pub renderer: Renderer,
+}
+
+impl RenderSettings {
+    /// The range of `fast_phong_max_angle`, degrees.
+    pub const MAX_ANGLES: RangeInclusive<f32> = 0.0..=180.0;
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        RenderSettings {
+            shading: Shading::default(),
+            interpolation: Interpolation::default(),
+            back_faces: BackFaces::default(),
+            fast_phong_max_angle: 30.0,
+            renderer: Renderer::default(),
+        }
+    }
+}
+
+/// The ray tracer's settings (`[trace]`, and `--samples`, `--max-depth`, `--schlick`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TraceSettings {
+    /// Recursion depth limit: reflections and refractions along a path (0: the local
+    /// model with shadows only), in [`TraceSettings::MAX_DEPTHS`].
+    pub max_depth: u32,
+    /// `n` for `n × n` stratified samples per pixel, in [`TraceSettings::SAMPLES`].
+    pub samples: u32,
+    /// Directions averaged at the first frosted surface along a path, in
+    /// [`TraceSettings::FROSTED_SAMPLES`].
+    pub frosted_samples: u32,
+    /// Schlick's approximation instead of the exact Fresnel reflectance.
+    pub schlick: bool,
+}
+
+impl TraceSettings {
+    /// The range of `max_depth`.
+    pub const MAX_DEPTHS: RangeInclusive<u32> = 0..=64;
+    /// The range of `samples` (`n` of `n × n`).
+    pub const SAMPLES: RangeInclusive<u32> = 1..=16;
+    /// The range of `frosted_samples`.
+    pub const FROSTED_SAMPLES: RangeInclusive<u32> = 1..=1024;
+
+    /// Checks every value against its range; the error names the key.
+    pub fn check(&self) -> Result<(), SettingError> {
+        let keys = [
+            ("max_depth", self.max_depth, Self::MAX_DEPTHS),
+            ("samples", self.samples, Self::SAMPLES),
+            ("frosted_samples", self.frosted_samples, Self::FROSTED_SAMPLES),
+        ];
+        for (key, value, range) in keys {
+            int_within(key, value, range)?;
+        }
+        Ok(())
+    }
+}
+
+impl Default for TraceSettings {
+    fn default() -> Self {
+        TraceSettings { max_depth: 8, samples: 1, frosted_samples: 16, schlick: false }
+    }
+}

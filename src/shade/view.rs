@@ -1,0 +1,56 @@
+//! [`ObjectView`]: one object as every shader sees it in one frame — its mesh, its
+//! material's prepared model, the eye, its two-sidedness and the frame's shadow maps.
+
+use crate::lighting::{FastSurface, Rgb, Surface};
+use crate::mesh::Mesh;
+use crate::shadow::ShadowMaps;
+use glam::Vec3;
+
+/// One object as a shader sees it in one frame.
+pub struct ObjectView<'a> {
+    /// The world-space mesh.
+    pub mesh: &'a Mesh,
+    /// The illumination model prepared for the object's material.
+    pub surface: &'a Surface<'a>,
+    /// Its per-pixel evaluator (power tables), tested against `surface`.
+    pub fast: &'a FastSurface<'a>,
+    /// The eye position (world space), for the local viewer `V`.
+    pub eye: Vec3,
+    /// Whether back faces are lit with the normal flipped toward the viewer.
+    pub two_sided: bool,
+    /// The frame's shadow maps, if this object receives shadows and any light has one.
+    pub shadows: Option<&'a ShadowMaps>,
+}
+
+impl ObjectView<'_> {
+    /// The unit normals of the original triangle `id`'s vertices, flipped for a
+    /// back-facing triangle under two-sided lighting.
+    #[inline]
+    pub fn vertex_normals(&self, id: u32, front: bool) -> [Vec3; 3] {
+        let n = self.mesh.triangles[id as usize].map(|v| self.mesh.normals[v as usize]);
+        if !front && self.two_sided {
+            n.map(|n| -n)
+        } else {
+            n
+        }
+    }
+
+    /// The world positions of the original triangle `id`'s vertices.
+    #[inline]
+    pub fn vertex_positions(&self, id: u32) -> [Vec3; 3] {
+        self.mesh.triangles[id as usize].map(|v| self.mesh.positions[v as usize])
+    }
+
+    /// The model at `p` with unit normal `n`, seen from the eye.
+    #[inline(always)]
+    pub fn intensity(&self, p: Vec3, n: Vec3) -> Rgb {
+        self.fast.eval(p, n, (self.eye - p).normalize_or_zero())
+    }
+
+    /// As [`ObjectView::intensity`], each light `i`'s direct term scaled by
+    /// `visible(i, p)` (its shadow-map visibility).
+    #[inline(always)]
+    pub fn intensity_with(&self, p: Vec3, n: Vec3, visible: impl Fn(usize, Vec3) -> f32) -> Rgb {
+        self.fast.eval_with(p, n, (self.eye - p).normalize_or_zero(), visible)
+    }
+}
