@@ -2,16 +2,19 @@
 //! linked once rather than once per file. Run one area with a filter, e.g.
 //! `cargo test --test integration shading::`.
 
+mod cli;
 mod common;
 mod display;
 mod fast_surface;
 mod gallery_scenes;
 mod golden;
+mod jet;
 mod lighting;
 mod mesh;
 mod plot;
 mod raster;
 mod scene;
+mod scene_file;
 mod scene_spectral;
 mod shading;
 mod shadow;
