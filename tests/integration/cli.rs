@@ -7,7 +7,8 @@
 
 use illum::output::Image8;
 use illum::scene::load;
-use illum::shade::{render_scalar, render_with_maps};
+use crate::common;
+use illum::shade::PixelPath;
 use illum::shadow::ShadowMaps;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -508,8 +509,8 @@ fn the_scalar_flag_renders_through_the_scalar_reference() {
     let loaded = load(&scene).unwrap();
     let maps = ShadowMaps::build(&loaded);
     let bytes = |pixels: &[illum::lighting::Rgb]| Image8::from_linear(96, 72, pixels).data;
-    let scalar = bytes(&render_scalar(&loaded, None, &maps).pixels());
-    let wide = bytes(&render_with_maps(&loaded, None, &maps).pixels());
+    let scalar = bytes(&common::frame_with(&loaded, &maps, PixelPath::Scalar).pixels());
+    let wide = bytes(&common::frame_with(&loaded, &maps, PixelPath::Wide).pixels());
     assert!(scalar != wide, "the scene no longer tells the paths apart on this CPU");
     assert!(render(&dir, "scalar.png", &scene, &["--scalar"]).data == scalar, "--scalar");
     assert!(render(&dir, "wide.png", &scene, &[]).data == wide, "the default");
@@ -564,9 +565,9 @@ fn bad_values_exit_2_name_the_value_and_write_nothing() {
     let scene = scene_file(&dir, "scene.toml", &[]);
     let out_dir = dir.join("out");
     let cases: [(&[&str], &str); 16] = [
-        (&["--samples", "0", "--renderer", "raytrace"], "samples = 0"),
-        (&["--samples", "17", "--renderer", "raytrace"], "samples = 17"),
-        (&["--max-depth", "999", "--renderer", "raytrace"], "max_depth = 999"),
+        (&["--samples", "0", "--renderer", "raytrace"], "--samples: must be in 1..=16, got 0"),
+        (&["--samples", "17", "--renderer", "raytrace"], "--samples: must be in 1..=16, got 17"),
+        (&["--max-depth", "999", "--renderer", "raytrace"], "--max-depth: must be in 0..=64"),
         (&["--size", "0x5"], "0x5"),
         (&["--size", "64"], "--size"),
         (&["--size", "20000x10"], "20000x10"),
