@@ -83,10 +83,14 @@ pub struct RenderArgs {
     /// Write every light's shadow map (each face) as a PNG into this directory.
     #[arg(long, value_name = "DIR")]
     pub dump_shadow_maps: Option<PathBuf>,
-    /// Rasterize through the scalar path, one pixel at a time (the reference the SIMD path,
-    /// several pixels at once, is tested against); the same model and tables.
-    #[arg(long)]
+    /// Rasterize through the scalar path: one pixel at a time, the same model and power
+    /// tables as the default SIMD path (several pixels at once), which is tested against it.
+    #[arg(long, conflicts_with = "reference")]
     pub scalar: bool,
+    /// Rasterize through the reference path: one pixel at a time with every power
+    /// (`cos^n_s φ`, `cos^p γ`) by `powf` — the exact model through the same shaders.
+    #[arg(long)]
+    pub reference: bool,
 }
 
 impl RenderArgs {
@@ -145,7 +149,11 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     }
     let pixels = match renderer {
         Renderer::Raster => {
-            let path = if args.scalar { PixelPath::Scalar } else { PixelPath::Wide };
+            let path = match (args.scalar, args.reference) {
+                (_, true) => PixelPath::Reference,
+                (true, _) => PixelPath::Scalar,
+                _ => PixelPath::Wide,
+            };
             let request = Request { maps: Some(&maps), path };
             with_spinner("rasterizing", || render(&scene, &request))?.pixels()
         }

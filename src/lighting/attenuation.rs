@@ -1,6 +1,6 @@
 //! Intensity attenuation with distance.
 
-use crate::simd::F32s;
+use super::real::Real;
 
 /// The inverse linear-quadratic attenuation `f(d) = min(1, 1/(a0 + a1 d + a2 d²))`.
 ///
@@ -21,27 +21,29 @@ impl Attenuation {
     /// No attenuation: `f(d) = 1`.
     pub const NONE: Attenuation = Attenuation { a0: 1.0, a1: 0.0, a2: 0.0, clamp: true };
 
-    /// `f(d)` for a distance `d ≥ 0`.
-    #[inline]
-    pub fn eval(&self, d: f32) -> f32 {
-        let f = 1.0 / (self.a0 + self.a1 * d + self.a2 * d * d);
+    /// The denominator `a0 + a1 d + a2 d²`, increasing in `d ≥ 0`.
+    #[inline(always)]
+    pub fn denominator<T: Real>(&self, d: T) -> T {
+        T::splat(self.a0) + T::splat(self.a1) * d + T::splat(self.a2) * d * d
+    }
+
+    /// `f(d) = min(1, 1/(a0 + a1 d + a2 d²))` for a distance `d ≥ 0` (without the `min`
+    /// when `clamp` is off), in any number type: one distance, lanes of them, or a jet.
+    #[inline(always)]
+    pub fn eval<T: Real>(&self, d: T) -> T {
+        let f = self.denominator(d).recip();
         if self.clamp {
-            f.min(1.0)
+            f.min(T::splat(1.0))
         } else {
             f
         }
     }
 
-    /// `f(d) = min(1, 1/(a0 + a1 d + a2 d²))` ([`Attenuation::eval`]) in all lanes.
-    #[inline(always)]
-    pub fn eval_wide(&self, d: F32s) -> F32s {
-        let s = F32s::splat;
-        let f = s(1.0) / (s(self.a0) + s(self.a1) * d + s(self.a2) * d * d);
-        if self.clamp {
-            f.min(s(1.0))
-        } else {
-            f
-        }
+    /// Whether the `min(1, ·)` holds `f(d)` at 1 at distance `d` (where the law is not
+    /// smooth: fast Phong must not expand across it).
+    #[inline]
+    pub fn clamps(&self, d: f32) -> bool {
+        self.clamp && self.denominator(d) < 1.0
     }
 }
 

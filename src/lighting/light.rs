@@ -2,6 +2,7 @@
 //! and whether (and how) it casts shadows.
 
 use super::attenuation::Attenuation;
+use super::real::{Real, Vector};
 use super::spot::WarnSpot;
 use super::Rgb;
 use crate::range::{int_within, non_negative, SettingError};
@@ -89,7 +90,7 @@ impl Default for ShadowSettings {
     }
 }
 
-/// What one light delivers at a surface point.
+/// What one light delivers at a surface point (the scalar form of [`Arrival`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Incident {
     /// `L`: the unit vector from the point toward the light.
@@ -98,6 +99,21 @@ pub struct Incident {
     pub d: f32,
     /// The scalar factor on `I_l`: `f(d)` (times `cos^p γ` for a spot; 1 if directional).
     pub factor: f32,
+}
+
+/// What one light delivers at surface points, in any number type ([`Real`]): `L`, `d`,
+/// the factor `f(d) cos^p γ` on `I_l`, and where it arrives at all.
+#[derive(Clone, Copy)]
+pub struct Arrival<T: Real> {
+    /// `L`, the unit vector toward the light.
+    pub l: T::V,
+    /// `d`, the distance to the light (∞ for a directional light).
+    pub d: T,
+    /// `f(d)`, times `cos^p γ` for a spot; 1 for a directional light.
+    pub factor: T,
+    /// Where the light arrives: not at the light itself, and within a spot's cone, flaps
+    /// and (with `p > 0`) front half-space.
+    pub reach: T::Mask,
 }
 
 impl Light {
@@ -125,30 +141,60 @@ impl Light {
         Light { shadow, ..self }
     }
 
-    /// The light arriving at `p`, or `None` when none does (outside a spot's cone or flaps).
-    #[inline]
-    pub fn incident(&self, p: Vec3) -> Option<Incident> {
+    /// The lecture's law of a light at points `p`, written once for every renderer and
+    /// number type: `L = (P_l − P)/d`, `d = |P_l − P|`, factor `f(d)` for a point
+    /// ([`Attenuation::eval`]), `f(d) cos^p γ` with Warn's cone and flaps for a spot
+    /// ([`WarnSpot::shine`], `pow` raising `cos γ` to `p`), 1 and `L = −direction` for a
+    /// directional light.
+    #[inline(always)]
+    pub fn arrival<V: Vector>(&self, p: V, pow: impl Fn(V::S) -> V::S) -> Arrival<V::S> {
+        type T<V> = <V as Vector>::S;
         match &self.source {
-            Source::Directional { direction } => {
-                Some(Incident { l: -*direction, d: f32::INFINITY, factor: 1.0 })
-            }
+            Source::Directional { direction } => Arrival {
+                l: V::splat(-*direction),
+                d: T::<V>::splat(f32::INFINITY),
+                factor: T::<V>::splat(1.0),
+                reach: T::<V>::all(),
+            },
             Source::Point { position, attenuation } => {
-                let to_light = *position - p;
-                let d = to_light.length();
-                if d <= 0.0 {
-                    return None; // the point is at the light: no direction
-                }
-                Some(Incident { l: to_light / d, d, factor: attenuation.eval(d) })
+                let (l, d) = (V::splat(*position) - p).unit_and_length();
+                let reach = d.gt(T::<V>::splat(0.0)); // at the light: no direction
+                Arrival { l, d, factor: attenuation.eval(d), reach }
             }
             Source::Spot { position, attenuation, warn } => {
-                let to_light = *position - p;
-                let spot = warn.eval(-to_light);
-                if spot <= 0.0 {
-                    return None;
-                }
-                let d = to_light.length();
-                Some(Incident { l: to_light / d, d, factor: attenuation.eval(d) * spot })
+                let to_light = V::splat(*position) - p;
+                let (l, d) = to_light.unit_and_length();
+                let (spot, reach) = warn.shine(l, -to_light, pow);
+                let reach = reach & d.gt(T::<V>::splat(0.0));
+                Arrival { l, d, factor: attenuation.eval(d) * spot, reach }
             }
+        }
+    }
+
+    /// The light arriving at `p` with powers by `powf`, or `None` where none does
+    /// (outside a spot's cone or flaps, or at the light).
+    #[inline]
+    pub fn incident(&self, p: Vec3) -> Option<Incident> {
+        let exponent = self.spot_exponent();
+        let a = self.arrival(p, |c: f32| c.powf(exponent));
+        (a.reach && a.factor > 0.0).then_some(Incident { l: a.l, d: a.d, factor: a.factor })
+    }
+
+    /// The light's attenuation `f(d)`, if it has one (a directional light has none).
+    pub fn attenuation(&self) -> Option<&Attenuation> {
+        match &self.source {
+            Source::Point { attenuation, .. } | Source::Spot { attenuation, .. } => {
+                Some(attenuation)
+            }
+            Source::Directional { .. } => None,
+        }
+    }
+
+    /// A spot's direction exponent `p` (0 for the other lights).
+    pub fn spot_exponent(&self) -> f32 {
+        match &self.source {
+            Source::Spot { warn, .. } => warn.exponent,
+            _ => 0.0,
         }
     }
 

@@ -14,24 +14,31 @@
 //! | [`light`] | Light sources | point, directional, spot |
 //! | [`colour`] | Colour consideration | per-channel `k`, or scalar `k` with `S_d`, `S_s` |
 //! | [`model`] | Multiple light sources | `I = k_a I_a + Σ f(d_i) I_li [k_d (N·L_i) + k_s (N·H_i)^n_s]` |
+//! | [`tabled`] | (the same, per pixel) | the model with its powers read from tables |
+//!
+//! Each law is written once, generic over the number type it is evaluated in ([`real`]:
+//! one value, SIMD lanes, second-order jets), and every renderer evaluates the model
+//! through [`Surface::sum`].
 
 pub mod ambient;
 pub mod attenuation;
 pub mod colour;
 pub mod diffuse;
-pub mod fast;
 pub mod fresnel;
 pub mod light;
 pub mod material;
 pub mod model;
 pub mod pow_table;
+pub mod real;
 pub mod specular;
 pub mod spot;
+pub mod tabled;
 
 /// A linear intensity per channel (R, G, B). Not clamped until output.
 pub type Rgb = glam::Vec3;
 
-pub use fast::FastSurface;
 pub use light::{Incident, Light, ShadowSettings, Source};
 pub use material::{Material, ReflectionModel};
-pub use model::{Illumination, LightTerms, SpecularForm, Surface};
+pub use model::{Exact, Illumination, LightTerms, Powers, SpecularForm, Surface};
+pub use real::{Real, Vector};
+pub use tabled::TabledSurface;

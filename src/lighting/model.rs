@@ -8,6 +8,7 @@
 //! factors `f(d_i)`, `N·L_i` and `(N·H_i)^n_s` remain. The spectral colour form supplies
 //! its own products (summed over wavelength) through [`Surface::from_terms`].
 
+use super::real::{Real, Vector};
 use super::specular;
 use super::{Light, Material, ReflectionModel, Rgb};
 use glam::Vec3;
@@ -101,7 +102,8 @@ impl<'a> Surface<'a> {
         }
     }
 
-    /// `I` at point `p`, unit normal `n`, unit view direction `v` (surface to eye).
+    /// `I` at point `p`, unit normal `n`, unit view direction `v` (surface to eye), with
+    /// the powers by `powf`: the exact model, the reference of every renderer.
     #[inline]
     pub fn eval(&self, p: Vec3, n: Vec3, v: Vec3) -> Rgb {
         self.eval_with(p, n, v, |_, _| 1.0)
@@ -117,36 +119,94 @@ impl<'a> Surface<'a> {
         v: Vec3,
         visible: impl Fn(usize, Vec3) -> f32,
     ) -> Rgb {
+        self.sum(&Exact(self), p, n, v, true, |i, p, _| visible(i, p))
+    }
+
+    /// The model at points `p` (unit normals `n`, unit view directions `v`), in any number
+    /// type, with the powers from `powers`:
+    ///
+    /// `I = k_a I_a + Σ_i f(d_i) cos^p γ_i I_li [k_d (N·L_i) + k_s (N·H_i)^n_s]`
+    /// (or `(V·R_i)^n_s`), light `i`'s term scaled by `visible(i, p, lit)` in `[0, 1]`.
+    /// Only the points of `wanted` count (the others may hold anything); `visible` is
+    /// asked only where light `i` reaches a wanted point on its lit side (`lit`), and its
+    /// value elsewhere is ignored. Every renderer evaluates the model through this.
+    #[inline(always)]
+    pub fn sum<V: Vector, P: Powers<V::S>>(
+        &self,
+        powers: &P,
+        p: V,
+        n: V,
+        v: V,
+        wanted: Mask<V>,
+        visible: impl Fn(usize, V, Mask<V>) -> V::S,
+    ) -> V {
         if let Some(c) = self.constant {
-            return c;
+            return V::splat(c);
         }
-        let mut i = self.ambient;
-        for (index, (light, t)) in self.lights.iter().zip(&self.terms).enumerate() {
-            let Some(inc) = light.incident(p) else { continue };
-            let n_dot_l = n.dot(inc.l);
-            if n_dot_l <= 0.0 {
-                continue;
+        let mut i = V::splat(self.ambient);
+        for k in 0..self.lights.len() {
+            if let Some(term) = self.direct(powers, k, (p, n, v), wanted, &visible) {
+                i = i + term;
             }
-            let lit = inc.factor * visible(index, p);
-            if lit <= 0.0 {
-                continue;
-            }
-            i += lit * self.direct(t, n, inc.l, v, n_dot_l);
         }
         i
     }
 
-    /// One light's `k_d I_l (N·L) + k_s I_l (spec)^n_s`, for `N·L > 0`.
-    #[inline]
-    pub fn direct(&self, t: &LightTerms, n: Vec3, l: Vec3, v: Vec3, n_dot_l: f32) -> Rgb {
-        let diffuse = t.kd_il * n_dot_l;
-        if !self.specular {
-            return diffuse;
+    /// Light `k`'s term of [`Surface::sum`], `f(d) I_l [k_d (N·L) + k_s (N·H)^n_s]` times
+    /// its visibility, or `None` where it lights no wanted point.
+    #[inline(always)]
+    pub fn direct<V: Vector, P: Powers<V::S>>(
+        &self,
+        powers: &P,
+        k: usize,
+        (p, n, v): (V, V, V),
+        wanted: Mask<V>,
+        visible: &impl Fn(usize, V, Mask<V>) -> V::S,
+    ) -> Option<V> {
+        let zero = V::S::splat(0.0);
+        let a = self.lights[k].arrival(p, |c| powers.spot(k, c));
+        let n_dot_l = n.dot(a.l);
+        let lit = wanted & a.reach & n_dot_l.gt(zero);
+        if !V::S::any(lit) {
+            return None;
         }
-        let spec = match self.form {
-            SpecularForm::Phong => specular::cos_power(v.dot(specular::reflect(n, l)), self.n_s),
-            SpecularForm::Blinn => specular::cos_power(n.dot(specular::halfway(l, v)), self.n_s),
-        };
-        diffuse + t.ks_il * spec
+        let f = V::S::select(lit, a.factor * visible(k, p, lit), zero);
+        if !V::S::any(lit & f.gt(zero)) {
+            return None; // in shadow: no specular power to take
+        }
+        let t = &self.terms[k];
+        let mut colour = V::splat(t.kd_il).scale(n_dot_l);
+        if self.specular {
+            let spec = powers.specular(specular::cos_phi(self.form, n, a.l, v));
+            colour = colour + V::splat(t.ks_il).scale(spec);
+        }
+        Some(colour.scale(f))
+    }
+}
+
+/// Where a condition holds, for points of the vector type `V`.
+pub type Mask<V> = <<V as Vector>::S as Real>::Mask;
+
+/// How an evaluator raises the model's cosines to their powers: `cos^n_s φ` and each
+/// spot's `cos^p γ` — by `powf` ([`Exact`]) or by table ([`crate::lighting::TabledSurface`]).
+pub trait Powers<T: Real> {
+    /// `cos^n_s φ` for `c = cos φ`: 0 for `c ≤ 0`, `c` clamped to 1.
+    fn specular(&self, c: T) -> T;
+    /// Light `k`'s `cos^p γ` for `c = cos γ` (asked only of spots with `p ≠ 0`, and used
+    /// only where `c > 0`).
+    fn spot(&self, k: usize, c: T) -> T;
+}
+
+/// The powers of a surface by `powf`: the exact model.
+pub struct Exact<'s, 'a>(pub &'s Surface<'a>);
+
+impl Powers<f32> for Exact<'_, '_> {
+    #[inline]
+    fn specular(&self, c: f32) -> f32 {
+        specular::cos_power(c, self.0.n_s)
+    }
+    #[inline]
+    fn spot(&self, k: usize, c: f32) -> f32 {
+        c.powf(self.0.lights[k].spot_exponent())
     }
 }

@@ -1,5 +1,6 @@
 //! `x^n` on `[0, 1]` by table, for the inner loops' specular and spot powers.
 
+use super::real::Real;
 use crate::simd::F32s;
 
 /// Samples of `x^n` at `x = k/SIZE`, read with linear interpolation. For `n ≥ 2` the error
@@ -15,6 +16,16 @@ pub struct PowTable {
 pub const SIZE: usize = 4096;
 
 impl PowTable {
+    /// No table: `x^n` by `powf` at every read, the exact reference of the tabled model.
+    pub fn exact(n: f32) -> Self {
+        PowTable { n, table: Vec::new() }
+    }
+
+    /// The exponent `n`.
+    pub fn exponent(&self) -> f32 {
+        self.n
+    }
+
     /// The table for exponent `n ≥ 0`.
     pub fn new(n: f32) -> Self {
         let table = if n < 2.0 {
@@ -56,5 +67,26 @@ impl PowTable {
         }
         let t = x.max(zero) * F32s::splat(SIZE as f32);
         positive.select(F32s::lerp_table(&self.table, t), zero)
+    }
+}
+
+/// A number type a [`PowTable`] is read in: one value ([`PowTable::eval`]) or lanes
+/// ([`PowTable::eval_wide`]).
+pub trait TableRead: Real {
+    /// `x^n` from `table`.
+    fn read(table: &PowTable, x: Self) -> Self;
+}
+
+impl TableRead for f32 {
+    #[inline(always)]
+    fn read(table: &PowTable, x: f32) -> f32 {
+        table.eval(x)
+    }
+}
+
+impl TableRead for F32s {
+    #[inline(always)]
+    fn read(table: &PowTable, x: F32s) -> F32s {
+        table.eval_wide(x)
     }
 }

@@ -1,19 +1,31 @@
-//! Specular reflection: the Phong model `(V·R)^n_s` and its halfway-vector form `(N·H)^n_s`.
+//! Specular reflection: the Phong model `(V·R)^n_s` and its halfway-vector form `(N·H)^n_s`,
+//! each written once for every number type ([`Vector`]: one point, SIMD lanes, jets).
 
+use super::model::SpecularForm;
+use super::real::{Real, Vector};
 use glam::Vec3;
 
 /// The direction of specular reflection, `R = 2(N·L)N − L` (unit when `N` and `L` are).
-#[inline]
-pub fn reflect(n: Vec3, l: Vec3) -> Vec3 {
-    2.0 * n.dot(l) * n - l
+#[inline(always)]
+pub fn reflect<V: Vector>(n: V, l: V) -> V {
+    n.scale(V::S::splat(2.0) * n.dot(l)) - l
 }
 
 /// The halfway vector `H = (L + V) / |L + V|`, the unit bisector of `L` and `V`.
 /// When `L = −V` the bisector is undefined; `N`-independent zero is returned
 /// so that the specular term vanishes.
-#[inline]
-pub fn halfway(l: Vec3, v: Vec3) -> Vec3 {
+#[inline(always)]
+pub fn halfway<V: Vector>(l: V, v: V) -> V {
     (l + v).normalize_or_zero()
+}
+
+/// `cos φ` of the specular term: `N·H` (the halfway form) or `V·R` (Phong's own form).
+#[inline(always)]
+pub fn cos_phi<V: Vector>(form: SpecularForm, n: V, l: V, v: V) -> V::S {
+    match form {
+        SpecularForm::Blinn => n.dot(halfway(l, v)),
+        SpecularForm::Phong => v.dot(reflect(n, l)),
+    }
 }
 
 /// `cos^n_s φ` for `cos φ = c`, taken as 0 for `c ≤ 0` (φ beyond 90°); `c` is clamped to 1
@@ -30,18 +42,19 @@ pub fn cos_power(c: f32, n_s: f32) -> f32 {
 /// The Phong specular factor `(V·R)^n_s`, 0 where `N·L ≤ 0` (the light is behind the surface).
 #[inline]
 pub fn phong(n: Vec3, l: Vec3, v: Vec3, n_s: f32) -> f32 {
-    let n_dot_l = n.dot(l);
-    if n_dot_l <= 0.0 {
-        return 0.0;
-    }
-    cos_power(v.dot(reflect(n, l)), n_s)
+    specular(SpecularForm::Phong, n, l, v, n_s)
 }
 
 /// The halfway-vector (Blinn) specular factor `(N·H)^n_s`, 0 where `N·L ≤ 0`.
 #[inline]
 pub fn blinn(n: Vec3, l: Vec3, v: Vec3, n_s: f32) -> f32 {
+    specular(SpecularForm::Blinn, n, l, v, n_s)
+}
+
+/// `cos^n_s φ` of `form`, 0 where `N·L ≤ 0`.
+fn specular(form: SpecularForm, n: Vec3, l: Vec3, v: Vec3, n_s: f32) -> f32 {
     if n.dot(l) <= 0.0 {
         return 0.0;
     }
-    cos_power(n.dot(halfway(l, v)), n_s)
+    cos_power(cos_phi(form, n, l, v), n_s)
 }

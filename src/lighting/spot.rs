@@ -1,7 +1,7 @@
 //! Warn's studio spotlight: a point light whose intensity is shaped by a direction
 //! exponent, an optional cone and optional flaps.
 
-use crate::simd::{F32s, Mask, Vec3s};
+use super::real::{Real, Vector};
 use glam::Vec3;
 
 /// An axis-aligned limit `[min, max]` in the light's own frame.
@@ -82,53 +82,57 @@ pub struct WarnSpot {
 }
 
 impl WarnSpot {
-    /// The spot factor `cos^p γ` (with cone and flaps) for `offset = P − P_light`.
-    #[inline]
+    /// The spot factor `cos^p γ` (0 outside the cone and flaps, and, with `p > 0`, behind
+    /// the light) for `offset = P − P_light`, with `powf`: the reference for plots and
+    /// tests. Renderers evaluate the same law through [`WarnSpot::shine`].
     pub fn eval(&self, offset: Vec3) -> f32 {
-        let d = offset.length();
-        if d <= 0.0 {
-            return 0.0;
+        let (l, d) = (-offset).unit_and_length();
+        let (factor, reach) = self.shine(l, offset, |c: f32| c.powf(self.exponent));
+        if d > 0.0 && reach {
+            factor
+        } else {
+            0.0
         }
-        let cos_gamma = offset.dot(self.frame.z) / d;
-        if let Some(cos_delta) = self.cos_cone {
-            if cos_gamma < cos_delta {
-                return 0.0;
-            }
-        }
-        if !self.within_flaps(offset) {
-            return 0.0;
-        }
-        if self.exponent == 0.0 {
-            return 1.0; // uniform within the cone and flaps, behind the light too
-        }
-        if cos_gamma <= 0.0 {
-            return 0.0; // cos^p γ is undefined for γ ≥ 90° and non-integer p
-        }
-        cos_gamma.powf(self.exponent)
     }
 
-    /// Whether `offset = P − P_light` passes the flaps (always, without flaps).
-    #[inline]
-    pub fn within_flaps(&self, offset: Vec3) -> bool {
-        let Some(flaps) = &self.flaps else { return true };
-        let q = self.frame.local(offset);
-        let ok = |r: &Option<Range>, t: f32| r.is_none_or(|r| r.contains(t));
-        ok(&flaps.x, q.x) && ok(&flaps.y, q.y) && ok(&flaps.z, q.z)
-    }
-
-    /// Whether each lane's `offset = P − P_light` passes the flaps, `x_min ≤ offset·x ≤
-    /// x_max` and so on for `y`, `z` in the light's frame ([`WarnSpot::within_flaps`]).
+    /// Warn's law at points `P` seen from the light: `cos^p γ` with `cos γ = −L·z` (`L` the
+    /// unit vector from `P` toward the light, `z` the spot axis), `pow(cos γ)` giving the
+    /// power (by `powf`, a table, or a jet's chain rule), and where the light reaches:
+    /// within the cone (`cos γ ≥ cos δ`) and every half-space of [`WarnSpot::limits`]
+    /// (the flaps, and `γ < 90°` when `p > 0`; with `p = 0` the light is uniform within
+    /// the cone and flaps, behind the light too). `offset = P − P_light`.
     #[inline(always)]
-    pub fn within_flaps_wide(&self, offset: Vec3s) -> Mask {
-        let mut inside = Mask::all_set();
-        let Some(flaps) = &self.flaps else { return inside };
-        let axes = [(flaps.x, self.frame.x), (flaps.y, self.frame.y), (flaps.z, self.frame.z)];
-        for (range, axis) in axes {
-            if let Some(r) = range {
-                let t = offset.dot_splat(axis);
-                inside = inside & F32s::splat(r.min).le(t) & t.le(F32s::splat(r.max));
-            }
+    pub fn shine<V: Vector>(
+        &self,
+        l: V,
+        offset: V,
+        pow: impl Fn(V::S) -> V::S,
+    ) -> (V::S, <V::S as Real>::Mask) {
+        type T<V> = <V as Vector>::S;
+        let cos_gamma = T::<V>::splat(0.0) - l.dot_splat(self.frame.z);
+        let mut reach = T::<V>::all();
+        for (axis, min, max) in self.limits().into_iter().flatten() {
+            let t = offset.dot_splat(axis);
+            reach = reach & T::<V>::splat(min).le(t) & t.le(T::<V>::splat(max));
         }
-        inside
+        if let Some(cos_delta) = self.cos_cone {
+            reach = reach & !cos_gamma.lt(T::<V>::splat(cos_delta));
+        }
+        let factor = if self.exponent == 0.0 { T::<V>::splat(1.0) } else { pow(cos_gamma) };
+        (factor, reach)
+    }
+
+    /// The half-spaces the light passes, as `min ≤ (P − P_light)·axis ≤ max`: each flap's
+    /// range on its axis of the light's frame, and, when `p > 0`, the front half-space
+    /// `(P − P_light)·z > 0` (`cos^p γ` is undefined for `γ ≥ 90°` and non-integer `p`).
+    /// Linear in `P`, so over a triangle each is decided at its corners
+    /// (`crate::shade::light_region`).
+    #[inline(always)]
+    pub fn limits(&self) -> [Option<(Vec3, f32, f32)>; 4] {
+        let f = &self.frame;
+        let flap = |r: Option<Range>, axis: Vec3| r.map(|r| (axis, r.min, r.max));
+        let flaps = self.flaps.unwrap_or_default();
+        let front = (self.exponent != 0.0).then_some((f.z, f32::MIN_POSITIVE, f32::INFINITY));
+        [front, flap(flaps.x, f.x), flap(flaps.y, f.y), flap(flaps.z, f.z)]
     }
 }

@@ -43,8 +43,7 @@ use super::light_region::{self, Region};
 use super::phong::{self, Phong};
 use super::shadowing::{Shadowing, Unshadowed};
 use super::ObjectView;
-use crate::lighting::pow_table::PowTable;
-use crate::lighting::{Light, Rgb, Source, SpecularForm};
+use crate::lighting::{specular, Light, Rgb, Source};
 use crate::raster::{shade_lanes, Gradients, ScreenTriangle, TriangleShader};
 use crate::simd::{F32s, Mask, Vec3s};
 use glam::{Vec2, Vec3};
@@ -62,7 +61,6 @@ pub struct FastPhong<'a, const L: usize, S: Shadowing = Unshadowed> {
     view: &'a ObjectView<'a>,
     exact: Phong<'a, S>,
     cos_max_angle: f32,
-    pow: PowTable,
 }
 
 /// One light's expanded terms over one triangle.
@@ -125,12 +123,11 @@ impl<'a, const L: usize> FastPhong<'a, L> {
 impl<'a, const L: usize, S: Shadowing> FastPhong<'a, L, S> {
     /// As [`FastPhong::new`], with the shadow test `shadow`.
     pub fn with_shadows(view: &'a ObjectView<'a>, max_angle_deg: f32, shadow: S) -> Self {
-        assert_eq!(view.surface.lights.len(), L, "FastPhong::<L> needs exactly L lights");
+        assert_eq!(view.surface().lights.len(), L, "FastPhong::<L> needs exactly L lights");
         FastPhong {
             view,
             exact: Phong::with_shadows(view, shadow),
             cos_max_angle: max_angle_deg.to_radians().cos(),
-            pow: PowTable::new(view.surface.n_s),
         }
     }
 
@@ -161,7 +158,7 @@ impl<'a, const L: usize, S: Shadowing> FastPhong<'a, L, S> {
         let inv_q = Jet::linear(q_plane.at(centre.x, centre.y), q_plane.a, q_plane.b).recip();
         let geometry =
             Geometry { n_hat: linear(n).normalize(), p: linear(corners).scale(inv_q), corners };
-        let v_hat = JetVec3::constant(self.view.eye).sub(&geometry.p).normalize();
+        let v_hat = (JetVec3::constant(self.view.eye) - geometry.p).normalize();
         let mut lights = [LightPoly::default(); L];
         for (i, poly) in lights.iter_mut().enumerate() {
             *poly = self.expand_light(i, &geometry, &v_hat)?;
@@ -172,9 +169,9 @@ impl<'a, const L: usize, S: Shadowing> FastPhong<'a, L, S> {
     /// Light `i`'s expansions; `None` if a spot edge or the attenuation clamp cuts the
     /// triangle.
     fn expand_light(&self, i: usize, g: &Geometry, v_hat: &JetVec3) -> Option<LightPoly> {
-        let s = &self.view.surface;
+        let s = self.view.surface();
         let light = &s.lights[i];
-        let p_c = Vec3::new(g.p.0[0].v, g.p.0[1].v, g.p.0[2].v);
+        let p_c = g.p.value();
         if let Source::Spot { position, warn, .. } = &light.source {
             match light_region::spot_reach(*position, warn, &g.corners) {
                 Region::Cut => return None,
@@ -191,12 +188,14 @@ impl<'a, const L: usize, S: Shadowing> FastPhong<'a, L, S> {
         if !centre_lit {
             return Some(LightPoly::default());
         }
-        let (l_hat, factor) = light_jets(light, &g.p, &g.corners, p_c)?;
+        if !clamp_is_uniform(light, &g.corners, p_c) {
+            return None;
+        }
+        let exponent = light.spot_exponent();
+        let a = light.arrival(g.p, |c: Jet| c.powf(exponent));
+        let (l_hat, factor) = (a.l, a.factor);
         let n_dot_l = g.n_hat.dot(&l_hat);
-        let specular = match s.form {
-            SpecularForm::Blinn => g.n_hat.dot(&l_hat.add(v_hat).normalize()),
-            SpecularForm::Phong => n_dot_l * g.n_hat.dot(v_hat) * 2.0 - l_hat.dot(v_hat),
-        };
+        let specular = specular::cos_phi(s.form, g.n_hat, l_hat, *v_hat);
         let t = &s.terms[i];
         let ks = if s.specular { t.ks_il } else { Rgb::ZERO };
         Some(LightPoly { diffuse: factor * n_dot_l, specular, factor, kd: t.kd_il, ks })
@@ -213,44 +212,18 @@ struct Geometry {
     corners: [Vec3; 3],
 }
 
-/// `L̂(x, y)` and `F(x, y) = f(d) cos^p γ` for one light; `None` where the attenuation's
-/// `min(1, ·)` switches inside the triangle.
-fn light_jets(
-    light: &Light,
-    p: &JetVec3,
-    corners: &[Vec3; 3],
-    p_c: Vec3,
-) -> Option<(JetVec3, Jet)> {
-    let (position, attenuation, warn) = match &light.source {
-        Source::Directional { direction } => {
-            return Some((JetVec3::constant(-*direction), Jet::constant(1.0)))
-        }
-        Source::Point { position, attenuation } => (*position, attenuation, None),
-        Source::Spot { position, attenuation, warn } => (*position, attenuation, Some(warn)),
+/// Whether the attenuation's `min(1, ·)` holds or releases `f(d)` alike over the whole
+/// triangle (the region found from the geometry, [`light_region::clamp_region`], and the
+/// corner samples agreeing with the centre): the law is smooth there and can be expanded.
+fn clamp_is_uniform(light: &Light, corners: &[Vec3; 3], p_c: Vec3) -> bool {
+    let (Some(position), Some(attenuation)) = (light.position(), light.attenuation()) else {
+        return true; // a directional light is not attenuated
     };
-    let clamped = |q: Vec3| {
-        let d = (position - q).length();
-        attenuation.clamp && attenuation.a0 + attenuation.a1 * d + attenuation.a2 * d * d < 1.0
-    };
-    let clamp_at_centre = clamped(p_c);
+    let clamped = |q: Vec3| attenuation.clamps((position - q).length());
+    let at_centre = clamped(p_c);
     let region = light_region::clamp_region(position, attenuation, corners);
-    let agree = region == if clamp_at_centre { Region::Everywhere } else { Region::Nowhere };
-    if !agree || corners.iter().any(|&q| clamped(q) != clamp_at_centre) {
-        return None;
-    }
-    let to_light = JetVec3::constant(position).sub(p);
-    let d = to_light.length_squared().sqrt();
-    let l_hat = to_light.scale(d.recip());
-    let mut factor = if clamp_at_centre {
-        Jet::constant(1.0)
-    } else {
-        let a = attenuation;
-        (Jet::constant(a.a0) + d * a.a1 + d * d * a.a2).recip()
-    };
-    if let Some(w) = warn.filter(|w| w.exponent != 0.0) {
-        factor = factor * (l_hat.dot_const(-w.frame.z)).powf(w.exponent);
-    }
-    Some((l_hat, factor))
+    region == if at_centre { Region::Everywhere } else { Region::Nowhere }
+        && corners.iter().all(|&q| clamped(q) == at_centre)
 }
 
 /// The triangle's area in pixels.
@@ -306,7 +279,7 @@ impl<const L: usize, S: Shadowing> TriangleShader for FastPhong<'_, L, S> {
 
     #[inline]
     fn shade(&self, s: &Self::Setup, c: &Self::Cursor) -> Rgb {
-        let surface = &self.view.surface;
+        let surface = self.view.surface();
         if let Some(constant) = surface.constant {
             return constant;
         }
@@ -316,7 +289,8 @@ impl<const L: usize, S: Shadowing> TriangleShader for FastPhong<'_, L, S> {
                 let (at, face) = (self.shadow().point(position), self.shadow().face_of(shadow));
                 for (k, (p, c)) in lights.iter().zip(f.iter()).enumerate() {
                     if c.diffuse.value > 0.0 {
-                        let spec = c.factor.value * self.pow.eval(c.specular.value);
+                        let power = self.view.model.specular_power(c.specular.value);
+                        let spec = c.factor.value * power;
                         let term = p.kd * c.diffuse.value + p.ks * spec;
                         i += if S::ENABLED {
                             term * self.shadow().visibility(face, k, at)
@@ -370,7 +344,7 @@ impl<const L: usize, S: Shadowing> FastPhong<'_, L, S> {
     /// `I = k_a I_a + Σ_i [k_d I_li D_i + k_s I_li F_i S_i^n_s]` where `D_i > 0`.
     #[inline(always)]
     fn taylor_wide(&self, lights: &[LightPoly; L], f: &[LightCursor; L], mask: Mask) -> Vec3s {
-        let surface = &self.view.surface;
+        let surface = self.view.surface();
         if let Some(constant) = surface.constant {
             return Vec3s::splat(constant);
         }
@@ -382,7 +356,7 @@ impl<const L: usize, S: Shadowing> FastPhong<'_, L, S> {
             if !lit.any() {
                 continue;
             }
-            let power = self.pow.eval_wide(c.specular.lanes(p.specular.xx));
+            let power = self.view.model.specular_power(c.specular.lanes(p.specular.xx));
             let spec = c.factor.lanes(p.factor.xx) * power;
             let channel = |kd: f32, ks: f32| {
                 lit.select(F32s::splat(kd) * diffuse + F32s::splat(ks) * spec, zero)

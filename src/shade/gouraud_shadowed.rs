@@ -71,14 +71,14 @@ impl<'a, const PERSPECTIVE: bool, const S: usize> GouraudShadowed<'a, PERSPECTIV
         let (view, maps) = (self.view, self.shadow.maps);
         let v = (view.eye - p).normalize_or_zero();
         let per_pixel = |k: usize| self.lights.contains(&k);
-        let base =
-            view.fast.eval_with(
-                p,
-                n,
-                v,
-                |k, p| if per_pixel(k) { 0.0 } else { maps.visibility(k, p, n) },
-            );
-        (base, self.lights.map(|k| view.fast.light_term(k, p, n, v)))
+        let base = view.model.eval_with(p, n, v, |k, p| {
+            if per_pixel(k) {
+                0.0
+            } else {
+                maps.visibility(k, p, n)
+            }
+        });
+        (base, self.lights.map(|k| view.model.light_term(k, p, n, v)))
     }
 
     /// The original triangle's vertex values (re-evaluated with the flipped normals on a

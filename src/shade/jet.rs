@@ -4,8 +4,9 @@
 //! Fast Phong uses them to expand `N·L/|N|` and `N·H/|N|` about a point exactly to
 //! second order, whatever expression the specular form needs.
 
+use crate::lighting::real::{Real, Vector};
 use crate::simd::F32s;
-use std::ops::{Add, Mul, Sub};
+use std::ops::{Add, Mul, Neg, Sub};
 
 /// A function's value and first and second partial derivatives at one point.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -175,14 +176,102 @@ impl JetVec3 {
         self.scale(self.length_squared().rsqrt())
     }
 
-    /// `self + o`.
-    pub fn add(&self, o: &JetVec3) -> JetVec3 {
+    /// The value at the expansion point.
+    pub fn value(&self) -> glam::Vec3 {
+        glam::Vec3::new(self.0[0].v, self.0[1].v, self.0[2].v)
+    }
+}
+
+impl Add for JetVec3 {
+    type Output = JetVec3;
+    fn add(self, o: JetVec3) -> JetVec3 {
         JetVec3([0, 1, 2].map(|k| self.0[k] + o.0[k]))
     }
+}
 
-    /// `self − o`.
-    pub fn sub(&self, o: &JetVec3) -> JetVec3 {
+impl Sub for JetVec3 {
+    type Output = JetVec3;
+    fn sub(self, o: JetVec3) -> JetVec3 {
         JetVec3([0, 1, 2].map(|k| self.0[k] - o.0[k]))
+    }
+}
+
+impl Neg for JetVec3 {
+    type Output = JetVec3;
+    fn neg(self) -> JetVec3 {
+        JetVec3(self.0.map(|c| c * -1.0))
+    }
+}
+
+/// Jets as a number type of the model's laws ([`Real`]): the laws of the light
+/// ([`crate::lighting::Light::arrival`]) and of the specular term expand through them. A
+/// comparison is decided at the expansion point — fast Phong expands only triangles where
+/// no switch of the law (a spot's edge, the attenuation's `min`) changes inside
+/// (`super::light_region`), so there the point's branch is the whole triangle's.
+impl Real for Jet {
+    type Mask = bool;
+    type V = JetVec3;
+
+    fn splat(v: f32) -> Jet {
+        Jet::constant(v)
+    }
+    fn recip(self) -> Jet {
+        Jet::recip(self)
+    }
+    fn min(self, other: Jet) -> Jet {
+        if other.v < self.v {
+            other
+        } else {
+            self
+        }
+    }
+    fn gt(self, other: Jet) -> bool {
+        self.v > other.v
+    }
+    fn lt(self, other: Jet) -> bool {
+        self.v < other.v
+    }
+    fn le(self, other: Jet) -> bool {
+        self.v <= other.v
+    }
+    fn all() -> bool {
+        true
+    }
+    fn any(m: bool) -> bool {
+        m
+    }
+    fn select(m: bool, a: Jet, b: Jet) -> Jet {
+        if m {
+            a
+        } else {
+            b
+        }
+    }
+}
+
+impl Vector for JetVec3 {
+    type S = Jet;
+
+    fn splat(v: glam::Vec3) -> JetVec3 {
+        JetVec3::constant(v)
+    }
+    fn dot(self, o: JetVec3) -> Jet {
+        JetVec3::dot(&self, &o)
+    }
+    fn dot_splat(self, o: glam::Vec3) -> Jet {
+        self.dot_const(o)
+    }
+    fn scale(self, s: Jet) -> JetVec3 {
+        JetVec3::scale(&self, s)
+    }
+    /// `d = √(v·v)` and `v · (1/d)`, through the chain rule.
+    fn unit_and_length(self) -> (JetVec3, Jet) {
+        let d = self.length_squared().sqrt();
+        (JetVec3::scale(&self, d.recip()), d)
+    }
+    /// `v / |v|` by `1/√(v·v)` (a jet's length is never zero where fast Phong expands).
+    fn normalize_or_zero(self) -> JetVec3 {
+        self.normalize()
     }
 }
 

@@ -53,25 +53,17 @@ impl Region {
 /// its cone, its flaps and (with `p > 0`) its front half-space.
 pub fn spot_reach(position: Vec3, warn: &WarnSpot, corners: &[Vec3; 3]) -> Region {
     let q = corners.map(|c| c - position);
-    let f = &warn.frame;
     let half_space = |axis: Vec3, min: f32, max: f32| {
         let t = q.map(|q| q.dot(axis));
         let (lo, hi) = (t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]));
         Region::below(-hi, -lo, -min).and(Region::below(lo, hi, max))
     };
     let mut region = Region::Everywhere;
-    if warn.exponent != 0.0 {
-        region = region.and(half_space(f.z, f32::MIN_POSITIVE, f32::INFINITY));
-    }
-    if let Some(flaps) = &warn.flaps {
-        for (range, axis) in [(flaps.x, f.x), (flaps.y, f.y), (flaps.z, f.z)] {
-            if let Some(r) = range {
-                region = region.and(half_space(axis, r.min, r.max));
-            }
-        }
+    for (axis, min, max) in warn.limits().into_iter().flatten() {
+        region = region.and(half_space(axis, min, max));
     }
     if let Some(cos_delta) = warn.cos_cone {
-        let (lo, hi) = angle_range(f.z, &q);
+        let (lo, hi) = angle_range(warn.frame.z, &q);
         let delta = cos_delta.clamp(-1.0, 1.0).acos();
         region = region.and(Region::below(lo, hi, delta + ANGLE_EPS));
     }
@@ -84,9 +76,10 @@ pub fn clamp_region(position: Vec3, a: &Attenuation, corners: &[Vec3; 3]) -> Reg
     if !a.clamp {
         return Region::Nowhere;
     }
-    let g = |d: f32| a.a0 + a.a1 * d + a.a2 * d * d;
+    // The denominator increases with d: its range is that of d's ends.
     let far = corners.iter().map(|c| c.distance(position)).fold(0.0, f32::max);
-    Region::below(g(distance_to_triangle(position, corners)), g(far), 1.0)
+    let near = distance_to_triangle(position, corners);
+    Region::below(a.denominator(near), a.denominator(far), 1.0)
 }
 
 /// Angles within this (radians) of the cone's edge count as on it.

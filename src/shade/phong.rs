@@ -109,7 +109,7 @@ impl<S: Shadowing> TriangleShader for Phong<'_, S> {
         let n = Vec3s::ramp(c.normal, s.normal.a).normalize_or_zero();
         let p = Vec3s::ramp(c.position, s.position.a).scale(w);
         let v = (Vec3s::splat(self.view.eye) - p).normalize_or_zero();
-        let fast = &self.view.fast;
+        let fast = &self.view.model;
         if !S::ENABLED {
             return fast.eval_with_wide(p, n, v, mask, |_, _, _| F32s::splat(1.0));
         }

@@ -29,7 +29,7 @@ use super::gouraud_shadowed::{GouraudShadowed, MAX_SHADOWED};
 use super::phong::Phong;
 use super::shadowing::{Shadowed, Shadowing, Unshadowed};
 use super::ObjectView;
-use crate::lighting::{FastSurface, Surface};
+use crate::lighting::TabledSurface;
 use crate::raster::{draw, draw_transparent, Cull, Frame, Scalar, TriangleShader};
 use crate::scene::{BackFaces, Interpolation, InvalidScene, Object, Scene, Shading};
 use crate::shadow::ShadowMaps;
@@ -51,12 +51,16 @@ pub struct Request<'a> {
 /// The per-pixel path of the rasterizer's shaders.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum PixelPath {
-    /// Several pixels at a time ([`crate::simd::LANES`]) where a method has a SIMD form.
+    /// Several pixels at a time ([`crate::simd::LANES`]) where a method has a SIMD form,
+    /// the powers by table.
     #[default]
     Wide,
-    /// Pixel by pixel through the same shaders ([`Scalar`]): the scalar reference the
-    /// wide path is tested against (`illum render --scalar`).
+    /// Pixel by pixel through the same shaders and tables ([`Scalar`]): the scalar path
+    /// the wide one is tested against (`illum render --scalar`).
     Scalar,
+    /// Pixel by pixel with every power by `powf`: the exact model, through the same
+    /// shaders (`illum render --reference`).
+    Reference,
 }
 
 /// Renders `scene` into a new frame of its size.
@@ -89,27 +93,24 @@ pub fn render_into(
             &built
         }
     };
-    let surfaces =
-        (0..scene.materials.len()).map(|m| scene.surface(m)).collect::<Result<Vec<_>, _>>()?;
-    let tables: Vec<FastSurface> = surfaces.iter().map(FastSurface::new).collect();
-    let frame_ctx = FrameCtx {
-        scene,
-        maps,
-        surfaces: &surfaces,
-        tables: &tables,
-        scalar: request.path == PixelPath::Scalar,
+    let surfaces = (0..scene.materials.len()).map(|m| scene.surface(m));
+    let surfaces = surfaces.collect::<Result<Vec<_>, _>>()?;
+    let tabled = |s| match request.path {
+        PixelPath::Reference => TabledSurface::exact(s),
+        PixelPath::Wide | PixelPath::Scalar => TabledSurface::new(s),
     };
-    frame_ctx.draw(frame);
+    let models: Vec<TabledSurface> = surfaces.iter().map(tabled).collect();
+    let scalar = request.path != PixelPath::Wide;
+    FrameCtx { scene, maps, models: &models, scalar }.draw(frame);
     Ok(())
 }
 
 /// What every object of a frame shares: the scene, its shadow maps, each material's
-/// prepared model and its tables.
+/// prepared model with its tables, and whether shaders go pixel by pixel.
 struct FrameCtx<'a> {
     scene: &'a Scene,
     maps: &'a ShadowMaps,
-    surfaces: &'a [Surface<'a>],
-    tables: &'a [FastSurface<'a>],
+    models: &'a [TabledSurface<'a>],
     scalar: bool,
 }
 
@@ -147,13 +148,12 @@ impl FrameCtx<'_> {
             Pass::Opaque((_, two_sided)) => two_sided,
             Pass::Transparent { .. } => true,
         };
-        let surface = &self.surfaces[object.material];
+        let model = &self.models[object.material];
         let maps = self.maps;
-        let receives = object.receive_shadows && !maps.is_empty() && surface.constant.is_none();
+        let receives = object.receive_shadows && !maps.is_empty() && !model.is_constant();
         let view = ObjectView {
             mesh: &object.mesh,
-            surface,
-            fast: &self.tables[object.material],
+            model,
             eye: scene.camera.eye,
             two_sided,
             shadows: receives.then_some(maps),
@@ -248,7 +248,7 @@ fn fast_phong<S: Shadowing + Copy>(
     s: S,
     batch: &Batch,
 ) {
-    match view.surface.lights.len() {
+    match view.surface().lights.len() {
         0 => batch.draw(frame, &FastPhong::<0, S>::with_shadows(view, a, s)),
         1 => batch.draw(frame, &FastPhong::<1, S>::with_shadows(view, a, s)),
         2 => batch.draw(frame, &FastPhong::<2, S>::with_shadows(view, a, s)),

@@ -1,7 +1,7 @@
 //! [`ObjectView`]: one object as every shader sees it in one frame — its mesh, its
 //! material's prepared model, the eye, its two-sidedness and the frame's shadow maps.
 
-use crate::lighting::{FastSurface, Rgb, Surface};
+use crate::lighting::{Rgb, Surface, TabledSurface};
 use crate::mesh::Mesh;
 use crate::shadow::ShadowMaps;
 use glam::Vec3;
@@ -10,10 +10,9 @@ use glam::Vec3;
 pub struct ObjectView<'a> {
     /// The world-space mesh.
     pub mesh: &'a Mesh,
-    /// The illumination model prepared for the object's material.
-    pub surface: &'a Surface<'a>,
-    /// Its per-pixel evaluator (power tables), tested against `surface`.
-    pub fast: &'a FastSurface<'a>,
+    /// The illumination model prepared for the object's material, with its power tables
+    /// (built once per frame per material).
+    pub model: &'a TabledSurface<'a>,
     /// The eye position (world space), for the local viewer `V`.
     pub eye: Vec3,
     /// Whether back faces are lit with the normal flipped toward the viewer.
@@ -22,7 +21,13 @@ pub struct ObjectView<'a> {
     pub shadows: Option<&'a ShadowMaps>,
 }
 
-impl ObjectView<'_> {
+impl<'a> ObjectView<'a> {
+    /// The prepared model's per-light products.
+    #[inline]
+    pub fn surface(&self) -> &Surface<'a> {
+        &self.model.surface
+    }
+
     /// The unit normals of the original triangle `id`'s vertices, flipped for a
     /// back-facing triangle under two-sided lighting.
     #[inline]
@@ -44,13 +49,13 @@ impl ObjectView<'_> {
     /// The model at `p` with unit normal `n`, seen from the eye.
     #[inline(always)]
     pub fn intensity(&self, p: Vec3, n: Vec3) -> Rgb {
-        self.fast.eval(p, n, (self.eye - p).normalize_or_zero())
+        self.model.eval(p, n, (self.eye - p).normalize_or_zero())
     }
 
     /// As [`ObjectView::intensity`], each light `i`'s direct term scaled by
     /// `visible(i, p)` (its shadow-map visibility).
     #[inline(always)]
     pub fn intensity_with(&self, p: Vec3, n: Vec3, visible: impl Fn(usize, Vec3) -> f32) -> Rgb {
-        self.fast.eval_with(p, n, (self.eye - p).normalize_or_zero(), visible)
+        self.model.eval_with(p, n, (self.eye - p).normalize_or_zero(), visible)
     }
 }

@@ -5,9 +5,9 @@
 //! checked too. Bad values exit with code 2, name the flag or value on stderr and leave no
 //! file behind.
 
+use crate::common;
 use illum::output::Image8;
 use illum::scene::load;
-use crate::common;
 use illum::shade::PixelPath;
 use illum::shadow::ShadowMaps;
 use std::path::{Path, PathBuf};

@@ -1,11 +1,11 @@
-//! The per-pixel evaluator (`FastSurface`, power tables) against the scalar reference
+//! The per-pixel evaluator (`TabledSurface`, power tables) against the scalar reference
 //! (`Surface::eval`): the same model within the tables' stated interpolation bound.
 
 use glam::Vec3;
 use illum::lighting::attenuation::Attenuation;
 use illum::lighting::pow_table::{PowTable, SIZE};
 use illum::lighting::spot::{Flaps, LightFrame, Range, WarnSpot};
-use illum::lighting::{FastSurface, Illumination, Light, Material, Rgb, SpecularForm};
+use illum::lighting::{Illumination, Light, Material, Rgb, SpecularForm, TabledSurface};
 use proptest::prelude::*;
 
 fn illumination(form: SpecularForm) -> Illumination {
@@ -57,7 +57,7 @@ proptest! {
         let illum = illumination(form);
         let m = Material { n_s, k_s: Rgb::splat(0.6), ..Material::default() };
         let reference = illum.surface(&m);
-        let fast = FastSurface::new(&reference);
+        let fast = TabledSurface::new(&reference);
         let v = (Vec3::new(0.0, 1.0, 4.0) - p).normalize();
         let (want, got) = (reference.eval(p, n, v), fast.eval(p, n, v));
         // Each light's specular and spot powers may each be off by their table bound.

@@ -1,8 +1,8 @@
 //! The wide (SIMD, `illum::simd::LANES` pixels at a time) paths against the scalar
 //! reference path they replace.
 //!
-//! `FastSurface::eval_with_wide` performs, lane by lane, the operations of
-//! `FastSurface::eval_with` except that it normalises `N`, `V`, `L` and `H` by `rsqrt` with
+//! `TabledSurface::eval_with_wide` performs, lane by lane, the operations of
+//! `TabledSurface::eval_with` except that it normalises `N`, `V`, `L` and `H` by `rsqrt` with
 //! one Newton step (relative error about 2⁻²²) instead of `√` and `÷`. A relative error δ
 //! in `N·H` becomes `n δ` in `(N·H)^n`, so the bound asserted is
 //! `2·10⁻⁶ (1 + n_s + p) (1 + |I|)`, `p` the spot exponent: at most 6·10⁻⁴ at n_s = 300,
@@ -19,7 +19,7 @@ use illum::bench::scenes::sphere_scene;
 use illum::lighting::attenuation::Attenuation;
 use illum::lighting::pow_table::PowTable;
 use illum::lighting::spot::{Flaps, LightFrame, Range, WarnSpot};
-use illum::lighting::{FastSurface, Illumination, Light, Material, Rgb, SpecularForm};
+use illum::lighting::{Illumination, Light, Material, Rgb, SpecularForm, TabledSurface};
 use illum::scene::Shading;
 use illum::scene::{self, Scene};
 use illum::shade::PixelPath;
@@ -79,7 +79,7 @@ proptest! {
         let illum = Illumination { i_a: Rgb::splat(0.1), form, lights: lights(clamp, exponent, cone, flaps) };
         let m = Material { n_s, k_s: Rgb::splat(0.6), ..Material::default() };
         let surface = illum.surface(&m);
-        let fast = FastSurface::new(&surface);
+        let fast = TabledSurface::new(&surface);
         let (p, mut n) = (lanes(p), lanes(n).map(Vec3::normalize_or_zero));
         if zero_normal {
             n[1] = Vec3::ZERO; // a degenerate interpolated normal
