@@ -4,6 +4,9 @@
 //! Dependencies flow one way: [`scene`] → [`lighting`] (models) → [`raster`], [`shade`],
 //! [`shadow`], [`trace`] (renderers) → [`display`] → [`output`].
 
+// The only unsafe code is the x86 SIMD intrinsics, in `simd` (allowed there alone).
+#![deny(unsafe_code)]
+
 pub mod cli;
 pub mod display;
 pub mod lighting;
@@ -14,6 +17,7 @@ pub mod raster;
 pub mod scene;
 pub mod shade;
 pub mod shadow;
+#[allow(unsafe_code)]
 pub mod simd;
 pub mod spectral;
 pub mod trace;

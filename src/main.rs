@@ -1,5 +1,8 @@
 //! The `illum` command line: render scenes, compare the shading methods, benchmark.
 
+// One unsafe block, the FFI call in `restore_sigpipe`, allowed there alone.
+#![deny(unsafe_code)]
+
 use clap::{Parser, Subcommand};
 use illum::cli;
 
@@ -46,7 +49,11 @@ fn main() {
 /// SIGPIPE by default; this restores the default action.
 fn restore_sigpipe() {
     #[cfg(unix)]
-    // SAFETY: setting a signal's disposition to SIG_DFL, before any other thread exists.
+    #[allow(unsafe_code)]
+    // SAFETY: an FFI call whose arguments are valid: a signal number and SIG_DFL, the
+    // default action rather than a handler (so no code of ours runs in signal context);
+    // and it runs first in `main`, before any other thread (rayon's pool) exists that
+    // could change dispositions at the same time.
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }

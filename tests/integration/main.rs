@@ -15,6 +15,7 @@ mod scene;
 mod scene_spectral;
 mod shading;
 mod shadow;
+mod simd;
 mod spectral;
 mod trace;
 mod transparency;

@@ -1,0 +1,305 @@
+//! Several-lane `f32` arithmetic for the per-pixel loops, the one place that touches the
+//! instruction set: 8 lanes of AVX2 where the build targets it, else 4 of SSE2 on x86_64
+//! (part of its baseline, so always present), plain arrays of 4 elsewhere. `+ − × ÷ √` are
+//! the IEEE operations of each lane, rounding exactly as the scalar ones do; the one
+//! approximation is [`F32s::rsqrt`] (relative error about 2⁻²²), used for normalising. A
+//! wide path built from these differs from the scalar path by that and by any reordering of
+//! its arithmetic, which its tests bound.
+//!
+//! # Backends
+//!
+//! This file holds the API and the code shared by all backends; each backend is one file,
+//! chosen at compile time, and [`BACKEND`] names the one built:
+//!
+//! | backend    | file          | lanes | built when                                              |
+//! |------------|---------------|-------|---------------------------------------------------------|
+//! | AVX2       | `avx2.rs`     | 8     | x86_64 with `target_feature = "avx2"`, neither feature   |
+//! | SSE2       | `sse2.rs`     | 4     | x86_64 otherwise, or with the feature `simd-sse2`       |
+//! | portable   | `portable.rs` | 4     | other architectures, or with the feature `simd-portable` |
+//!
+//! (`x86.rs` writes the two x86 backends from one macro.) `.cargo/config.toml` builds with
+//! `-C target-cpu=native`, so a CPU with AVX2 gets the AVX2 backend by default. The cargo
+//! features exist mainly for testing, as tiny-skia's `simd` feature does: they compile a
+//! backend this CPU's build would not, with the same compiler flags, so the dependencies
+//! already built are reused (changing `RUSTFLAGS` instead rebuilds all of them).
+//!
+//! - `simd-sse2`: the 4-lane SSE2 backend even where the build has AVX2 — what a build for
+//!   any x86_64 (`-C target-cpu=x86-64`) gets. Off x86_64 it has no effect (there is no
+//!   SSE2 there): the portable backend is built as without it.
+//! - `simd-portable`: the portable arrays on any architecture, x86_64 included.
+//! - Both: `simd-portable` wins. Cargo unifies a crate's features across everything that
+//!   depends on it (and `--all-features` turns both on), so a `compile_error!` would make
+//!   such builds fail; each feature only narrows the instruction set used, and the
+//!   narrower request honours both.
+//!
+//! # Safety
+//!
+//! The x86 backends are the crate's only unsafe code (`#![deny(unsafe_code)]` at the root,
+//! allowed on this module alone); the portable backend has none. Each `unsafe` block says
+//! which of these preconditions it relies on and why it holds:
+//!
+//! - *Instruction set*: an intrinsic may run only on a CPU with its instruction set. Each
+//!   x86 file is compiled only under a `cfg` that guarantees it: `target_feature = "avx2"`
+//!   (which implies AVX) for `avx2.rs` — the build's promise that the CPU has it — and
+//!   SSE2, part of every x86_64, for `sse2.rs`.
+//! - *Memory*: the unaligned loads and stores read or write one vector, [`LANES`] elements,
+//!   at a pointer into an array of exactly [`LANES`] elements of the lane type.
+//! - *Indices*: the AVX2 gather reads `table[i]` unchecked; `F32s::gather` is therefore an
+//!   `unsafe fn` in every backend, and its one caller, [`F32s::lerp_table`], clamps the
+//!   indices into the table first.
+#![warn(unsafe_op_in_unsafe_fn)]
+
+use glam::Vec3;
+use std::ops::{Add, AddAssign, Neg, Sub};
+
+// The backend selection. The three conditions are mutually exclusive and cover every
+// target; `simd-portable` takes precedence over `simd-sse2`, which takes it over AVX2.
+#[cfg(all(target_arch = "x86_64", not(feature = "simd-portable")))]
+mod x86;
+
+#[cfg(all(
+    target_arch = "x86_64",
+    target_feature = "avx2",
+    not(any(feature = "simd-sse2", feature = "simd-portable"))
+))]
+mod avx2;
+#[cfg(all(
+    target_arch = "x86_64",
+    target_feature = "avx2",
+    not(any(feature = "simd-sse2", feature = "simd-portable"))
+))]
+use avx2 as backend;
+
+#[cfg(all(
+    target_arch = "x86_64",
+    any(feature = "simd-sse2", not(target_feature = "avx2")),
+    not(feature = "simd-portable")
+))]
+mod sse2;
+#[cfg(all(
+    target_arch = "x86_64",
+    any(feature = "simd-sse2", not(target_feature = "avx2")),
+    not(feature = "simd-portable")
+))]
+use sse2 as backend;
+
+#[cfg(any(not(target_arch = "x86_64"), feature = "simd-portable"))]
+mod portable;
+#[cfg(any(not(target_arch = "x86_64"), feature = "simd-portable"))]
+use portable as backend;
+
+use backend::{Lanes, MaskLanes};
+
+/// Lanes per vector: 8 for the AVX2 backend (the default where the build targets AVX2, as
+/// `-C target-cpu=native` on a CPU that has it does), 4 for SSE2 and portable.
+pub const LANES: usize = backend::LANES;
+
+/// The backend built: `"AVX2"`, `"SSE2"` or `"portable"` (see the module doc).
+pub const BACKEND: &str = backend::NAME;
+
+/// The bits of a full mask, `2^LANES − 1`.
+pub const ALL_LANES: u32 = (1 << LANES) - 1;
+
+/// [`LANES`] `f32` lanes.
+#[derive(Clone, Copy, Debug)]
+#[repr(transparent)]
+pub struct F32s(Lanes);
+
+/// [`LANES`] lane conditions, as produced by comparisons of [`F32s`] (all bits set or
+/// clear).
+#[derive(Clone, Copy, Debug)]
+#[repr(transparent)]
+pub struct Mask(MaskLanes);
+
+impl F32s {
+    /// The lane indices `[0, 1, …, LANES − 1]`, for stepping an interpolant across pixels.
+    #[inline(always)]
+    pub fn lane_index() -> Self {
+        F32s::from_array(std::array::from_fn(|k| k as f32))
+    }
+    /// `self > other` per lane (false for NaN).
+    #[inline(always)]
+    pub fn gt(self, other: Self) -> Mask {
+        other.lt(self)
+    }
+    /// `self ≥ other` per lane (false for NaN).
+    #[inline(always)]
+    pub fn ge(self, other: Self) -> Mask {
+        other.le(self)
+    }
+    /// Lane `k`.
+    #[inline(always)]
+    pub fn lane(self, k: usize) -> f32 {
+        self.to_array()[k]
+    }
+    /// `table` read with linear interpolation at the fractional positions `t`:
+    /// `a + (b − a) f` with `a = table[⌊t⌋]`, `b = table[⌊t⌋ + 1]`, `f = t − ⌊t⌋` — the
+    /// scalar `PowTable::eval`'s arithmetic. `t` is first clamped to `[0, len − 2]`
+    /// (NaN to 0; above 2²⁴, where not every integer is an `f32`, to the largest `f32` not
+    /// above `len − 2`), so every read is in bounds. `table` needs at least two entries.
+    #[inline(always)]
+    pub fn lerp_table(table: &[f32], t: F32s) -> F32s {
+        assert!(table.len() >= 2 && table.len() < i32::MAX as usize);
+        let top = table.len() - 2;
+        // `top as f32` rounds to nearest, which above 2²⁴ can be `top + 1` (or more): the
+        // clamp must not exceed `top`, or `table[⌊t⌋ + 1]` would be past the end.
+        let last = match top as f32 {
+            l if l as usize > top => l.next_down(),
+            l => l,
+        };
+        let t = t.max(F32s::splat(0.0)).min(F32s::splat(last));
+        let (k, index) = t.trunc_and_index();
+        let frac = t - k;
+        // SAFETY (indices): `t` is clamped to `[0, last]` just above (`max` gives 0 for
+        // NaN) and `last ≤ top` is integral, so each truncated index is in `0..=len − 2`:
+        // in bounds of `table` (len entries) and of `table[1..]` (len − 1).
+        let (a, b) = unsafe { (F32s::gather(table, index), F32s::gather(&table[1..], index)) };
+        a + (b - a) * frac // b = table[k + 1]
+    }
+}
+
+impl Mask {
+    /// Every lane set.
+    #[inline(always)]
+    pub fn all_set() -> Self {
+        Mask::from_bools([true; LANES])
+    }
+    /// Whether any lane is set.
+    #[inline(always)]
+    pub fn any(self) -> bool {
+        self.bits() != 0
+    }
+    /// Whether lane `k` is set.
+    #[inline(always)]
+    pub fn test(self, k: usize) -> bool {
+        self.bits() & (1 << k) != 0
+    }
+}
+
+impl AddAssign for F32s {
+    #[inline(always)]
+    fn add_assign(&mut self, o: F32s) {
+        *self = *self + o;
+    }
+}
+
+impl Neg for F32s {
+    type Output = F32s;
+    #[inline(always)]
+    fn neg(self) -> F32s {
+        F32s::splat(0.0) - self
+    }
+}
+
+/// [`LANES`] 3-vectors, one per lane, stored as three [`F32s`] (structure of arrays).
+#[derive(Clone, Copy, Debug)]
+pub struct Vec3s {
+    /// The x components.
+    pub x: F32s,
+    /// The y components.
+    pub y: F32s,
+    /// The z components.
+    pub z: F32s,
+}
+
+impl Vec3s {
+    /// `v` in every lane.
+    #[inline(always)]
+    pub fn splat(v: Vec3) -> Self {
+        Vec3s { x: F32s::splat(v.x), y: F32s::splat(v.y), z: F32s::splat(v.z) }
+    }
+    /// The vectors `c + k a` for lanes `k = 0..LANES`: a plane's value across pixels.
+    #[inline(always)]
+    pub fn ramp(c: Vec3, a: Vec3) -> Self {
+        let k = F32s::lane_index();
+        let r = |c: f32, a: f32| F32s::splat(c) + k * F32s::splat(a);
+        Vec3s { x: r(c.x, a.x), y: r(c.y, a.y), z: r(c.z, a.z) }
+    }
+    /// The vectors `v`, lane `k` holding `v[k]`.
+    #[inline(always)]
+    pub fn from_lanes(v: [Vec3; LANES]) -> Self {
+        Vec3s {
+            x: F32s::from_array(v.map(|v| v.x)),
+            y: F32s::from_array(v.map(|v| v.y)),
+            z: F32s::from_array(v.map(|v| v.z)),
+        }
+    }
+    /// The vectors, lane by lane.
+    #[inline(always)]
+    pub fn to_lanes(self) -> [Vec3; LANES] {
+        let (x, y, z) = (self.x.to_array(), self.y.to_array(), self.z.to_array());
+        std::array::from_fn(|k| Vec3::new(x[k], y[k], z[k]))
+    }
+    /// Lane `k` as a vector.
+    #[inline(always)]
+    pub fn lane(self, k: usize) -> Vec3 {
+        Vec3::new(self.x.lane(k), self.y.lane(k), self.z.lane(k))
+    }
+    /// The dot product per lane.
+    #[inline(always)]
+    pub fn dot(self, o: Self) -> F32s {
+        self.x * o.x + self.y * o.y + self.z * o.z
+    }
+    /// The dot product of each lane with the one vector `o`.
+    #[inline(always)]
+    pub fn dot_splat(self, o: Vec3) -> F32s {
+        self.x * F32s::splat(o.x) + self.y * F32s::splat(o.y) + self.z * F32s::splat(o.z)
+    }
+    /// Each lane scaled by its own factor.
+    #[inline(always)]
+    pub fn scale(self, s: F32s) -> Self {
+        Vec3s { x: self.x * s, y: self.y * s, z: self.z * s }
+    }
+    /// The length per lane.
+    #[inline(always)]
+    pub fn length(self) -> F32s {
+        self.dot(self).sqrt()
+    }
+    /// Each lane divided by its length (by [`F32s::rsqrt`], so to about 2⁻²² relative),
+    /// or zero where the length is zero or not finite (as `glam::Vec3::normalize_or_zero`).
+    #[inline(always)]
+    pub fn normalize_or_zero(self) -> Self {
+        self.normalize_and_length().0
+    }
+    /// [`Vec3s::normalize_or_zero`] and the length per lane, from one `1/√`.
+    #[inline(always)]
+    pub fn normalize_and_length(self) -> (Self, F32s) {
+        let d2 = self.dot(self);
+        let rcp = d2.rsqrt();
+        // rcp > 0 and finite: rcp < ∞ rejects ∞ and, being false for NaN, NaN too.
+        let ok = rcp.gt(F32s::splat(0.0)) & rcp.lt(F32s::splat(f32::INFINITY));
+        let s = ok.select(rcp, F32s::splat(0.0));
+        (self.scale(s), d2 * s)
+    }
+}
+
+impl Add for Vec3s {
+    type Output = Vec3s;
+    #[inline(always)]
+    fn add(self, o: Vec3s) -> Vec3s {
+        Vec3s { x: self.x + o.x, y: self.y + o.y, z: self.z + o.z }
+    }
+}
+
+impl AddAssign for Vec3s {
+    #[inline(always)]
+    fn add_assign(&mut self, o: Vec3s) {
+        *self = *self + o;
+    }
+}
+
+impl Sub for Vec3s {
+    type Output = Vec3s;
+    #[inline(always)]
+    fn sub(self, o: Vec3s) -> Vec3s {
+        Vec3s { x: self.x - o.x, y: self.y - o.y, z: self.z - o.z }
+    }
+}
+
+impl Neg for Vec3s {
+    type Output = Vec3s;
+    #[inline(always)]
+    fn neg(self) -> Vec3s {
+        Vec3s { x: -self.x, y: -self.y, z: -self.z }
+    }
+}

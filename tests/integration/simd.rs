@@ -1,0 +1,111 @@
+//! The SIMD lanes (`illum::simd`) against the scalar `f32` operations and glam, through
+//! the public API: whichever backend the build selects (`cargo test` for this CPU,
+//! `--features simd-sse2` or `--features simd-portable` for the others).
+
+use glam::Vec3;
+use illum::simd::{F32s, Mask, Vec3s, ALL_LANES, BACKEND, LANES};
+
+/// The lanes `v[k % v.len()]`, so that one list of cases fills 4 or 8 lanes.
+fn lanes(v: &[f32]) -> F32s {
+    F32s::from_array(std::array::from_fn(|k| v[k % v.len()]))
+}
+
+#[test]
+fn the_features_select_the_backend() {
+    let want = if cfg!(feature = "simd-portable") || !cfg!(target_arch = "x86_64") {
+        "portable"
+    } else if cfg!(feature = "simd-sse2") || !cfg!(target_feature = "avx2") {
+        "SSE2"
+    } else {
+        "AVX2"
+    };
+    assert_eq!(BACKEND, want);
+    assert_eq!(LANES, if BACKEND == "AVX2" { 8 } else { 4 });
+    assert_eq!(ALL_LANES, (1 << LANES) - 1);
+}
+
+#[test]
+fn lanes_are_the_scalar_operations() {
+    let a = [1.5f32, -2.0, 0.0, 7.25, 3.0, -0.5, 1e-3, 9.0];
+    let b = [0.5f32, 4.0, -3.0, 7.25, -1.0, -0.5, 2e-3, 1e30];
+    let (va, vb) = (lanes(&a), lanes(&b));
+    for k in 0..LANES {
+        let (a, b) = (a[k % 8], b[k % 8]);
+        assert_eq!((va + vb).lane(k), a + b);
+        assert_eq!((va - vb).lane(k), a - b);
+        assert_eq!((va * vb).lane(k), a * b);
+        assert_eq!((va / vb).lane(k), a / b);
+        assert_eq!(va.max(vb).lane(k), a.max(b));
+        assert_eq!(va.min(vb).lane(k), a.min(b));
+        assert_eq!(va.lt(vb).test(k), a < b);
+        assert_eq!(va.ge(vb).test(k), a >= b);
+        assert_eq!(va.max(-va).sqrt().lane(k), a.abs().sqrt());
+    }
+    let t = lanes(&[2.9, -2.9, 0.0, 4096.5]).trunc_to_i32();
+    assert_eq!(t[..4], [2, -2, 0, 4096]);
+    let x = [1e-30f32, 0.3, 7.0, 3e30];
+    let r = lanes(&x).rsqrt().to_array();
+    for (k, r) in r.into_iter().enumerate() {
+        let want = 1.0 / (x[k % 4] as f64).sqrt();
+        assert!(((r as f64 - want) / want).abs() < 4e-7, "rsqrt({}) = {r}", x[k % 4]);
+    }
+}
+
+#[test]
+fn masks_combine_and_select() {
+    let m = Mask::from_bits(0b0101_0101 & ALL_LANES);
+    let n = Mask::from_bits(0b0011_0011 & ALL_LANES);
+    assert_eq!(m.bits(), 0b0101_0101 & ALL_LANES);
+    assert_eq!((m & n).bits(), 0b0001_0001 & ALL_LANES);
+    assert_eq!((m | n).bits(), 0b0111_0111 & ALL_LANES);
+    assert_eq!((!m).bits(), 0b1010_1010 & ALL_LANES);
+    assert_eq!(Mask::all_set().bits(), ALL_LANES);
+    assert!(!(m & !m).any());
+    let s = m.select(F32s::splat(1.0), F32s::splat(-1.0)).to_array();
+    assert!(s.iter().enumerate().all(|(k, &v)| v == if k % 2 == 0 { 1.0 } else { -1.0 }));
+}
+
+#[test]
+fn vectors_match_glam() {
+    let v = [Vec3::new(1.0, 2.0, 2.0), Vec3::ZERO, Vec3::new(-3.0, 0.0, 4.0), Vec3::X];
+    let soa = Vec3s::from_lanes(std::array::from_fn(|k| v[k % 4]));
+    let (n, len) = soa.normalize_and_length();
+    for k in 0..LANES {
+        let v = v[k % 4];
+        assert!((n.lane(k) - v.normalize_or_zero()).abs().max_element() < 1e-6);
+        assert!((len.lane(k) - v.length()).abs() <= 1e-6 * v.length());
+        assert_eq!(soa.dot_splat(Vec3::Y).lane(k), v.dot(Vec3::Y));
+        assert_eq!(soa.to_lanes()[k], v);
+    }
+    let r = Vec3s::ramp(Vec3::new(1.0, 0.0, -1.0), Vec3::new(0.5, 1.0, 2.0));
+    assert_eq!(r.lane(3), Vec3::new(2.5, 3.0, 5.0));
+}
+
+/// The clamp keeps the reads in bounds even where `len − 2` is no `f32`: with
+/// `len = 2²⁴ + 5`, `len − 2` rounds up to `2²⁴ + 4`, and reading `table[⌊t⌋ + 1]` there
+/// was one past the end (a panic lane by lane, an unchecked read by the AVX2 gather).
+#[test]
+fn lerp_table_stays_in_tables_longer_than_an_f32_counts() {
+    let len = (1 << 24) + 5;
+    let mut table = vec![0.0f32; len]; // zeroed pages: only the ones read are touched
+    table[len - 3] = 1.0;
+    table[len - 2] = 2.0;
+    table[len - 1] = 3.0;
+    for t in [f32::INFINITY, len as f32, f32::NAN, -1.0, 0.5] {
+        let got = F32s::lerp_table(&table, F32s::splat(t)).lane(0);
+        // The clamp lands on 2²⁴ + 2 = len − 3 (the largest f32 not above len − 2).
+        let want = if t > 1.0 { 1.0 } else { 0.0 };
+        assert_eq!(got, want, "t = {t}");
+    }
+}
+
+#[test]
+fn lerp_table_interpolates_and_clamps() {
+    let table = [0.0f32, 10.0, 30.0, 60.0];
+    let t = lanes(&[0.5, 1.25, 2.0, -3.0, f32::NAN, 2.5, 9.0, 1.0]);
+    let want = [5.0f32, 15.0, 30.0, 0.0, 0.0, 30.0, 30.0, 10.0];
+    let got = F32s::lerp_table(&table, t);
+    for k in 0..LANES {
+        assert_eq!(got.lane(k), want[k % 8], "lane {k}");
+    }
+}
