@@ -19,6 +19,9 @@
 //! | 6 | [`shade`] | the surface-rendering methods on the rasterizer |
 //! | 7 | [`bench`] | benchmark workloads |
 
+// The only unsafe code is the x86 SIMD intrinsics, in `simd` (allowed there alone).
+#![deny(unsafe_code)]
+
 pub mod bench;
 pub mod display;
 pub mod lighting;
@@ -30,6 +33,7 @@ pub mod raster;
 pub mod scene;
 pub mod shade;
 pub mod shadow;
+#[allow(unsafe_code)]
 pub mod simd;
 pub mod spectral;
 pub mod trace;

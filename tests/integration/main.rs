@@ -18,6 +18,7 @@ mod scene_file;
 mod scene_spectral;
 mod shading;
 mod shadow;
+mod simd;
 mod spectral;
 mod trace;
 mod transparency;
