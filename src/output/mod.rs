@@ -110,9 +110,10 @@ fn write_png(w: &mut dyn Write, image: &Image8) -> Result<()> {
         png::ColorType::Rgb
     });
     encoder.set_depth(png::BitDepth::Eight);
-    // Per-row filter choice and the best zlib level roughly halve rendered images.
-    encoder.set_compression(png::Compression::Best);
-    encoder.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
+    // Per-row filter choice and the best zlib level roughly halve rendered images. (`High`
+    // is zlib level 9; it also picks the adaptive filter, stated here so it stays chosen.)
+    encoder.set_compression(png::Compression::High);
+    encoder.set_filter(png::Filter::Adaptive);
     let mut writer = encoder.write_header()?;
     writer.write_image_data(&image.data)?;
     writer.finish()?;

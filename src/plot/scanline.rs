@@ -34,10 +34,12 @@ impl Channel {
 /// The stored values (0–1) of row `row` (0 = top) of the PNG at `path`, in `channel`.
 pub fn read_row(path: &Path, row: u32, channel: Channel) -> Result<Vec<f64>, PlotError> {
     let fail = |e: &dyn std::fmt::Display| PlotError(format!("{}: {e}", path.display()));
-    let mut decoder = png::Decoder::new(File::open(path).map_err(|e| fail(&e))?);
+    let file = File::open(path).map_err(|e| fail(&e))?;
+    let mut decoder = png::Decoder::new(std::io::BufReader::new(file));
     decoder.set_transformations(png::Transformations::normalize_to_color8());
     let mut reader = decoder.read_info().map_err(|e| fail(&e))?;
-    let mut buf = vec![0; reader.output_buffer_size()];
+    let size = reader.output_buffer_size().ok_or_else(|| fail(&"too large to decode"))?;
+    let mut buf = vec![0; size];
     let frame = reader.next_frame(&mut buf).map_err(|e| fail(&e))?;
     if row >= frame.height {
         let h = frame.height;

@@ -39,7 +39,7 @@ impl<'a> Ctx<'a> {
     pub fn error(&self, path: &KeyPath, message: impl Into<String>) -> SceneError {
         let line = self.tree().and_then(|root| {
             let (node, depth) = root.find(&path.0);
-            (depth > 0 || path.0.is_empty()).then(|| locate::line_at(self.text, node.span.start))
+            (depth > 0 || path.0.is_empty()).then(|| locate::line_at(self.text, node.start))
         });
         let key = (!path.0.is_empty()).then(|| path.to_string());
         SceneError { file: self.file.to_path_buf(), line, key, message: message.into() }
@@ -48,7 +48,14 @@ impl<'a> Ctx<'a> {
     /// A TOML syntax or type error, with the key found from its span.
     pub fn toml_error(&self, e: &toml::de::Error) -> SceneError {
         let offset = e.span().map(|s| s.start);
-        let message = e.message().trim().replace('\n', "; ");
+        let mut message = e.message().trim().replace('\n', "; ");
+        // toml 1 no longer names a duplicate key in the message (0.8 did), only spans it
+        // (in the header of a duplicate `[table]` too): name it again, as written.
+        if message == "duplicate key" {
+            if let Some(key) = e.span().and_then(|s| self.text.get(s)) {
+                message = format!("duplicate key `{key}`");
+            }
+        }
         self.serde_error(offset, &message)
     }
 

@@ -21,9 +21,10 @@ fn render(method: Shading) -> Image8 {
 }
 
 fn read_png(path: &Path) -> Image8 {
-    let decoder = png::Decoder::new(std::fs::File::open(path).expect("golden file"));
+    let file = std::fs::File::open(path).expect("golden file");
+    let decoder = png::Decoder::new(std::io::BufReader::new(file));
     let mut reader = decoder.read_info().expect("a PNG");
-    let mut data = vec![0; reader.output_buffer_size()];
+    let mut data = vec![0; reader.output_buffer_size().expect("a size that fits in memory")];
     let info = reader.next_frame(&mut data).expect("PNG data");
     data.truncate(info.buffer_size());
     assert_eq!(info.color_type, png::ColorType::Rgb, "{}: RGB expected", path.display());

@@ -12,6 +12,7 @@ mod mesh;
 mod plot;
 mod raster;
 mod scene;
+mod scene_locate;
 mod scene_spectral;
 mod shading;
 mod shadow;

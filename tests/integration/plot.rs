@@ -262,7 +262,7 @@ fn every_plot_renders_png_with_curves() {
         let bytes = render_bytes(&fig, Format::Png, DEFAULT_SIZE).unwrap();
         assert!(bytes.len() > 5_000, "{name}: {} bytes", bytes.len());
         let mut reader = png::Decoder::new(std::io::Cursor::new(bytes)).read_info().unwrap();
-        let mut buf = vec![0; reader.output_buffer_size()];
+        let mut buf = vec![0; reader.output_buffer_size().unwrap()];
         let info = reader.next_frame(&mut buf).unwrap();
         assert_eq!((info.width, info.height), DEFAULT_SIZE, "{name}");
         let pixels: Vec<&[u8]> = buf.chunks(3).collect();

@@ -422,7 +422,8 @@ fn relative_mesh_paths_resolve_against_the_scene_file() {
 fn malformed_toml_names_the_line() {
     let e = toml_error("[image]\nwidth = 8\n[camera\neye = [0, 0, 1]\n");
     assert!(e.starts_with("scenes/x.toml:3: "), "{e}");
-    assert!(e.contains("invalid table header"), "{e}");
+    // toml's own wording (0.8 said "invalid table header; expected `.`, `]`").
+    assert!(e.contains("unclosed table, expected `]`"), "{e}");
     let e = toml_error("[image]\nwidth = 8\nwidth = 9\n");
     assert!(e.starts_with("scenes/x.toml:3: ") && e.contains("duplicate key"), "{e}");
 }
