@@ -38,8 +38,9 @@ struct Png {
 impl Png {
     fn read(path: &Path) -> Png {
         let file = std::fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        let mut reader = png::Decoder::new(file).read_info().expect("a PNG");
-        let mut data = vec![0; reader.output_buffer_size()];
+        let decoder = png::Decoder::new(std::io::BufReader::new(file));
+        let mut reader = decoder.read_info().expect("a PNG");
+        let mut data = vec![0; reader.output_buffer_size().expect("a size that fits in memory")];
         let info = reader.next_frame(&mut data).expect("PNG data");
         data.truncate(info.buffer_size());
         assert_eq!(info.bit_depth, png::BitDepth::Eight);

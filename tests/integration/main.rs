@@ -15,6 +15,7 @@ mod plot;
 mod raster;
 mod scene;
 mod scene_file;
+mod scene_locate;
 mod scene_spectral;
 mod shading;
 mod shadow;
