@@ -5,7 +5,7 @@
 
 use super::BadInput;
 use anyhow::{Context, Result};
-use illum::display::{self, DisplayArgs};
+use illum::display::{self, DisplayArgs, DisplayError};
 use illum::lighting::SpecularForm;
 use illum::output::save;
 use illum::scene::{self, Interpolation, Renderer, Scene, Shading};
@@ -51,9 +51,25 @@ impl SceneArgs {
             (scene.image.width, scene.image.height) = (w, h);
         }
         self.display.apply_to(&mut scene.display);
-        scene.display.validate()?;
+        // The file's [display] was valid when it loaded: what fails now is a flag's.
+        scene.display.validate().map_err(|e| BadInput(display_flag_error(&e)))?;
         Ok(scene)
     }
+}
+
+/// A display error in the words of the flag that set the key.
+fn display_flag_error(e: &DisplayError) -> String {
+    let flag = match e.key() {
+        Some("i0") => "--i0",
+        Some("levels") => "--levels",
+        Some("gamma") => "--gamma",
+        Some("pattern") => "--halftone",
+        Some("bayer") => "--dither",
+        Some("output_levels") => "--device-levels",
+        Some("serpentine") => "--serpentine",
+        _ => return e.to_string(),
+    };
+    format!("{flag}: {}", e.detail())
 }
 
 /// Options of `illum render`.

@@ -33,7 +33,10 @@ pub(crate) fn scene(ctx: &Ctx, file: SceneFile) -> Checked<Scene> {
     let trace = file.trace;
     trace.check().map_err(|e| ctx.error(&root.key("trace").key(e.key), e.message))?;
     let display = file.display;
-    display.validate().map_err(|e| ctx.error(&root.key("display"), e.to_string()))?;
+    display.validate().map_err(|e| {
+        let table = root.key("display");
+        ctx.error(&e.key().map_or(table.clone(), |k| table.key(k)), e.detail())
+    })?;
     Ok(Scene { image, camera, render, illumination, materials, objects, trace, display, spectral })
 }
 

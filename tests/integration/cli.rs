@@ -572,16 +572,19 @@ fn bad_values_exit_2_name_the_value_and_write_nothing() {
         (&["--size", "0x5"], "0x5"),
         (&["--size", "64"], "--size"),
         (&["--size", "20000x10"], "20000x10"),
-        (&["--gamma=-1"], "gamma = -1"),
+        (
+            &["--gamma=-1"],
+            "--gamma: γ must be a finite number greater than 0 (typically 1.8 to 2.6), got -1",
+        ),
         (&["--gamma", "-1"], "-1"),
         (&["--shading", "smooth"], "smooth"),
         (&["--specular", "torrance"], "torrance"),
         (&["--interpolation", "bilinear"], "bilinear"),
         (&["--renderer", "radiosity"], "radiosity"),
-        (&["--halftone", "0"], "pattern = 0"),
-        (&["--device-levels", "1"], "output_levels = 1"),
-        (&["--dither", "bayer3"], "bayer = 3"),
-        (&["--levels", "8"], "i0"),
+        (&["--halftone", "0"], "--halftone: the halftone pattern size n must be 1 to 16"),
+        (&["--device-levels", "1"], "--device-levels: need 2 <= m <= 256"),
+        (&["--dither", "bayer3"], "--dither: the Bayer matrix size must be 2^k"),
+        (&["--levels", "8"], "--i0: is missing"),
     ];
     for (i, (args, named)) in cases.into_iter().enumerate() {
         std::fs::create_dir_all(&out_dir).unwrap();

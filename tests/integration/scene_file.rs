@@ -269,16 +269,17 @@ fn bad_display_values_name_the_file_and_the_key() {
         let (path, e) = load_err(&dir, &format!("bad{i}.toml"), &text);
         assert!(e.starts_with(&format!("{}:", path.display())), "{bad}: {e}");
         assert!(e.contains(key), "{bad}: the key is not named: {e}");
+        // A range error names the value; a key given where it does not apply (the last
+        // case) is wrong whatever its value, and says where it applies instead.
         let value = bad.split(" = ").nth(1).unwrap();
-        assert!(e.contains(value), "{bad}: the value is not named: {e}");
+        let named = e.contains(&format!("got {value}")) || e.contains("applies only with");
+        assert!(named, "{bad}: the value is not named: {e}");
     }
 }
 
-/// These errors give the `[display]` header's line and the key `display`
-/// (`x.toml:4: display: display.gamma = -1: …`) where every other section gives the bad
-/// key's own line and path (docs/scene-format.md, "Errors").
+/// These errors give the bad key's own line and path, as every other section does
+/// (docs/scene-format.md, "Errors"); they gave the `[display]` header's line once.
 #[test]
-#[ignore = "bug: [display] value errors are located at the table, not at the key"]
 fn bad_display_values_name_the_line_of_the_key() {
     let dir = test_dir("bad_display_values_name_the_line_of_the_key");
     for (i, (body, bad, key)) in BAD_DISPLAY_VALUES.into_iter().enumerate() {
