@@ -8,8 +8,11 @@ use anyhow::{Context, Result};
 use illum::display::{self, DisplayArgs, DisplayError};
 use illum::lighting::SpecularForm;
 use illum::output::save;
+use illum::raster::Frame;
+use illum::scene::InvalidScene;
 use illum::scene::{self, Interpolation, Renderer, Scene, Shading};
-use illum::shade::{render, PixelPath, Request};
+use illum::shade::fast_phong::MAX_LIGHTS;
+use illum::shade::{render_into, FastPhongPath, ObjectStats, PixelPath, RenderStats, Request};
 use illum::shadow::ShadowMaps;
 use illum::trace;
 use std::path::{Path, PathBuf};
@@ -103,6 +106,10 @@ pub struct RenderArgs {
     /// tables as the default SIMD path (several pixels at once), which is tested against it.
     #[arg(long, conflicts_with = "reference")]
     pub scalar: bool,
+    /// Print what each object's method did (fast Phong: triangles by Taylor series and
+    /// by exact Phong, and why).
+    #[arg(long)]
+    pub stats: bool,
     /// Rasterize through the reference path: one pixel at a time with every power
     /// (`cos^n_s φ`, `cos^p γ`) by `powf` — the exact model through the same shaders.
     #[arg(long)]
@@ -148,6 +155,38 @@ pub fn with_spinner<T>(message: &'static str, work: impl FnOnce() -> T) -> T {
     out
 }
 
+/// A frame of `scene` and what its objects did.
+fn rasterize(scene: &Scene, request: &Request) -> Result<(Frame, RenderStats), InvalidScene> {
+    let image = &scene.image;
+    let mut frame = Frame::new(image.width, image.height, image.background);
+    let stats = render_into(&mut frame, scene, request)?;
+    Ok((frame, stats))
+}
+
+/// One object's line of `--stats` on stderr.
+fn print_stats(o: &ObjectStats) {
+    let counts = match o.fast_phong {
+        None => String::new(),
+        Some(FastPhongPath::ExactForLights(n)) => {
+            format!(
+                ": exact Phong throughout ({n} lights; the Taylor path takes at most {MAX_LIGHTS})"
+            )
+        }
+        Some(FastPhongPath::Counted(c)) => format!(
+            ": {} triangles by Taylor series, {} by exact Phong ({} diverging normals, \
+             {} smaller than {} px², {} cut by a spot's edge, {} by the attenuation's clamp)",
+            c.taylor,
+            c.fallbacks(),
+            c.diverging_normals,
+            c.small,
+            illum::shade::fast_phong::MIN_AREA,
+            c.spot_edge,
+            c.clamp_edge
+        ),
+    };
+    eprintln!("object '{}': {}{counts}", o.name, o.method.name());
+}
+
 /// Renders and writes the image.
 pub fn run(args: &RenderArgs) -> Result<()> {
     check_output(&args.output)?;
@@ -170,8 +209,10 @@ pub fn run(args: &RenderArgs) -> Result<()> {
                 (true, _) => PixelPath::Scalar,
                 _ => PixelPath::Wide,
             };
-            let request = Request { maps: Some(&maps), path };
-            with_spinner("rasterizing", || render(&scene, &request))?.pixels()
+            let request = Request { maps: Some(&maps), path, stats: args.stats };
+            let (frame, stats) = with_spinner("rasterizing", || rasterize(&scene, &request))?;
+            stats.objects.iter().for_each(print_stats);
+            frame.pixels()
         }
         Renderer::Raytrace => {
             trace::render(&scene, std::io::IsTerminal::is_terminal(&std::io::stderr()))?

@@ -47,6 +47,7 @@ use crate::lighting::{specular, Light, Rgb, Source};
 use crate::raster::{shade_lanes, Gradients, ScreenTriangle, TriangleShader};
 use crate::simd::{F32s, Mask, Vec3s};
 use glam::{Vec2, Vec3};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// The most lights the fast path handles; scenes with more use exact Phong.
 pub const MAX_LIGHTS: usize = 4;
@@ -61,6 +62,7 @@ pub struct FastPhong<'a, const L: usize, S: Shadowing = Unshadowed> {
     view: &'a ObjectView<'a>,
     exact: Phong<'a, S>,
     cos_max_angle: f32,
+    tally: Option<&'a Tally>,
 }
 
 /// One light's expanded terms over one triangle.
@@ -128,7 +130,13 @@ impl<'a, const L: usize, S: Shadowing> FastPhong<'a, L, S> {
             view,
             exact: Phong::with_shadows(view, shadow),
             cos_max_angle: max_angle_deg.to_radians().cos(),
+            tally: None,
         }
+    }
+
+    /// The same shader counting each triangle's path in `tally`.
+    pub fn counting(self, tally: &'a Tally) -> Self {
+        FastPhong { tally: Some(tally), ..self }
     }
 
     fn shadow(&self) -> &S {
@@ -140,11 +148,14 @@ impl<'a, const L: usize, S: Shadowing> FastPhong<'a, L, S> {
         n[0].dot(n[1]) < c || n[1].dot(n[2]) < c || n[0].dot(n[2]) < c
     }
 
-    /// The expansions, or `None` where this triangle needs exact Phong.
-    fn expand(&self, tri: &ScreenTriangle, grad: &Gradients) -> Option<(Vec2, [LightPoly; L])> {
+    /// The expansions, or why this triangle needs exact Phong.
+    fn expand(&self, tri: &ScreenTriangle, grad: &Gradients) -> Result<Expansion<L>, Fallback> {
         let unit = self.view.vertex_normals(tri.id, tri.front);
-        if self.normals_diverge(&unit) || screen_area(tri) < MIN_AREA {
-            return None;
+        if self.normals_diverge(&unit) {
+            return Err(Fallback::DivergingNormals);
+        }
+        if screen_area(tri) < MIN_AREA {
+            return Err(Fallback::Small);
         }
         let q = tri.v.map(|v| v.inv_w);
         let n = tri.attr(unit);
@@ -163,33 +174,32 @@ impl<'a, const L: usize, S: Shadowing> FastPhong<'a, L, S> {
         for (i, poly) in lights.iter_mut().enumerate() {
             *poly = self.expand_light(i, &geometry, &v_hat)?;
         }
-        Some((centre, lights))
+        Ok((centre, lights))
     }
 
-    /// Light `i`'s expansions; `None` if a spot edge or the attenuation clamp cuts the
-    /// triangle.
-    fn expand_light(&self, i: usize, g: &Geometry, v_hat: &JetVec3) -> Option<LightPoly> {
+    /// Light `i`'s expansions, or the edge of the law that cuts the triangle.
+    fn expand_light(&self, i: usize, g: &Geometry, v_hat: &JetVec3) -> Result<LightPoly, Fallback> {
         let s = self.view.surface();
         let light = &s.lights[i];
         let p_c = g.p.value();
         if let Source::Spot { position, warn, .. } = &light.source {
             match light_region::spot_reach(*position, warn, &g.corners) {
-                Region::Cut => return None,
-                Region::Nowhere => return Some(LightPoly::default()),
+                Region::Cut => return Err(Fallback::SpotEdge),
+                Region::Nowhere => return Ok(LightPoly::default()),
                 Region::Everywhere => {}
             }
         }
         // The samples must agree too (they decide at the region's rounding margins).
-        let lit = |p: Vec3| light.incident(p).filter(|inc| inc.factor > 0.0).is_some();
+        let lit = |p: Vec3| light.incident(p).is_some();
         let centre_lit = lit(p_c);
         if g.corners.iter().any(|&p| lit(p) != centre_lit) {
-            return None;
+            return Err(Fallback::SpotEdge);
         }
         if !centre_lit {
-            return Some(LightPoly::default());
+            return Ok(LightPoly::default());
         }
         if !clamp_is_uniform(light, &g.corners, p_c) {
-            return None;
+            return Err(Fallback::ClampEdge);
         }
         let exponent = light.spot_exponent();
         let a = light.arrival(g.p, |c: Jet| c.powf(exponent));
@@ -198,7 +208,82 @@ impl<'a, const L: usize, S: Shadowing> FastPhong<'a, L, S> {
         let specular = specular::cos_phi(s.form, g.n_hat, l_hat, *v_hat);
         let t = &s.terms[i];
         let ks = if s.specular { t.ks_il } else { Rgb::ZERO };
-        Some(LightPoly { diffuse: factor * n_dot_l, specular, factor, kd: t.kd_il, ks })
+        Ok(LightPoly { diffuse: factor * n_dot_l, specular, factor, kd: t.kd_il, ks })
+    }
+}
+
+/// A triangle's expansions: the expansion point and one polynomial set per light.
+type Expansion<const L: usize> = (Vec2, [LightPoly; L]);
+
+/// Why a triangle is shaded by exact Phong rather than by its Taylor expansion.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fallback {
+    /// Its vertex normals differ by more than the angle limit.
+    DivergingNormals,
+    /// It covers fewer than [`MIN_AREA`] pixels.
+    Small,
+    /// A spotlight's cone, flaps or back half-space cuts it.
+    SpotEdge,
+    /// The attenuation's `min(1, ·)` switches inside it.
+    ClampEdge,
+}
+
+/// How many triangles took the Taylor path and how many fell back, and why: counted
+/// when a render asks (`Request::stats`), per object.
+#[derive(Debug, Default)]
+pub struct Tally {
+    taylor: AtomicU64,
+    fallbacks: [AtomicU64; 4],
+}
+
+impl Tally {
+    fn count(&self, outcome: Result<(), Fallback>) {
+        let counter = match outcome {
+            Ok(()) => &self.taylor,
+            Err(reason) => &self.fallbacks[reason as usize],
+        };
+        counter.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// The counts so far.
+    pub fn counts(&self) -> FastPhongCounts {
+        let n = |c: &AtomicU64| c.load(Ordering::Relaxed);
+        let f = &self.fallbacks;
+        FastPhongCounts {
+            taylor: n(&self.taylor),
+            diverging_normals: n(&f[Fallback::DivergingNormals as usize]),
+            small: n(&f[Fallback::Small as usize]),
+            spot_edge: n(&f[Fallback::SpotEdge as usize]),
+            clamp_edge: n(&f[Fallback::ClampEdge as usize]),
+        }
+    }
+}
+
+/// Screen triangles (after clipping) shaded by fast Phong's Taylor path, and those that
+/// fell back to exact Phong, by reason ([`Fallback`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FastPhongCounts {
+    /// Shaded by the Taylor expansions.
+    pub taylor: u64,
+    /// Fell back: the vertex normals diverge.
+    pub diverging_normals: u64,
+    /// Fell back: too small to pay for the setup.
+    pub small: u64,
+    /// Fell back: a spot's edge cuts the triangle.
+    pub spot_edge: u64,
+    /// Fell back: the attenuation's clamp switches inside it.
+    pub clamp_edge: u64,
+}
+
+impl FastPhongCounts {
+    /// Every triangle set up.
+    pub fn total(&self) -> u64 {
+        self.taylor + self.fallbacks()
+    }
+
+    /// The triangles that fell back to exact Phong.
+    pub fn fallbacks(&self) -> u64 {
+        self.diverging_normals + self.small + self.spot_edge + self.clamp_edge
     }
 }
 
@@ -237,11 +322,15 @@ impl<const L: usize, S: Shadowing> TriangleShader for FastPhong<'_, L, S> {
     type Cursor = Cursor<L, S::Cursor>;
 
     fn setup(&self, tri: &ScreenTriangle, grad: &Gradients) -> Option<Self::Setup> {
-        Some(match self.expand(tri, grad) {
-            Some((centre, lights)) => {
+        let expanded = self.expand(tri, grad);
+        if let Some(tally) = self.tally {
+            tally.count(expanded.as_ref().map(drop).map_err(|&reason| reason));
+        }
+        Some(match expanded {
+            Ok((centre, lights)) => {
                 Setup::Fast { centre, lights, shadow: self.shadow().planes(self.view, tri, grad) }
             }
-            None => Setup::Exact(self.exact.planes(tri, grad)),
+            Err(_) => Setup::Exact(self.exact.planes(tri, grad)),
         })
     }
 

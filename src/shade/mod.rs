@@ -18,5 +18,7 @@ pub mod render;
 pub mod shadowing;
 pub mod view;
 
-pub use render::{render, render_into, PixelPath, Request};
+pub use render::{
+    render, render_into, FastPhongPath, ObjectStats, PixelPath, RenderStats, Request,
+};
 pub use view::ObjectView;

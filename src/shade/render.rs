@@ -22,7 +22,7 @@
 //! [`crate::trace`]) refracts by Snell's law with the lecture's transmission vector `T`;
 //! `docs/transparency.md` compares the two.
 
-use super::fast_phong::FastPhong;
+use super::fast_phong::{FastPhong, FastPhongCounts, Tally};
 use super::flat::Flat;
 use super::gouraud::Gouraud;
 use super::gouraud_shadowed::{GouraudShadowed, MAX_SHADOWED};
@@ -46,6 +46,35 @@ pub struct Request<'a> {
     pub maps: Option<&'a ShadowMaps>,
     /// Which per-pixel path shades.
     pub path: PixelPath,
+    /// Whether to count what each object's method did ([`RenderStats`]).
+    pub stats: bool,
+}
+
+/// What a frame's objects did, when the request asked ([`Request::stats`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RenderStats {
+    /// One entry per object drawn, in drawing order (opaque, then transparent).
+    pub objects: Vec<ObjectStats>,
+}
+
+/// What one object's method did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjectStats {
+    /// The object's name.
+    pub name: String,
+    /// Its surface-rendering method.
+    pub method: Shading,
+    /// For fast Phong: the triangles on each path.
+    pub fast_phong: Option<FastPhongPath>,
+}
+
+/// Which path fast Phong took on an object.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FastPhongPath {
+    /// Triangle by triangle: the Taylor path, or exact Phong and why.
+    Counted(FastPhongCounts),
+    /// Exact Phong for the whole object: more lights than the fast path handles.
+    ExactForLights(usize),
 }
 
 /// The per-pixel path of the rasterizer's shaders.
@@ -72,12 +101,13 @@ pub fn render(scene: &Scene, request: &Request) -> Result<Frame, InvalidScene> {
 }
 
 /// Renders `scene` into `frame`, reusing its memory when it already has the scene's size
-/// (repeated renders: a benchmark, an interactive view).
+/// (repeated renders: a benchmark, an interactive view); what each object's method did,
+/// if the request asks.
 pub fn render_into(
     frame: &mut Frame,
     scene: &Scene,
     request: &Request,
-) -> Result<(), InvalidScene> {
+) -> Result<RenderStats, InvalidScene> {
     scene.validate()?;
     let image = &scene.image;
     if (frame.width, frame.height) == (image.width, image.height) {
@@ -101,8 +131,8 @@ pub fn render_into(
     };
     let models: Vec<TabledSurface> = surfaces.iter().map(tabled).collect();
     let scalar = request.path != PixelPath::Wide;
-    FrameCtx { scene, maps, models: &models, scalar }.draw(frame);
-    Ok(())
+    let frame_ctx = FrameCtx { scene, maps, models: &models, scalar, stats: request.stats };
+    Ok(RenderStats { objects: frame_ctx.draw(frame) })
 }
 
 /// What every object of a frame shares: the scene, its shadow maps, each material's
@@ -112,11 +142,14 @@ struct FrameCtx<'a> {
     maps: &'a ShadowMaps,
     models: &'a [TabledSurface<'a>],
     scalar: bool,
+    stats: bool,
 }
 
 impl FrameCtx<'_> {
-    /// Every object into `frame`: the opaque ones, then the transparent ones, then the blend.
-    fn draw(&self, frame: &mut Frame) {
+    /// Every object into `frame`: the opaque ones, then the transparent ones, then the
+    /// blend; what each did, if asked.
+    fn draw(&self, frame: &mut Frame) -> Vec<ObjectStats> {
+        let mut stats = Vec::new();
         let scene = self.scene;
         let image = &scene.image;
         let view_projection =
@@ -126,22 +159,26 @@ impl FrameCtx<'_> {
             scene.objects.iter().partition(|o| k_t(o) > 0.0);
         for object in opaque {
             let pass = Pass::Opaque(back_face_rule(scene, object));
-            self.draw_object(frame, object, view_projection, pass);
+            stats.extend(self.draw_object(frame, object, view_projection, pass));
         }
         for object in &transparent {
-            self.draw_object(
-                frame,
-                object,
-                view_projection,
-                Pass::Transparent { k_t: k_t(object) },
-            );
+            let pass = Pass::Transparent { k_t: k_t(object) };
+            stats.extend(self.draw_object(frame, object, view_projection, pass));
         }
         if !transparent.is_empty() {
             frame.resolve_transparency();
         }
+        stats
     }
 
-    fn draw_object(&self, frame: &mut Frame, object: &Object, vp: Mat4, pass: Pass) {
+    /// One object by its method; what it did, if the frame counts.
+    fn draw_object(
+        &self,
+        frame: &mut Frame,
+        object: &Object,
+        vp: Mat4,
+        pass: Pass,
+    ) -> Option<ObjectStats> {
         let scene = self.scene;
         let method = object.shading.unwrap_or(scene.render.shading);
         let two_sided = match pass {
@@ -164,6 +201,9 @@ impl FrameCtx<'_> {
         let shadowed = view.shadows.map(|maps| Shadowed { maps });
         let perspective = scene.render.interpolation == Interpolation::Perspective;
         let a = scene.render.fast_phong_max_angle;
+        let tally = Tally::default();
+        let counting = self.stats.then_some(&tally);
+        let mut fast = None;
         match (method, shadowed) {
             (Shading::Flat, _) => batch.draw(frame, &Flat::new(&view)),
             (Shading::Gouraud, None) if perspective => {
@@ -174,9 +214,18 @@ impl FrameCtx<'_> {
             (Shading::Gouraud, Some(s)) => gouraud::<false>(frame, &view, s, &batch),
             (Shading::Phong, None) => batch.draw(frame, &Phong::new(&view)),
             (Shading::Phong, Some(s)) => batch.draw(frame, &Phong::with_shadows(&view, s)),
-            (Shading::FastPhong, None) => fast_phong(frame, &view, a, Unshadowed, &batch),
-            (Shading::FastPhong, Some(s)) => fast_phong(frame, &view, a, s, &batch),
+            (Shading::FastPhong, None) => {
+                fast = Some(fast_phong(frame, &view, a, Unshadowed, &batch, counting))
+            }
+            (Shading::FastPhong, Some(s)) => {
+                fast = Some(fast_phong(frame, &view, a, s, &batch, counting))
+            }
         }
+        let fast_phong = fast.map(|counted| match counted {
+            true => FastPhongPath::Counted(tally.counts()),
+            false => FastPhongPath::ExactForLights(view.surface().lights.len()),
+        });
+        self.stats.then(|| ObjectStats { name: object.name.clone(), method, fast_phong })
     }
 }
 
@@ -239,21 +288,42 @@ fn gouraud<const P: bool>(frame: &mut Frame, view: &ObjectView, s: Shadowed, bat
     }
 }
 
-/// Fast Phong monomorphised over the number of lights (and whether shadows are tested);
-/// exact Phong beyond [`super::fast_phong::MAX_LIGHTS`].
+/// Fast Phong monomorphised over the number of lights (and whether shadows are tested),
+/// counting into `tally` if given; exact Phong beyond [`super::fast_phong::MAX_LIGHTS`].
+/// Whether the fast path ran.
 fn fast_phong<S: Shadowing + Copy>(
     frame: &mut Frame,
     view: &ObjectView,
     a: f32,
     s: S,
     batch: &Batch,
-) {
+    tally: Option<&Tally>,
+) -> bool {
     match view.surface().lights.len() {
-        0 => batch.draw(frame, &FastPhong::<0, S>::with_shadows(view, a, s)),
-        1 => batch.draw(frame, &FastPhong::<1, S>::with_shadows(view, a, s)),
-        2 => batch.draw(frame, &FastPhong::<2, S>::with_shadows(view, a, s)),
-        3 => batch.draw(frame, &FastPhong::<3, S>::with_shadows(view, a, s)),
-        4 => batch.draw(frame, &FastPhong::<4, S>::with_shadows(view, a, s)),
-        _ => batch.draw(frame, &Phong::with_shadows(view, s)),
+        0 => draw_fast::<0, S>(frame, view, (a, s), batch, tally),
+        1 => draw_fast::<1, S>(frame, view, (a, s), batch, tally),
+        2 => draw_fast::<2, S>(frame, view, (a, s), batch, tally),
+        3 => draw_fast::<3, S>(frame, view, (a, s), batch, tally),
+        4 => draw_fast::<4, S>(frame, view, (a, s), batch, tally),
+        _ => {
+            batch.draw(frame, &Phong::with_shadows(view, s));
+            return false;
+        }
+    }
+    true
+}
+
+/// [`FastPhong`] of `L` lights with angle limit `a` and shadow test `s`.
+fn draw_fast<const L: usize, S: Shadowing + Copy>(
+    frame: &mut Frame,
+    view: &ObjectView,
+    (a, s): (f32, S),
+    batch: &Batch,
+    tally: Option<&Tally>,
+) {
+    let shader = FastPhong::<L, S>::with_shadows(view, a, s);
+    match tally {
+        Some(tally) => batch.draw(frame, &shader.counting(tally)),
+        None => batch.draw(frame, &shader),
     }
 }

@@ -9,6 +9,7 @@ mod fast_surface;
 mod gallery_scenes;
 mod golden;
 mod jet;
+mod layering;
 mod lighting;
 mod mesh;
 mod plot;

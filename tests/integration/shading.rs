@@ -13,7 +13,8 @@ use illum::lighting::{Illumination, Light, Material, Rgb, Source};
 use illum::mesh::{Mesh, NormalMode};
 use illum::scene::{Camera, ImageSettings, Object, RenderSettings, Scene};
 use illum::scene::{Interpolation, Shading};
-use illum::shade::fast_phong::MIN_AREA;
+use illum::shade::fast_phong::{FastPhongCounts, MIN_AREA};
+use illum::shade::{render_into, FastPhongPath, ObjectStats, Request};
 
 const TOL: f32 = 1.0 / 255.0;
 
@@ -303,13 +304,13 @@ fn sphere(segments: u32, rings: u32) -> Mesh {
 }
 
 /// Max and mean error of fast Phong against exact Phong over the covered pixels, and the
-/// share of the visible triangles large enough for the Taylor path (`MIN_AREA`).
+/// share of the triangles set up that took the Taylor path (counted by the renderer).
 fn fast_phong_error(segments: u32, rings: u32, n_s: f32, width: u32) -> (f32, f32, f32) {
     let height = width * 3 / 4;
     let mut scene = scene_with(sphere(segments, rings), width, height, Vec3::new(0.4, 0.6, 3.0));
     scene.materials[0].n_s = n_s;
     let exact = common::frame_as(&scene, Shading::Phong);
-    let fast = common::frame_as(&scene, Shading::FastPhong);
+    let (fast, counts) = fast_phong_counted(&scene.with_shading(Shading::FastPhong));
     let depths = exact.depths();
     let errs: Vec<f32> = exact
         .pixels()
@@ -320,11 +321,44 @@ fn fast_phong_error(segments: u32, rings: u32, n_s: f32, width: u32) -> (f32, f3
         .map(|((a, b), _)| (*a - b).abs().max_element())
         .collect();
     let max = errs.iter().copied().fold(0.0, f32::max);
-    (max, errs.iter().sum::<f32>() / errs.len() as f32, taylor_share(&scene))
+    let share = counts.taylor as f32 / counts.total() as f32;
+    (max, errs.iter().sum::<f32>() / errs.len() as f32, share)
 }
 
-/// The share of front-facing triangles of at least `MIN_AREA` pixels.
-fn taylor_share(scene: &Scene) -> f32 {
+/// The frame of a one-object fast Phong scene and its triangles' paths.
+fn fast_phong_counted(scene: &Scene) -> (illum::raster::Frame, FastPhongCounts) {
+    let mut frame = illum::raster::Frame::new(1, 1, Rgb::ZERO);
+    let request = Request { stats: true, ..Request::default() };
+    let stats = render_into(&mut frame, scene, &request).unwrap();
+    match stats.objects[..] {
+        [ObjectStats { fast_phong: Some(FastPhongPath::Counted(counts)), .. }] => (frame, counts),
+        _ => panic!("one object by fast Phong: {stats:?}"),
+    }
+}
+
+/// The renderer's count of Taylor triangles against the geometry: on the sphere at 320
+/// pixels, the front triangles of at least `MIN_AREA` pixels whose normals are within the
+/// angle limit and no light's switch cuts (here: no spot, no clamp) take the Taylor path.
+#[test]
+fn fast_phong_counts_the_triangles_on_each_path() {
+    let scene = scene_with(sphere(16, 8), 320, 240, Vec3::new(0.4, 0.6, 3.0));
+    let (_, c) = fast_phong_counted(&scene.with_shading(Shading::FastPhong));
+    let (large, small) = front_areas(&scene);
+    assert_eq!(c.small, small, "{c:?}");
+    assert_eq!(c.taylor + c.diverging_normals, large, "{c:?}");
+    assert!(c.taylor > 0 && c.spot_edge == 0 && c.clamp_edge == 0, "{c:?}");
+    // An angle limit below the facets' normals' spread sends every triangle to exact
+    // Phong (the normals are tested first), and the image becomes exact Phong's exactly.
+    let mut tight = scene.with_shading(Shading::FastPhong);
+    tight.render.fast_phong_max_angle = 1.0;
+    let (frame, c) = fast_phong_counted(&tight);
+    assert_eq!((c.taylor, c.diverging_normals, c.small), (0, large + small, 0), "{c:?}");
+    assert_eq!(frame.pixels(), common::frame_as(&scene, Shading::Phong).pixels());
+}
+
+/// The front-facing triangles of the scene's one object with at least `MIN_AREA` pixels
+/// and with fewer.
+fn front_areas(scene: &Scene) -> (u64, u64) {
     let (w, h) = (scene.image.width as f32, scene.image.height as f32);
     let vp = scene.camera.view_projection(w / h);
     let mesh = &scene.objects[0].mesh;
@@ -339,20 +373,23 @@ fn taylor_share(scene: &Scene) -> f32 {
         .map(|[a, b, c]| -0.5 * (b - a).perp_dot(c - a))
         .filter(|&a| a > 0.0)
         .collect();
-    areas.iter().filter(|&&a| a >= MIN_AREA).count() as f32 / areas.len() as f32
+    let large = areas.iter().filter(|&&a| a >= MIN_AREA).count() as u64;
+    (large, areas.len() as u64 - large)
 }
 
 /// Fast Phong's stated accuracy (in 1/255 steps of linear intensity), measured here on a
 /// UV sphere at several tessellations and exponents, at sizes where most triangles take
-/// the Taylor path (asserted, so the comparison is not vacuous).
+/// the Taylor path (counted by the renderer, so the comparison is not vacuous). On the
+/// coarsest sphere the Taylor path must also differ from exact Phong by at least the
+/// stated amount: a fast Phong that silently fell back everywhere would not.
 #[test]
 fn fast_phong_is_close_to_exact_phong() {
-    for (segments, rings, n_s, width, max_tol, mean_tol) in [
-        (16, 8, 10.0, 320, 3.0, 0.1),
-        (32, 16, 10.0, 480, 1.0, 0.05),
-        (32, 16, 50.0, 480, 1.5, 0.05),
-        (64, 32, 50.0, 960, 0.5, 0.02),
-        (64, 32, 200.0, 960, 0.8, 0.02),
+    for (segments, rings, n_s, width, max_tol, mean_tol, min_max) in [
+        (16, 8, 10.0, 320, 3.0, 0.1, 1.0),
+        (32, 16, 10.0, 480, 1.0, 0.05, 0.0),
+        (32, 16, 50.0, 480, 1.5, 0.05, 0.0),
+        (64, 32, 50.0, 960, 0.5, 0.02, 0.0),
+        (64, 32, 200.0, 960, 0.8, 0.02, 0.0),
     ] {
         let (max, mean, share) = fast_phong_error(segments, rings, n_s, width);
         eprintln!(
@@ -364,6 +401,7 @@ fn fast_phong_is_close_to_exact_phong() {
         );
         assert!(share >= 0.5, "too few triangles on the Taylor path ({share})");
         assert!(max * 255.0 <= max_tol, "max error {:.2}/255 > {max_tol}", max * 255.0);
+        assert!(max * 255.0 >= min_max, "max error {:.2}/255 < {min_max}", max * 255.0);
         assert!(mean * 255.0 <= mean_tol, "mean error {:.3}/255 > {mean_tol}", mean * 255.0);
     }
 }

@@ -33,7 +33,7 @@ pub fn frame_with(
     maps: &illum::shadow::ShadowMaps,
     path: illum::shade::PixelPath,
 ) -> illum::raster::Frame {
-    let request = illum::shade::Request { maps: Some(maps), path };
+    let request = illum::shade::Request { maps: Some(maps), path, stats: false };
     illum::shade::render(scene, &request).expect("a valid scene")
 }
 
