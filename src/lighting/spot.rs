@@ -98,9 +98,12 @@ impl WarnSpot {
     /// Warn's law at points `P` seen from the light: `cos^p γ` with `cos γ = −L·z` (`L` the
     /// unit vector from `P` toward the light, `z` the spot axis), `pow(cos γ)` giving the
     /// power (by `powf`, a table, or a jet's chain rule), and where the light reaches:
-    /// within the cone (`cos γ ≥ cos δ`) and every half-space of [`WarnSpot::limits`]
-    /// (the flaps, and `γ < 90°` when `p > 0`; with `p = 0` the light is uniform within
-    /// the cone and flaps, behind the light too). `offset = P − P_light`.
+    /// within the cone (`cos γ ≥ cos δ`), the flaps (`min ≤ (P − P_light)·axis ≤ max`),
+    /// and, when `p > 0`, in front of the light (`cos γ > 0`: `cos^p γ` is undefined for
+    /// `γ ≥ 90°` and non-integer `p`); with `p = 0` the light is uniform within the cone
+    /// and flaps, behind the light too. `offset = P − P_light`. Over a triangle the same
+    /// conditions are decided by [`WarnSpot::limits`] and the cone's angle range
+    /// (`crate::shade::light_region`).
     #[inline(always)]
     pub fn shine<V: Vector>(
         &self,
@@ -108,31 +111,41 @@ impl WarnSpot {
         offset: V,
         pow: impl Fn(V::S) -> V::S,
     ) -> (V::S, <V::S as Real>::Mask) {
-        type T<V> = <V as Vector>::S;
-        let cos_gamma = T::<V>::splat(0.0) - l.dot_splat(self.frame.z);
-        let mut reach = T::<V>::all();
-        for (axis, min, max) in self.limits().into_iter().flatten() {
-            let t = offset.dot_splat(axis);
-            reach = reach & T::<V>::splat(min).le(t) & t.le(T::<V>::splat(max));
+        let splat = <V::S as Real>::splat;
+        let cos_gamma = splat(0.0) - l.dot_splat(self.frame.z);
+        let mut reach = <V::S as Real>::all();
+        if let Some(flaps) = &self.flaps {
+            for (axis, min, max) in flaps.limits(&self.frame).into_iter().flatten() {
+                let t = offset.dot_splat(axis);
+                reach = reach & splat(min).le(t) & t.le(splat(max));
+            }
         }
         if let Some(cos_delta) = self.cos_cone {
-            reach = reach & !cos_gamma.lt(T::<V>::splat(cos_delta));
+            reach = reach & !cos_gamma.lt(splat(cos_delta));
         }
-        let factor = if self.exponent == 0.0 { T::<V>::splat(1.0) } else { pow(cos_gamma) };
-        (factor, reach)
+        if self.exponent == 0.0 {
+            return (splat(1.0), reach);
+        }
+        (pow(cos_gamma), reach & !cos_gamma.le(splat(0.0)))
     }
 
     /// The half-spaces the light passes, as `min ≤ (P − P_light)·axis ≤ max`: each flap's
-    /// range on its axis of the light's frame, and, when `p > 0`, the front half-space
-    /// `(P − P_light)·z > 0` (`cos^p γ` is undefined for `γ ≥ 90°` and non-integer `p`).
-    /// Linear in `P`, so over a triangle each is decided at its corners
-    /// (`crate::shade::light_region`).
-    #[inline(always)]
+    /// range, and when `p > 0` the front half-space `(P − P_light)·z > 0` — [`WarnSpot::shine`]'s
+    /// `cos γ > 0`, as `cos γ = (P − P_light)·z / |P − P_light|`. Linear in `P`, so over a
+    /// triangle each is decided at its corners (`crate::shade::light_region`).
     pub fn limits(&self) -> [Option<(Vec3, f32, f32)>; 4] {
         let f = &self.frame;
-        let flap = |r: Option<Range>, axis: Vec3| r.map(|r| (axis, r.min, r.max));
-        let flaps = self.flaps.unwrap_or_default();
         let front = (self.exponent != 0.0).then_some((f.z, f32::MIN_POSITIVE, f32::INFINITY));
-        [front, flap(flaps.x, f.x), flap(flaps.y, f.y), flap(flaps.z, f.z)]
+        let [x, y, z] = self.flaps.map_or([None; 3], |flaps| flaps.limits(f));
+        [front, x, y, z]
+    }
+}
+
+impl Flaps {
+    /// Each given flap as `(axis, min, max)` in the light's frame `f`.
+    #[inline(always)]
+    pub fn limits(&self, f: &LightFrame) -> [Option<(Vec3, f32, f32)>; 3] {
+        let flap = |r: Option<Range>, axis: Vec3| r.map(|r| (axis, r.min, r.max));
+        [flap(self.x, f.x), flap(self.y, f.y), flap(self.z, f.z)]
     }
 }
