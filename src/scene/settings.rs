@@ -27,14 +27,12 @@ impl Shading {
     pub const ALL: [Shading; 4] =
         [Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::FastPhong];
 
-    /// The name used in scene files and on the command line (`fast-phong`).
-    pub fn name(self) -> &'static str {
-        match self {
-            Shading::Flat => "flat",
-            Shading::Gouraud => "gouraud",
-            Shading::Phong => "phong",
-            Shading::FastPhong => "fast-phong",
-        }
+    /// The name used in scene files and on the command line (`fast-phong`), as the
+    /// derives spell it.
+    pub fn name(self) -> String {
+        use clap::ValueEnum;
+        let value = self.to_possible_value().expect("every method has a name");
+        value.get_name().to_string()
     }
 }
 

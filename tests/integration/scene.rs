@@ -695,3 +695,14 @@ fn json_type_errors_on_one_character_values_name_the_key() {
         assert!(e.starts_with(&format!("scenes/x.json:1: {key}: ")), "{e}");
     }
 }
+
+#[test]
+fn each_methods_name_reads_back_from_a_file() {
+    // One name per method, spelled by the derives: what `name()`, the command line and the
+    // scene file use.
+    for method in Shading::ALL {
+        let scene = toml(&format!("[render]\nshading = \"{}\"\n", method.name())).unwrap();
+        assert_eq!(scene.render.shading, method);
+    }
+    assert_eq!(Shading::FastPhong.name(), "fast-phong");
+}
