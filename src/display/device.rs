@@ -83,36 +83,3 @@ impl Device {
         }
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn bracket_interpolates_between_levels() {
-        let d = Device::new(Transfer::Linear, 5);
-        let (j, f) = d.bracket(0.3);
-        assert_eq!(j, 1);
-        assert!((f - 0.2).abs() < 1e-6, "{f}");
-        assert_eq!(d.bracket(1.0), (4, 0.0));
-        assert_eq!(d.bracket(-1.0), (0, 0.0));
-        assert_eq!(d.bracket(f32::NAN), (0, 0.0));
-    }
-
-    #[test]
-    fn nearest_shown_splits_at_the_midpoint() {
-        let d = Device::new(Transfer::Linear, 2);
-        assert_eq!(d.nearest_shown(0.49), 0);
-        assert_eq!(d.nearest_shown(0.5), 1);
-        assert_eq!(d.nearest_shown(-3.0), 0);
-        assert_eq!(d.nearest_shown(7.0), 1);
-    }
-
-    #[test]
-    fn bytes_are_evenly_spaced_codes() {
-        let d = Device::new(Transfer::Linear, 3);
-        assert_eq!([d.byte(0), d.byte(1), d.byte(2)], [0, 128, 255]);
-        let d = Device::new(Transfer::Linear, 256);
-        assert!((0..=255u8).all(|j| d.byte(j) == j));
-    }
-}

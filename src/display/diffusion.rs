@@ -109,26 +109,3 @@ pub fn diffuse(
     lost += rows[height % 3].iter().chain(&rows[(height + 1) % 3]).sum::<f64>();
     Diffused { levels, lost }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::display::transfer::Transfer;
-
-    #[test]
-    fn weights_sum_to_the_divisor_and_point_forward() {
-        for k in [Kernel::FLOYD_STEINBERG, Kernel::JARVIS_JUDICE_NINKE, Kernel::STUCKI] {
-            let sum: u32 = k.taps.iter().map(|t| t.2 as u32).sum();
-            assert_eq!(sum, k.divisor as u32, "{}", k.name);
-            assert!(k.taps.iter().all(|&(dx, dy, _)| dy > 0 || dx > 0), "{}", k.name);
-        }
-    }
-
-    #[test]
-    fn a_single_pixel_loses_all_its_error() {
-        let d = Device::new(Transfer::Linear, 2);
-        let out = diffuse(&[0.3], 1, &d, &Kernel::FLOYD_STEINBERG, false);
-        assert_eq!(out.levels, vec![0]);
-        assert!((out.lost - 0.3).abs() < 1e-7);
-    }
-}

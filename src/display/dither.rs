@@ -85,26 +85,3 @@ pub(crate) fn ordered_plane(
     );
     out
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_recursion_starts_from_0_2_3_1() {
-        assert_eq!(bayer(1).unwrap(), vec![0]);
-        assert_eq!(bayer(2).unwrap(), vec![0, 2, 3, 1]);
-        let m4 = bayer(4).unwrap();
-        // The top-left 2 × 2 block of M_4 is 4 M_2, the top-right 4 M_2 + 2.
-        assert_eq!([m4[0], m4[1], m4[4], m4[5]], [0, 8, 12, 4]);
-        assert_eq!([m4[2], m4[3], m4[6], m4[7]], [2, 10, 14, 6]);
-    }
-
-    #[test]
-    fn sizes_must_be_powers_of_two_up_to_64() {
-        for size in [0, 3, 6, 128] {
-            assert_eq!(bayer(size), Err(DisplayError::BayerSize { size }));
-        }
-        assert_eq!(bayer(64).unwrap().len(), 4096);
-    }
-}

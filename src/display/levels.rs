@@ -71,28 +71,3 @@ pub fn write_ladder(w: &mut impl Write, i0: f32, n: u32) -> io::Result<()> {
     }
     Ok(())
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn table_has_a_row_per_level_and_the_ratio() {
-        let mut out = Vec::new();
-        write_ladder(&mut out, 0.01, 4).unwrap();
-        let text = String::from_utf8(out).unwrap();
-        let rows: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
-        assert_eq!(rows.len(), 5);
-        // r = 100^(1/4) = √10.
-        let r: f64 = rows[2].split_whitespace().last().unwrap().parse().unwrap();
-        assert!((r - 10f64.sqrt()).abs() < 1e-7, "{}", rows[2]);
-        assert!(rows[4].contains("1.00000000"));
-    }
-
-    #[test]
-    fn bad_ladder_is_an_error_not_a_table() {
-        assert!(write_ladder(&mut Vec::new(), 1.5, 4).is_err());
-        assert_eq!(levels_ladder(0.0, 4), Err(DisplayError::BlackLevel { value: 0.0 }));
-        assert_eq!(levels_ladder(0.01, 0), Err(DisplayError::TooFewLevels { n: 0 }));
-    }
-}

@@ -75,39 +75,3 @@ pub fn srgb_decode(c: f32) -> f32 {
         ((c + 0.055) / 1.055).powf(2.4)
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn encode_inverts_decode() {
-        let curves =
-            [Transfer::Linear, Transfer::Gamma(2.2), Transfer::Srgb, Transfer::Levels { i0: 0.02 }];
-        for t in curves {
-            for k in 0..=100 {
-                let c = k as f32 / 100.0;
-                let back = t.encode(t.decode(c));
-                assert!((back - c).abs() < 1e-4, "{t:?}: c = {c} came back as {back}");
-            }
-        }
-    }
-
-    #[test]
-    fn srgb_pieces_meet_at_the_knee() {
-        let below = 12.92 * 0.003_130_8_f32;
-        let above = 1.055 * 0.003_130_8_f32.powf(1.0 / 2.4) - 0.055;
-        assert!((below - above).abs() < 1e-5);
-        assert!((srgb_decode(0.040_45) - 0.040_45 / 12.92).abs() < 1e-7);
-    }
-
-    #[test]
-    fn levels_black_is_i0_and_below_maps_to_code_0() {
-        let t = Transfer::Levels { i0: 0.01 };
-        assert_eq!(t.decode(0.0), 0.01);
-        assert_eq!(t.decode(1.0), 1.0);
-        assert_eq!(t.encode(0.005), 0.0);
-        assert_eq!(t.encode(0.0), 0.0);
-        assert_eq!(t.encode(f32::NAN), 0.0);
-    }
-}

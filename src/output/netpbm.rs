@@ -212,29 +212,3 @@ fn scale(v: u32, maxval: u32) -> Result<u8> {
     ensure!(v <= maxval, "sample {v} exceeds maxval {maxval}");
     Ok(((v * 255 + maxval / 2) / maxval) as u8)
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn plain_formats_with_comments() {
-        let pbm = read(b"P1\n# a comment\n3 2\n010\n1 1 0\n").unwrap();
-        assert_eq!((pbm.width, pbm.height, pbm.channels), (3, 2, 1));
-        assert_eq!(pbm.data, vec![255, 0, 255, 0, 0, 255]);
-        let pgm = read(b"P2 2 1 # maxval next\n 15\n0 15\n").unwrap();
-        assert_eq!(pgm.data, vec![0, 255]);
-        let ppm = read(b"P3\n1 1\n65535\n65535 0 32768\n").unwrap();
-        assert_eq!(ppm.data, vec![255, 0, 128]);
-    }
-
-    #[test]
-    fn bad_files_are_errors() {
-        assert!(read(b"P7\n1 1\n").is_err());
-        assert!(read(b"P5\n2 2\n255\n\x00").is_err());
-        assert!(read(b"P2\n1 1\n10\n11\n").is_err());
-        assert!(read(b"P6 1 1 255").is_err());
-        let bad = Image8 { width: 2, height: 2, channels: 3, data: vec![0; 5] };
-        assert!(write_ppm(&mut Vec::new(), &bad).is_err());
-    }
-}

@@ -193,26 +193,3 @@ impl Frame {
         out
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_cleared_frame_shows_the_new_background_and_blends_over_it() {
-        let (old, new) = (Rgb::new(0.9, 0.1, 0.1), Rgb::new(0.1, 0.2, 0.3));
-        let mut frame = Frame::new(70, 3, old);
-        let tile = &mut frame.tiles[1]; // columns 64..70
-        tile.depth[0] = 0.5;
-        tile.color[0] = Rgb::ONE;
-        frame.clear(new);
-        assert!(frame.pixels().iter().all(|&p| p == new), "stale entries never show");
-        let glass = Rgb::new(0.0, 1.0, 0.0);
-        frame.tiles[1].fragments.push(Fragment { pixel: 2, z: 0.5, colour: glass, k_t: 0.25 });
-        frame.resolve_transparency();
-        let want = glass * 0.75 + new * 0.25;
-        assert!((frame.at(66, 0) - want).abs().max_element() < 1e-6, "over the background");
-        assert_eq!(frame.at(65, 0), new);
-        assert_eq!(frame.depth_at(66, 0), f32::INFINITY, "transparency writes no depth");
-    }
-}

@@ -38,23 +38,3 @@ impl std::fmt::Debug for Scratch {
         write!(f, "Scratch({} buffers)", self.pools.len())
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn buffers_come_back_by_type_with_their_capacity() {
-        let mut s = Scratch::default();
-        let mut v: Vec<u64> = s.take();
-        assert_eq!(v.capacity(), 0);
-        v.reserve(1000);
-        s.give(v);
-        s.give(vec![1u8; 10]);
-        let v: Vec<u64> = s.take();
-        assert!(v.capacity() >= 1000);
-        let b: Vec<u8> = s.take();
-        assert_eq!(b, vec![1u8; 10]);
-        assert!(s.take::<Vec<u8>>().is_empty(), "taken out until given back");
-    }
-}

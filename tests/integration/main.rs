@@ -5,10 +5,12 @@
 mod cli;
 mod common;
 mod display;
+mod display_units;
 mod fast_surface;
 mod gallery_scenes;
 mod golden;
 mod jet;
+mod light_region;
 mod lighting;
 mod mesh;
 mod plot;

@@ -1,9 +1,11 @@
 //! The rasterizer: watertight coverage under the top-left rule (property-tested), the depth
-//! test, clipping at the near plane, and degenerate input.
+//! test, clipping at the near plane, and degenerate input; the frame's deferred clear and
+//! the setup buffers it keeps between draw calls.
 
 use glam::{Mat4, Vec3, Vec4};
 use illum::lighting::Rgb;
-use illum::raster::{draw, Cull, Frame, Gradients, ScreenTriangle, TriangleShader};
+use illum::raster::scratch::Scratch;
+use illum::raster::{draw, Cull, Fragment, Frame, Gradients, ScreenTriangle, TriangleShader};
 use illum::scene::Camera;
 use proptest::prelude::*;
 
@@ -194,4 +196,37 @@ fn degenerate_triangles_are_skipped() {
     ];
     let tris = [[0, 1, 2], [0, 1, 3], [0, 4, 2], [5, 6, 7], [0, 0, 1]];
     assert_eq!(coverage(32, 32, &clip, &tris, Cull::None).iter().sum::<u32>(), 0);
+}
+
+#[test]
+fn a_cleared_frame_shows_the_new_background_and_blends_over_it() {
+    let (old, new) = (Rgb::new(0.9, 0.1, 0.1), Rgb::new(0.1, 0.2, 0.3));
+    let mut frame = Frame::new(70, 3, old);
+    let tile = &mut frame.tiles[1]; // columns 64..70
+    tile.depth[0] = 0.5;
+    tile.color[0] = Rgb::ONE;
+    frame.clear(new);
+    assert!(frame.pixels().iter().all(|&p| p == new), "stale entries never show");
+    let glass = Rgb::new(0.0, 1.0, 0.0);
+    frame.tiles[1].fragments.push(Fragment { pixel: 2, z: 0.5, colour: glass, k_t: 0.25 });
+    frame.resolve_transparency();
+    let want = glass * 0.75 + new * 0.25;
+    assert!((frame.at(66, 0) - want).abs().max_element() < 1e-6, "over the background");
+    assert_eq!(frame.at(65, 0), new);
+    assert_eq!(frame.depth_at(66, 0), f32::INFINITY, "transparency writes no depth");
+}
+
+#[test]
+fn buffers_come_back_by_type_with_their_capacity() {
+    let mut s = Scratch::default();
+    let mut v: Vec<u64> = s.take();
+    assert_eq!(v.capacity(), 0);
+    v.reserve(1000);
+    s.give(v);
+    s.give(vec![1u8; 10]);
+    let v: Vec<u64> = s.take();
+    assert!(v.capacity() >= 1000);
+    let b: Vec<u8> = s.take();
+    assert_eq!(b, vec![1u8; 10]);
+    assert!(s.take::<Vec<u8>>().is_empty(), "taken out until given back");
 }
