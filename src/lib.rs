@@ -17,7 +17,7 @@
 //! | 4 | [`scene`], [`plot`] | scenes as loaded and validated; the lecture's curves |
 //! | 5 | [`shadow`], [`trace`] | shadow maps; the ray tracer |
 //! | 6 | [`shade`] | the surface-rendering methods on the rasterizer |
-//! | 7 | [`bench`] | benchmark workloads |
+//! | 7 | [`bench`](mod@bench) | benchmark workloads |
 
 // The only unsafe code is the x86 SIMD intrinsics, in `simd` (allowed there alone).
 #![deny(unsafe_code)]

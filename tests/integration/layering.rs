@@ -16,8 +16,10 @@ fn layers(lib_rs: &str) -> BTreeMap<String, u32> {
         let cells: Vec<&str> = line.trim_start_matches("//!").split('|').map(str::trim).collect();
         let [_, layer, modules, ..] = cells[..] else { continue };
         let Ok(layer) = layer.parse::<u32>() else { continue };
+        // Each module is a link, ``[`name`]`` or ``[`name`](mod@name)``: its name is
+        // the text between the first two backquotes.
         for module in modules.split(',') {
-            let name = module.trim().trim_start_matches("[`").trim_end_matches("`]");
+            let name = module.split('`').nth(1).unwrap_or_default();
             layers.insert(name.to_string(), layer);
         }
     }
@@ -117,7 +119,8 @@ fn every_module_uses_only_lower_layers() {
 
 #[test]
 fn the_checker_sees_an_import_against_the_layering() {
-    let layers = layers("//! | 0 | [`simd`] | x |\n//! | 1 | [`lighting`], [`mesh`] | y |\n");
+    let layers =
+        layers("//! | 0 | [`simd`] | x |\n//! | 1 | [`lighting`], [`mesh`](mod@mesh) | y |\n");
     assert_eq!(layers.get("mesh"), Some(&1));
     let code = "use crate::{simd::{F32s, Mask}, mesh::Mesh};\n// crate::scene in a comment\n\
                 fn f() { crate::lighting::x(); }";

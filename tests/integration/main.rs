@@ -5,11 +5,13 @@
 mod cli;
 mod common;
 mod display;
+mod display_units;
 mod fast_surface;
 mod gallery_scenes;
 mod golden;
 mod jet;
 mod layering;
+mod light_region;
 mod lighting;
 mod mesh;
 mod plot;
