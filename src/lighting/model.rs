@@ -144,8 +144,8 @@ impl<'a> Surface<'a> {
             return V::splat(c);
         }
         let mut i = V::splat(self.ambient);
-        for k in 0..self.lights.len() {
-            if let Some(term) = self.direct(powers, k, (p, n, v), wanted, &visible) {
+        for (k, (light, t)) in self.lights.iter().zip(&self.terms).enumerate() {
+            if let Some(term) = self.term(powers, (k, light, t), (p, n, v), wanted, &visible) {
                 i = i + term;
             }
         }
@@ -159,12 +159,26 @@ impl<'a> Surface<'a> {
         &self,
         powers: &P,
         k: usize,
+        pnv: (V, V, V),
+        wanted: Mask<V>,
+        visible: &impl Fn(usize, V, Mask<V>) -> V::S,
+    ) -> Option<V> {
+        let light = (k, &self.lights[k], &self.terms[k]);
+        self.term(powers, light, pnv, wanted, visible)
+    }
+
+    /// [`Surface::direct`] for light `k` with its products `t`.
+    #[inline(always)]
+    fn term<V: Vector, P: Powers<V::S>>(
+        &self,
+        powers: &P,
+        (k, light, t): (usize, &Light, &LightTerms),
         (p, n, v): (V, V, V),
         wanted: Mask<V>,
         visible: &impl Fn(usize, V, Mask<V>) -> V::S,
     ) -> Option<V> {
         let zero = V::S::splat(0.0);
-        let a = self.lights[k].arrival(p, |c| powers.spot(k, c));
+        let a = light.arrival(p, |c| powers.spot(k, c));
         let n_dot_l = n.dot(a.l);
         let lit = wanted & a.reach & n_dot_l.gt(zero);
         if !V::S::any(lit) {
@@ -174,7 +188,6 @@ impl<'a> Surface<'a> {
         if !V::S::any(lit & f.gt(zero)) {
             return None; // in shadow: no specular power to take
         }
-        let t = &self.terms[k];
         let mut colour = V::splat(t.kd_il).scale(n_dot_l);
         if self.specular {
             let spec = powers.specular(specular::cos_phi(self.form, n, a.l, v));
