@@ -134,29 +134,27 @@ impl F32s {
     }
     /// `table` read with linear interpolation at the fractional positions `t`:
     /// `a + (b − a) f` with `a = table[⌊t⌋]`, `b = table[⌊t⌋ + 1]`, `f = t − ⌊t⌋` — the
-    /// scalar `PowTable::eval`'s arithmetic. `t` is first clamped to `[0, len − 2]`
-    /// (NaN to 0; above 2²⁴, where not every integer is an `f32`, to the largest `f32` not
-    /// above `len − 2`), so every read is in bounds. `table` needs at least two entries.
+    /// scalar `PowTable::eval`'s arithmetic. `t` is first clamped to `[0, len − 2]` (NaN
+    /// to 0), so every read is in bounds. `table` needs 2 to [`MAX_TABLE`] entries (then
+    /// `len − 2` is exactly an `f32`, so the clamp cannot round past the end).
     #[inline(always)]
     pub fn lerp_table(table: &[f32], t: F32s) -> F32s {
-        assert!(table.len() >= 2 && table.len() < i32::MAX as usize);
-        let top = table.len() - 2;
-        // `top as f32` rounds to nearest, which above 2²⁴ can be `top + 1` (or more): the
-        // clamp must not exceed `top`, or `table[⌊t⌋ + 1]` would be past the end.
-        let last = match top as f32 {
-            l if l as usize > top => l.next_down(),
-            l => l,
-        };
-        let t = t.max(F32s::splat(0.0)).min(F32s::splat(last));
+        assert!((2..=MAX_TABLE).contains(&table.len()), "a table of 2 to 2^24 + 2 entries");
+        let last = F32s::splat((table.len() - 2) as f32); // exact: len − 2 ≤ 2²⁴
+        let t = t.max(F32s::splat(0.0)).min(last);
         let (k, index) = t.trunc_and_index();
         let frac = t - k;
-        // SAFETY (indices): `t` is clamped to `[0, last]` just above (`max` gives 0 for
-        // NaN) and `last ≤ top` is integral, so each truncated index is in `0..=len − 2`:
-        // in bounds of `table` (len entries) and of `table[1..]` (len − 1).
+        // SAFETY (indices): `t` is clamped to `[0, len − 2]` just above (`max` gives 0 for
+        // NaN; `len − 2` is an exact f32), so each truncated index is in `0..=len − 2`: in
+        // bounds of `table` (len entries) and of `table[1..]` (len − 1).
         let (a, b) = unsafe { (F32s::gather(table, index), F32s::gather(&table[1..], index)) };
         a + (b - a) * frac // b = table[k + 1]
     }
 }
+
+/// The most entries [`F32s::lerp_table`] reads from: every index below it is exactly an
+/// `f32`.
+pub const MAX_TABLE: usize = (1 << 24) + 2;
 
 impl Mask {
     /// Every lane set.

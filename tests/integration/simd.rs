@@ -81,22 +81,23 @@ fn vectors_match_glam() {
     assert_eq!(r.lane(3), Vec3::new(2.5, 3.0, 5.0));
 }
 
-/// The clamp keeps the reads in bounds even where `len − 2` is no `f32`: with
-/// `len = 2²⁴ + 5`, `len − 2` rounds up to `2²⁴ + 4`, and reading `table[⌊t⌋ + 1]` there
-/// was one past the end (a panic lane by lane, an unchecked read by the AVX2 gather).
+/// The clamp keeps the reads in bounds up to the longest table `lerp_table` takes,
+/// where `len − 2 = 2²⁴` is still exactly an `f32`, and a longer table (whose `len − 2`
+/// could round up past the end) is refused rather than read out of bounds.
 #[test]
-fn lerp_table_stays_in_tables_longer_than_an_f32_counts() {
-    let len = (1 << 24) + 5;
+fn lerp_table_stays_in_the_longest_table_and_refuses_a_longer_one() {
+    let len = illum::simd::MAX_TABLE;
     let mut table = vec![0.0f32; len]; // zeroed pages: only the ones read are touched
-    table[len - 3] = 1.0;
     table[len - 2] = 2.0;
     table[len - 1] = 3.0;
     for t in [f32::INFINITY, len as f32, f32::NAN, -1.0, 0.5] {
         let got = F32s::lerp_table(&table, F32s::splat(t)).lane(0);
-        // The clamp lands on 2²⁴ + 2 = len − 3 (the largest f32 not above len − 2).
-        let want = if t > 1.0 { 1.0 } else { 0.0 };
+        let want = if t > 1.0 { 2.0 } else { 0.0 }; // the clamp lands on len − 2
         assert_eq!(got, want, "t = {t}");
     }
+    table.push(0.0);
+    let longer = std::panic::catch_unwind(|| F32s::lerp_table(&table, F32s::splat(1e9)));
+    assert!(longer.is_err(), "a table of 2^24 + 3 entries is refused");
 }
 
 #[test]
