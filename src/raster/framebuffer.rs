@@ -106,6 +106,12 @@ pub struct Frame {
     pub tiles: Vec<Tile>,
     /// The draw calls' setup buffers, kept for the next frame drawn into this one.
     pub scratch: Scratch,
+    /// Whether wide shaders are driven pixel by pixel ([`TriangleShader::shade`]) rather
+    /// than [`crate::simd::LANES`] pixels at a time: the scalar path the wide one is
+    /// tested against. A run-time choice, so each shader's pipeline is compiled once.
+    ///
+    /// [`TriangleShader::shade`]: super::TriangleShader::shade
+    pub pixel_by_pixel: bool,
 }
 
 impl Frame {
@@ -131,7 +137,8 @@ impl Frame {
                 }
             })
             .collect();
-        Frame { width, height, tiles_x, tiles_y, tiles, scratch: Scratch::default() }
+        let scratch = Scratch::default();
+        Frame { width, height, tiles_x, tiles_y, tiles, scratch, pixel_by_pixel: false }
     }
 
     /// Clears every pixel to `background` and infinite depth, reusing the memory (writing

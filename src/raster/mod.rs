@@ -10,8 +10,8 @@
 //! [`LANES`] pixels of a row at a time ([`TriangleShader::shade_wide`]): the row's covered
 //! pixels are found exactly from the edge functions, depth-tested a group at a time, and
 //! the interpolants of lane `k` are the cursor's plus `k` steps, the cursor advancing by
-//! whole groups ([`TriangleShader::advance`]). [`Scalar`] drives any shader pixel by pixel,
-//! the reference the wide paths are tested against.
+//! whole groups ([`TriangleShader::advance`]). A frame with [`Frame::pixel_by_pixel`] set
+//! drives every shader pixel by pixel: the scalar path the wide ones are tested against.
 
 pub mod attr;
 pub mod clip;
@@ -120,30 +120,4 @@ pub fn shade_lanes<S: TriangleShader + ?Sized>(
         shader.step(setup, &mut c);
     }
     Vec3s::from_lanes(out)
-}
-
-/// Any shader driven pixel by pixel: `S` with its wide (SIMD) path switched off. This is
-/// the scalar reference path that every wide shader's output is tested against
-/// (`tests/integration/wide.rs`), and `illum render --scalar` renders through it.
-pub struct Scalar<'s, S>(pub &'s S);
-
-impl<S: TriangleShader> TriangleShader for Scalar<'_, S> {
-    type Setup = S::Setup;
-    type Cursor = S::Cursor;
-
-    fn setup(&self, tri: &ScreenTriangle, grad: &Gradients) -> Option<Self::Setup> {
-        self.0.setup(tri, grad)
-    }
-    #[inline]
-    fn cursor(&self, setup: &Self::Setup, x: f32, y: f32) -> Self::Cursor {
-        self.0.cursor(setup, x, y)
-    }
-    #[inline]
-    fn step(&self, setup: &Self::Setup, cursor: &mut Self::Cursor) {
-        self.0.step(setup, cursor)
-    }
-    #[inline]
-    fn shade(&self, setup: &Self::Setup, cursor: &Self::Cursor) -> Rgb {
-        self.0.shade(setup, cursor)
-    }
 }

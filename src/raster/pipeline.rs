@@ -107,25 +107,39 @@ fn draw_into<S: TriangleShader>(
     // The buffers of the last draw call with this shader type, refilled in place.
     let mut scratch = std::mem::take(&mut frame.scratch);
     let mut projected: Vec<Projected> = scratch.take();
-    clip.par_iter().map(|&v| Projected::new(v, vp)).collect_into_vec(&mut projected);
+    project(clip, vp, &mut projected);
     let chunk_len = (triangles.len() / (rayon::current_num_threads() * 8)).clamp(256, 16384);
     let mut chunks: Vec<Chunk<S::Setup>> = scratch.take();
     chunks.resize_with(triangles.len().div_ceil(chunk_len), Chunk::default);
-    let inputs = triangles.par_chunks(chunk_len).enumerate();
-    chunks.par_iter_mut().zip(inputs).for_each(|(chunk, (c, tris))| {
+    for_each_in_parallel(&mut chunks, &|c, chunk| {
+        let tris = &triangles[c * chunk_len..((c + 1) * chunk_len).min(triangles.len())];
         let first = (c * chunk_len) as u32;
         prepare_chunk(chunk, shader, clip, &projected, (tris, first), cull, vp);
     });
-    frame.tiles.par_iter_mut().enumerate().for_each(|(t, tile)| {
+    let wide = S::WIDE && !frame.pixel_by_pixel;
+    for_each_in_parallel(&mut frame.tiles, &|t, tile| {
         for chunk in &chunks {
             for &k in chunk.in_tile(t) {
-                raster_triangle(tile, &chunk.tris[k as usize], shader, sink);
+                raster_triangle(tile, &chunk.tris[k as usize], shader, (sink, wide));
             }
         }
     });
     scratch.give(chunks);
     scratch.give(projected);
     frame.scratch = scratch;
+}
+
+/// `f(i, &mut items[i])` for every item, in parallel. `f` is called through a pointer,
+/// once per item (a chunk of triangles, a tile), so the parallel machinery is compiled
+/// once per item type rather than once per shader — the pipeline is instantiated for
+/// every shader, and rayon's generics were a quarter of the library's code.
+fn for_each_in_parallel<T: Send>(items: &mut [T], f: &(dyn Fn(usize, &mut T) + Sync)) {
+    items.par_iter_mut().enumerate().for_each(|(i, item)| f(i, item));
+}
+
+/// Every vertex projected once (not generic: shared by every shader's pipeline).
+fn project(clip: &[Vec4], vp: Viewport, projected: &mut Vec<Projected>) {
+    clip.par_iter().map(|&v| Projected::new(v, vp)).collect_into_vec(projected);
 }
 
 /// A vertex projected once per draw: its outcode and, when it needs no clipping, its
@@ -288,7 +302,7 @@ fn raster_triangle<S: TriangleShader>(
     tile: &mut Tile,
     t: &Prepared<S::Setup>,
     shader: &S,
-    sink: Sink,
+    (sink, wide): (Sink, bool),
 ) {
     let c0 = t.bounds[0].max(tile.x0);
     let c1 = t.bounds[2].min(tile.x0 + tile.width - 1);
@@ -311,7 +325,7 @@ fn raster_triangle<S: TriangleShader>(
         let cursor = shader.cursor(&t.setup, fx, fy);
         // Narrow triangles (a million-triangle sphere's are a pixel or two across) would
         // fill a group's lanes with one pixel: they are shaded pixel by pixel.
-        if S::WIDE && span.len >= WIDE_MIN {
+        if wide && span.len >= WIDE_MIN {
             raster_span_wide(tile, t, shader, sink, span, cursor);
         } else {
             raster_span(tile, t, shader, sink, span, cursor);

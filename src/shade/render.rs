@@ -30,7 +30,7 @@ use super::phong::Phong;
 use super::shadowing::{Shadowed, Shadowing, Unshadowed};
 use super::ObjectView;
 use crate::lighting::TabledSurface;
-use crate::raster::{draw, draw_transparent, Cull, Frame, Scalar, TriangleShader};
+use crate::raster::{draw, draw_transparent, Cull, Frame, TriangleShader};
 use crate::scene::{BackFaces, Interpolation, InvalidScene, Object, Scene, Shading};
 use crate::shadow::ShadowMaps;
 use glam::{Mat4, Vec4};
@@ -84,7 +84,7 @@ pub enum PixelPath {
     /// the powers by table.
     #[default]
     Wide,
-    /// Pixel by pixel through the same shaders and tables ([`Scalar`]): the scalar path
+    /// Pixel by pixel through the same shaders and tables ([`Frame::pixel_by_pixel`]): the scalar path
     /// the wide one is tested against (`illum render --scalar`).
     Scalar,
     /// Pixel by pixel with every power by `powf`: the exact model, through the same
@@ -130,18 +130,17 @@ pub fn render_into(
         PixelPath::Wide | PixelPath::Scalar => TabledSurface::new(s),
     };
     let models: Vec<TabledSurface> = surfaces.iter().map(tabled).collect();
-    let scalar = request.path != PixelPath::Wide;
-    let frame_ctx = FrameCtx { scene, maps, models: &models, scalar, stats: request.stats };
+    frame.pixel_by_pixel = request.path != PixelPath::Wide;
+    let frame_ctx = FrameCtx { scene, maps, models: &models, stats: request.stats };
     Ok(RenderStats { objects: frame_ctx.draw(frame) })
 }
 
 /// What every object of a frame shares: the scene, its shadow maps, each material's
-/// prepared model with its tables, and whether shaders go pixel by pixel.
+/// prepared model with its tables, and whether to count what the methods did.
 struct FrameCtx<'a> {
     scene: &'a Scene,
     maps: &'a ShadowMaps,
     models: &'a [TabledSurface<'a>],
-    scalar: bool,
     stats: bool,
 }
 
@@ -197,7 +196,7 @@ impl FrameCtx<'_> {
         };
         let clip: Vec<Vec4> =
             object.mesh.positions.par_iter().map(|p| vp * p.extend(1.0)).collect();
-        let batch = Batch { clip: &clip, tris: &object.mesh.triangles, pass, scalar: self.scalar };
+        let batch = Batch { clip: &clip, tris: &object.mesh.triangles, pass };
         let shadowed = view.shadows.map(|maps| Shadowed { maps });
         let perspective = scene.render.interpolation == Interpolation::Perspective;
         let a = scene.render.fast_phong_max_angle;
@@ -247,25 +246,15 @@ enum Pass {
     Transparent { k_t: f32 },
 }
 
-/// The triangles to draw: their clip-space vertices and indices, the pass, and whether
-/// through the scalar path.
+/// The triangles to draw: their clip-space vertices and indices, and the pass.
 struct Batch<'a> {
     clip: &'a [Vec4],
     tris: &'a [[u32; 3]],
     pass: Pass,
-    scalar: bool,
 }
 
 impl Batch<'_> {
     fn draw<S: TriangleShader>(&self, frame: &mut Frame, shader: &S) {
-        if S::WIDE && self.scalar {
-            self.draw_with(frame, &Scalar(shader));
-        } else {
-            self.draw_with(frame, shader);
-        }
-    }
-
-    fn draw_with<S: TriangleShader>(&self, frame: &mut Frame, shader: &S) {
         match self.pass {
             Pass::Opaque((cull, _)) => draw(frame, shader, self.clip, self.tris, cull),
             Pass::Transparent { k_t } => {
