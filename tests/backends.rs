@@ -1,0 +1,21 @@
+//! The SIMD backends' checks on their own: the lanes' operations (`simd`), the wide paths
+//! against the scalar path (`wide`, `shading`) and the golden images (`golden`), the
+//! same modules the integration binary runs. They are a separate, small test binary so
+//! that `.ci/run` can build them for each backend's feature in seconds
+//! (`cargo test --features simd-sse2 --test backends`) rather than the whole integration
+//! binary; `cargo test` leaves it out (`test = false` in Cargo.toml), since the
+//! integration binary already runs these modules on the default backend.
+
+// Helpers of tests/integration/common that only other modules use.
+#![allow(dead_code)]
+
+#[path = "integration/common/mod.rs"]
+mod common;
+#[path = "integration/golden.rs"]
+mod golden;
+#[path = "integration/shading.rs"]
+mod shading;
+#[path = "integration/simd.rs"]
+mod simd;
+#[path = "integration/wide.rs"]
+mod wide;
