@@ -310,9 +310,16 @@ test('the pixel inspector: terms, vectors, and the displayed value is the canvas
 });
 
 test('the scanline profile plots Gouraud against Phong', async () => {
+  // The shipped Mach-band scene (coarse facets under Gouraud), chosen in the scene list.
+  const scenes = await (await fetch(url + 'api/scenes')).json();
+  const mach = scenes.find((s) => s.name === 'mach-bands');
+  assert.ok(mach, 'mach-bands is among the shipped scenes');
+  await page.locator('#scene-select').selectOption(mach.origin);
+  await page.waitForFunction((o) => window.illum.state.origin === o, mach.origin);
+  await settled();
   const { scene } = await page.evaluate(() => window.illum.state);
   const h = scene.image?.height ?? 600;
-  const rowY = Math.floor(h * 0.55);
+  const rowY = Math.floor(h * 0.375);
   await clickPixel(10, rowY, ['Shift']);
   await page.waitForFunction((r) => /^row \d+,/.test(document.getElementById('profile-info').textContent), rowY, { timeout: 60000 });
   const picked = await page.evaluate(() => window.illum.profiled.row);
@@ -334,9 +341,15 @@ test('the scanline profile plots Gouraud against Phong', async () => {
   assert.ok(prof.gouraud.some((g, i) => g.some((c, k) => Math.abs(c - prof.phong[i][k]) > 1e-4)), 'Gouraud and Phong differ along the row');
   const r = await page.locator('#profile-row-num').inputValue();
   assert.equal(Number(r), picked);
-  await page.setViewportSize({ width: VIEWPORT.width, height: 1800 });
+  // Drag across the plot: columns 30 to 250 (the cylinder), as the scene's comment does.
+  const plot = await page.locator('#profile-plot').boundingBox();
+  const colX = (c) => plot.x + 46 + (c / (prof.width - 1)) * (plot.width - 56);
+  await page.mouse.move(colX(30), plot.y + 100);
+  await page.mouse.down();
+  await page.mouse.move(colX(250), plot.y + 100, { steps: 5 });
+  await page.mouse.up();
+  await page.waitForFunction(() => /columns (2[0-9]|3[0-9])–2(4|5)\d/.test(document.getElementById('profile-info').textContent));
   await shot('profile.png');
-  await page.setViewportSize(VIEWPORT);
 });
 
 test('add a light, change its type, remove it', async () => {

@@ -164,10 +164,6 @@ function getValue(path, name) {
   const t = getTable(path);
   return t ? t[name] : undefined;
 }
-function setValue(path, name, value) {
-  getTable(path, true)[name] = value;
-  changed();
-}
 function removeValue(path, name) {
   const t = getTable(path);
   if (!t) return;
@@ -192,11 +188,16 @@ function appliesValues(path) {
   if (section === 'objects' && t.mesh !== undefined) vals.add('mesh');
   return vals;
 }
+// Spectra mean something only in a spectral scene (one with a [spectral] table).
+const SPECTRAL_ONLY = new Set(['spectrum', 'specular_spectrum']);
 function visible(key, path) {
+  if (SPECTRAL_ONLY.has(key.name) && key.section !== 'spectral' && !S.doc.spectral) return false;
   if (!key.applies) return true;
   const vals = appliesValues(path);
   return key.applies.some((a) => vals.has(a));
 }
+// A key name may have one entry per group of primitives (subdivisions: icosphere, plane).
+const nameVisible = (section, name, path) => keysOf(section).some((k) => k.name === name && visible(k, path));
 
 // A choice changed (light type, primitive, transfer, method): keys that no longer apply
 // leave the document (kept aside to come back), keys that apply again return, and a
@@ -206,16 +207,16 @@ function choiceChanged(path) {
   const t = getTable(path, true);
   const id = JSON.stringify(path);
   const stash = (S.stash[id] ||= {});
-  for (const k of keysOf(section)) {
-    if (!k.applies) continue;
-    if (visible(k, path)) {
-      if (!(k.name in t) && k.name in stash) {
-        t[k.name] = stash[k.name];
-        delete stash[k.name];
+  const names = new Set(keysOf(section).filter((k) => k.applies).map((k) => k.name));
+  for (const name of names) {
+    if (nameVisible(section, name, path)) {
+      if (!(name in t) && name in stash) {
+        t[name] = stash[name];
+        delete stash[name];
       }
-    } else if (k.name in t) {
-      stash[k.name] = t[k.name];
-      delete t[k.name];
+    } else if (name in t) {
+      stash[name] = t[name];
+      delete t[name];
     }
   }
   if (section === 'lights') {
@@ -513,9 +514,16 @@ function makeRow(key, path) {
   const row = el('div', { class: 'row' + (unset ? ' unset' : ''), 'data-key': `${path.join('.')}.${key.name}`, 'data-name': key.name });
   const tip = [key.doc, key.unit ? `unit: ${key.unit}` : '', `default: ${key.default === null ? 'none / depends on other keys' : JSON.stringify(key.default)}`].filter(Boolean).join('\n');
   const label = el('label', { title: tip }, key.name, key.symbol ? el('span', { class: 'sym' }, key.symbol) : null, key.unit ? el('span', { class: 'unit' }, key.unit) : null);
+  // write(undefined) removes the key.
   const write = (v, structural = false) => {
-    getTable(path, true)[key.name] = v;
-    row.classList.remove('unset');
+    if (v === undefined) {
+      const t = getTable(path);
+      if (t) delete t[key.name];
+      row.classList.add('unset');
+    } else {
+      getTable(path, true)[key.name] = v;
+      row.classList.remove('unset');
+    }
     if (structural || key.kind.type === 'choice' || key.name === 'primitive' || key.name === 'mesh') {
       choiceChanged(path);
       changed({ rebuild: true });
@@ -567,6 +575,9 @@ function sliderRange(kind, def, value) {
   else if (hi === null) { hi = lo + Math.max(4 * ref, 2); curve = lo === 0 ? 3 : 1; }
   else if (lo === null) lo = hi - Math.max(4 * ref, 2);
   if (hi - lo > 1e4) curve = 3;
+  // A small value in a range from 0 (a black level I_0 of 0.01 in (0, 1)): cubic too.
+  const small = isNum(value) && value > 0 ? value : isNum(def) && def > 0 ? def : null;
+  if (lo === 0 && small !== null && small < 0.05 * (hi - lo)) curve = 3;
   return { lo, hi, curve };
 }
 function numberEditor(kind, value, def, write, compact = false) {
@@ -575,8 +586,13 @@ function numberEditor(kind, value, def, write, compact = false) {
   const N = 1000;
   const toT = (x) => Math.round(N * Math.pow(Math.min(1, Math.max(0, (x - r.lo) / (r.hi - r.lo))), 1 / r.curve));
   const fromT = (t) => {
-    const x = r.lo + (r.hi - r.lo) * Math.pow(t / N, r.curve);
-    return kind.integer ? Math.round(x) : round(x, 3);
+    let x = r.lo + (r.hi - r.lo) * Math.pow(t / N, r.curve);
+    x = kind.integer ? Math.round(x) : round(x, 3);
+    // An open bound (a cone's 0, I_0's 0 and 1) is approached, never reached.
+    const eps = kind.integer ? 1 : round((r.hi - r.lo) / N, 2);
+    if (kind.min_exclusive && x <= kind.min) x = round(kind.min + eps, 3);
+    if (kind.max_exclusive && x >= kind.max) x = round(kind.max - eps, 3);
+    return x;
   };
   const slider = el('input', { type: 'range', min: 0, max: N, step: 1, value: toT(v) });
   const box = el('input', { type: 'number', value: isNum(value) ? v : isNum(def) ? v : '', placeholder: 'auto', step: kind.integer ? 1 : 'any', min: kind.min ?? undefined, max: kind.max ?? undefined });
@@ -632,7 +648,7 @@ function colourEditor(key, path, value, write) {
   const rgbBox = el('input', { type: 'checkbox', title: 'three channels (R, G, B) rather than one grey' });
   rgbBox.checked = isRgb && !scalarOnly;
   rgbBox.disabled = scalarOnly;
-  const numberKind = { type: 'number', min: 0, max: null };
+  const numberKind = { type: 'number', min: key.kind.min ?? 0, max: key.kind.max ?? null, min_exclusive: key.kind.min_exclusive, max_exclusive: key.kind.max_exclusive };
   const render = () => {
     wrap.replaceChildren();
     const cur = getValue(path, key.name) ?? v;
@@ -679,16 +695,10 @@ function colourEditor(key, path, value, write) {
 }
 function choiceEditor(key, value, write, unset) {
   const sel = el('select', {});
-  if (key.default === null) sel.append(el('option', { value: '' }, unset ? '(none / inherited)' : '(remove)'));
+  if (key.default === null) sel.append(el('option', { value: '' }, '(default)'));
   for (const o of key.kind.options || []) sel.append(el('option', { value: o }, o));
   sel.value = value ?? '';
-  sel.addEventListener('change', () => {
-    if (sel.value === '') {
-      const path = JSON.parse(sel.closest('.row').dataset.path || 'null');
-      void path;
-    }
-    write(sel.value === '' ? undefined : sel.value, true);
-  });
+  sel.addEventListener('change', () => write(sel.value === '' ? undefined : sel.value, true));
   return sel;
 }
 function materialSelect(value, write, unset) {
@@ -737,9 +747,6 @@ function tableEditor(key, value, write) {
   rebuild();
   return box;
 }
-// write(undefined) removes the key.
-const _setValue = setValue;
-void _setValue;
 
 // ---------------------------------------------------------------------------------------
 // Equations (MathML), with the current values substituted
@@ -1052,9 +1059,24 @@ function drawImage(rgba, w, h, scale, kind) {
     ctx.drawImage(scratch, 0, 0, W, H);
   }
   c.classList.toggle('coarse', scale > 1);
+  fitCanvas();
   $('overlay').setAttribute('viewBox', `0 0 ${W} ${H}`);
   drawMethodLabels(kind, W);
   drawOverlay();
+}
+
+// The image as large as its box allows: whole-number magnification (pixels kept
+// square and sharp) for a small image, scaled down to fit for a large one.
+function fitCanvas() {
+  const c = $('image');
+  const box = $('image-box');
+  const availW = box.clientWidth - 14;
+  const availH = Math.max(200, window.innerHeight - 190);
+  const s = Math.min(availW / c.width, availH / c.height);
+  const k = s >= 2 ? Math.min(8, Math.floor(s)) : Math.min(1, s);
+  c.style.width = `${Math.floor(c.width * k)}px`;
+  c.style.height = `${Math.floor(c.height * k)}px`;
+  c.classList.toggle('magnified', k >= 2);
 }
 
 function drawMethodLabels(kind, W) {
@@ -1162,6 +1184,16 @@ async function inspectPixel(x, y) {
   drawOverlay();
 }
 
+// The document's material of a named object (a mesh's parts are NAME/PART).
+function materialOf(objectName) {
+  const objs = S.doc.objects || [];
+  const o = objs.find((x) => x.name === objectName)
+    || objs.find((x) => x.name === undefined && x.primitive === objectName)
+    || objs.find((x) => objectName && objectName.startsWith((x.name ?? '\u0000') + '/'));
+  const name = o?.material ?? 'default';
+  return S.doc.materials?.[name];
+}
+
 function canvasPixel(x, y) {
   const c = $('image');
   const g = Math.max(1, Math.round(c.width / (S.doc.image?.width ?? c.width)));
@@ -1206,8 +1238,20 @@ function showInspect(r) {
         tbl.append(row('spot', mm(M.row(M.sup(M.mi('cos'), mval(sp.exponent)), M.mi('γ'), M.mo('='), M.sup(mval(sp.cos_gamma), mval(sp.exponent)))), `${esc(fmt(sp.factor))}<br>${cut.join('<br>')}`));
       }
       tbl.append(row('shadow', '', l.shadow === 1 || l.shadow === undefined ? '1 (lit)' : l.shadow === 0 ? '<span class="cut">0 (in shadow)</span>' : esc(fmt(l.shadow))));
-      tbl.append(row('diffuse', mm(M.row(sym.kd, M.paren(M.row(M.mi('N'), M.mo('·'), M.mi('L'))), M.mo('='), mval(l.kd), M.mo('·'), mval(l.n_dot_l))), esc(fmt(l.diffuse))));
-      tbl.append(row('specular', mm(M.row(sym.ks, M.sup(M.paren(M.mt(spec)), sym.ns), M.mo('='), mval(l.ks), M.mo('·'), M.sup(mval(l.cos_phi), mval(l.ns)))), esc(fmt(l.specular))));
+      // k_d and k_s, or (as the server may give them) the products k_d I_l and k_s I_l.
+      const NL = M.paren(M.row(M.mi('N'), M.mo('·'), M.mi('L')));
+      const cosPhi = M.paren(M.mt(spec));
+      const ns = l.ns ?? materialOf(r.object)?.ns ?? keyDefault('materials', 'ns');
+      const nsM = isNum(ns) ? M.mn(fmt(ns)) : sym.ns;
+      const power = isNum(l.cos_phi_ns) ? l.cos_phi_ns : isNum(l.cos_phi) && isNum(ns) ? Math.pow(Math.max(0, l.cos_phi), ns) : null;
+      if (l.kd_Il !== undefined) {
+        const scale = M.row(M.mi('f'), M.mo('·'), l.spot ? M.row(M.mi('spot'), M.mo('·')) : '', M.mi('shadow'), M.mo('·'));
+        tbl.append(row('diffuse', mm(M.row(scale, sym.kd, sym.Il, NL, M.mo('='), mval(l.kd_Il), M.mo('·'), mval(l.n_dot_l))), esc(fmt(l.diffuse))));
+        tbl.append(row('specular', mm(M.row(scale, sym.ks, sym.Il, M.sup(cosPhi, sym.ns), M.mo('='), mval(l.ks_Il), M.mo('·'), M.sup(mval(l.cos_phi), nsM), M.mo('='), mval(l.ks_Il), M.mo('·'), mval(power))), esc(fmt(l.specular))));
+      } else {
+        tbl.append(row('diffuse', mm(M.row(sym.kd, NL, M.mo('='), mval(l.kd), M.mo('·'), mval(l.n_dot_l))), esc(fmt(l.diffuse))));
+        tbl.append(row('specular', mm(M.row(sym.ks, M.sup(cosPhi, sym.ns), M.mo('='), mval(l.ks), M.mo('·'), M.sup(mval(l.cos_phi), nsM), power !== null ? M.row(M.mo('='), mval(l.ks), M.mo('·'), mval(power)) : '')), esc(fmt(l.specular))));
+      }
       const lightTerm = M.row(M.mi('f'), M.mo('·'), M.mi('spot'), M.mo('·'), M.mi('shadow'), M.mo('·'), sym.Il, M.brack(M.mi('diff'), M.mo('+'), M.mi('spec')));
       tbl.append(row(`term ${i}`, mm(lightTerm) + `<div class="muted">I_l = ${esc(fmt(l.Il))}</div>`, `<span class="num light-term" data-light="${l.index}">${esc(fmt(l.term))}</span>`, 'light-total'));
     }
@@ -1227,7 +1271,7 @@ const VEC_COLOURS = { N: '#ffffff', V: '#5ee0ff', L: '#ffd84d', R: '#ff6bd6', H:
 function drawOverlay() {
   const svg = $('overlay');
   const c = $('image');
-  const k = Math.max(1, c.width / (c.getBoundingClientRect().width || c.width));
+  const k = c.width / (c.getBoundingClientRect().width || c.width);
   const parts = [];
   parts.push('<defs>' + Object.entries(VEC_COLOURS).map(([n, col]) => `<marker id="ah-${n}" viewBox="0 0 10 10" refX="9" refY="5" markerWidth="5" markerHeight="5" orient="auto-start-reverse"><path d="M0,0 L10,5 L0,10 z" fill="${col}"/></marker>`).join('') + '</defs>');
   const r = S.inspectResult;
@@ -1336,6 +1380,15 @@ function drawProfile() {
     let lo = Infinity, hi = -Infinity;
     for (const v of Object.values(a.data)) for (let i = x0; i <= x1; i++) { lo = Math.min(lo, v[i]); hi = Math.max(hi, v[i]); }
     if (!Number.isFinite(lo)) { lo = 0; hi = 1; }
+    if (a !== areas[0]) {
+      // The silhouettes' jumps would flatten the slope's small steps (the Mach bands):
+      // the range is that of all but the largest 2 % of |slope|, and the spikes clip.
+      const mags = [];
+      for (const v of Object.values(a.data)) for (let i = x0; i < x1; i++) mags.push(Math.abs(v[i]));
+      mags.sort((p, q) => p - q);
+      const q = mags[Math.floor(mags.length * 0.98)] || 0;
+      if (q > 0 && q * 1.6 < Math.max(-lo, hi)) { lo = Math.max(lo, -1.6 * q); hi = Math.min(hi, 1.6 * q); a.clipped = true; }
+    }
     if (a === areas[0]) lo = Math.min(0, lo);
     if (hi - lo < 1e-6) { hi += 1e-3; lo -= 1e-3; }
     const m = (hi - lo) * 0.06;
@@ -1358,7 +1411,7 @@ function drawProfile() {
       ctx.fillText('0', pad.l - 4 * dpr, Y(0) + 4 * dpr);
     }
     ctx.textAlign = 'left';
-    ctx.fillText(a.title, pad.l + 6 * dpr, a.y + 12 * dpr);
+    ctx.fillText(a.title + (a.clipped ? ' (spikes clipped)' : ''), pad.l + 6 * dpr, a.y + 12 * dpr);
     ctx.save();
     ctx.beginPath();
     ctx.rect(pad.l, a.y, W - pad.l - pad.r, plotH);
@@ -1517,7 +1570,7 @@ function wireStage() {
   $('profile-channel').addEventListener('change', drawProfile);
   setupProfileZoom();
   drawProfile();
-  window.addEventListener('resize', () => { drawOverlay(); drawProfile(); });
+  window.addEventListener('resize', () => { fitCanvas(); drawOverlay(); drawProfile(); });
   $('scene-select').addEventListener('change', (e) => loadScene(e.target.value));
   $('upload').addEventListener('change', (e) => { if (e.target.files.length) uploadFiles([...e.target.files]); e.target.value = ''; });
   $('export').addEventListener('click', exportToml);
