@@ -18,6 +18,7 @@
 //! | 5 | [`shadow`], [`trace`] | shadow maps; the ray tracer |
 //! | 6 | [`shade`] | the surface-rendering methods on the rasterizer |
 //! | 7 | [`bench`](mod@bench) | benchmark workloads |
+//! | 8 | [`serve`] | the explorer: the HTTP server of `illum serve` |
 
 // The only unsafe code is the x86 SIMD intrinsics, in `simd` (allowed there alone).
 #![deny(unsafe_code)]
@@ -31,6 +32,7 @@ pub mod plot;
 pub mod range;
 pub mod raster;
 pub mod scene;
+pub mod serve;
 pub mod shade;
 pub mod shadow;
 #[allow(unsafe_code)]

@@ -27,6 +27,8 @@ enum Command {
     Plot(cli::plot::PlotArgs),
     /// Time every shading method on the benchmark workloads.
     Bench(cli::bench::BenchArgs),
+    /// The explorer: every parameter of a scene live in a browser, with a pixel inspector.
+    Serve(cli::serve::ServeArgs),
 }
 
 fn main() {
@@ -38,6 +40,7 @@ fn main() {
         Command::Levels(a) => cli::levels::run(a),
         Command::Plot(a) => cli::plot::run(a),
         Command::Bench(a) => cli::bench::run(a),
+        Command::Serve(a) => cli::serve::run(a),
     };
     if let Err(err) = result {
         eprintln!("illum: error: {err:#}");

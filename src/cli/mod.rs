@@ -5,6 +5,7 @@ pub mod compare;
 pub mod levels;
 pub mod plot;
 pub mod render;
+pub mod serve;
 
 use std::fmt;
 

@@ -112,21 +112,42 @@ impl WarnSpot {
         pow: impl Fn(V::S) -> V::S,
     ) -> (V::S, <V::S as Real>::Mask) {
         let splat = <V::S as Real>::splat;
-        let cos_gamma = splat(0.0) - l.dot_splat(self.frame.z);
-        let mut reach = <V::S as Real>::all();
-        if let Some(flaps) = &self.flaps {
-            for (axis, min, max) in flaps.limits(&self.frame).into_iter().flatten() {
-                let t = offset.dot_splat(axis);
-                reach = reach & splat(min).le(t) & t.le(splat(max));
-            }
-        }
-        if let Some(cos_delta) = self.cos_cone {
-            reach = reach & !cos_gamma.lt(splat(cos_delta));
-        }
+        let cos_gamma = self.cos_gamma(l);
+        let reach = self.in_flaps(offset) & self.in_cone(cos_gamma);
         if self.exponent == 0.0 {
             return (splat(1.0), reach);
         }
         (pow(cos_gamma), reach & !cos_gamma.le(splat(0.0)))
+    }
+
+    /// `cos γ = −L·z` for `L` the unit vector from the point toward the light.
+    #[inline(always)]
+    pub fn cos_gamma<V: Vector>(&self, l: V) -> V::S {
+        <V::S as Real>::splat(0.0) - l.dot_splat(self.frame.z)
+    }
+
+    /// Where the point at `offset = P − P_light` is within every flap (everywhere without
+    /// flaps).
+    #[inline(always)]
+    pub fn in_flaps<V: Vector>(&self, offset: V) -> <V::S as Real>::Mask {
+        let splat = <V::S as Real>::splat;
+        let mut inside = <V::S as Real>::all();
+        if let Some(flaps) = &self.flaps {
+            for (axis, min, max) in flaps.limits(&self.frame).into_iter().flatten() {
+                let t = offset.dot_splat(axis);
+                inside = inside & splat(min).le(t) & t.le(splat(max));
+            }
+        }
+        inside
+    }
+
+    /// Where `γ ≤ δ`, the cone's half-angle (everywhere without a cone).
+    #[inline(always)]
+    pub fn in_cone<T: Real>(&self, cos_gamma: T) -> T::Mask {
+        match self.cos_cone {
+            Some(cos_delta) => !cos_gamma.lt(T::splat(cos_delta)),
+            None => T::all(),
+        }
     }
 
     /// The half-spaces the light passes, as `min ≤ (P − P_light)·axis ≤ max`: each flap's

@@ -19,6 +19,10 @@ pub(crate) struct Ctx<'a> {
     pub file: &'a Path,
     /// TOML or JSON.
     pub format: Format,
+    /// The most triangles the whole scene may have.
+    pub max_triangles: u64,
+    /// The triangles of the objects built so far.
+    pub triangles: std::cell::Cell<u64>,
     tree: OnceCell<Option<Node>>,
 }
 
@@ -27,8 +31,9 @@ pub(crate) type Checked<T> = Result<T, SceneError>;
 
 impl<'a> Ctx<'a> {
     /// A context for `text` read from `file`.
-    pub fn new(text: &'a str, file: &'a Path, format: Format) -> Self {
-        Ctx { text, file, format, tree: OnceCell::new() }
+    pub fn new(text: &'a str, file: &'a Path, format: Format, max_triangles: u64) -> Self {
+        let triangles = std::cell::Cell::new(0);
+        Ctx { text, file, format, max_triangles, triangles, tree: OnceCell::new() }
     }
 
     fn tree(&self) -> Option<&Node> {

@@ -41,6 +41,9 @@ use crate::lighting::{Illumination, Material, Rgb};
 use crate::mesh::Mesh;
 use std::path::Path;
 
+/// The most triangles a scene may have, over all its objects (about 2.5 GB of meshes).
+pub const MAX_TRIANGLES: u64 = 50_000_000;
+
 /// The largest image width or height accepted, in pixels.
 pub const MAX_DIMENSION: u32 = 16384;
 /// The largest image accepted, in pixels (width × height).
@@ -97,7 +100,19 @@ pub fn load(path: &Path) -> Result<Scene, SceneError> {
 /// Parses and validates scene `text` read from `origin` (named in errors; relative mesh
 /// paths resolve against its directory).
 pub fn parse(text: &str, origin: &Path, format: Format) -> Result<Scene, SceneError> {
-    let ctx = check::Ctx::new(text, origin, format);
+    parse_within(text, origin, format, MAX_TRIANGLES)
+}
+
+/// As [`parse`], refusing a scene of more than `max_triangles` triangles in all (at most
+/// [`MAX_TRIANGLES`]): a primitive whose size its parameters give is refused before its
+/// mesh is made, a mesh file once it is read.
+pub fn parse_within(
+    text: &str,
+    origin: &Path,
+    format: Format,
+    max_triangles: u64,
+) -> Result<Scene, SceneError> {
+    let ctx = check::Ctx::new(text, origin, format, max_triangles.min(MAX_TRIANGLES));
     let file: file::SceneFile = match format {
         Format::Toml => toml::from_str(text).map_err(|e| ctx.toml_error(&e))?,
         Format::Json => serde_json::from_str(text).map_err(|e| ctx.json_error(&e))?,

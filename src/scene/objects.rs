@@ -104,6 +104,9 @@ fn object(
     let several = parts.len() > 1;
     let mut objects = Vec::with_capacity(parts.len());
     for (part, mut mesh, mtl) in parts {
+        let triangles = mesh.triangles.len() as u64;
+        within_budget(ctx, path, triangles)?;
+        ctx.triangles.set(ctx.triangles.get() + triangles);
         place(ctx, path, &mut mesh, transform, normals, weld)?;
         let material = match (material, mtl) {
             (Some(m), _) => m,
@@ -270,10 +273,26 @@ fn primitive(ctx: &Ctx, path: &KeyPath, f: &ObjectFile, kind: PrimitiveKind) -> 
     })
 }
 
+/// Refuses a primitive of `triangles` triangles beyond [`MAX_PRIMITIVE_TRIANGLES`], or
+/// beyond what the scene's triangle budget has left.
 fn check_triangles(ctx: &Ctx, path: &KeyPath, triangles: u64) -> Checked<()> {
     if triangles > MAX_PRIMITIVE_TRIANGLES {
         let message =
             format!("{triangles} triangles is more than the limit of {MAX_PRIMITIVE_TRIANGLES}");
+        return Err(ctx.error(path, message));
+    }
+    within_budget(ctx, path, triangles)
+}
+
+/// Refuses `triangles` more when the scene's objects would then exceed its budget
+/// ([`super::parse_within`]).
+fn within_budget(ctx: &Ctx, path: &KeyPath, triangles: u64) -> Checked<()> {
+    let total = ctx.triangles.get() + triangles;
+    if total > ctx.max_triangles {
+        let message = format!(
+            "the scene's objects would have {total} triangles, more than the limit of {}",
+            ctx.max_triangles
+        );
         return Err(ctx.error(path, message));
     }
     Ok(())

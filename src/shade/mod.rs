@@ -11,6 +11,7 @@ pub mod fast_phong;
 pub mod flat;
 pub mod gouraud;
 pub mod gouraud_shadowed;
+pub mod inspect;
 pub mod jet;
 pub mod light_region;
 pub mod phong;

@@ -1212,6 +1212,8 @@ function showInspect(r) {
   const tbl = el('table', {});
   const row = (label, math, value, cls = '') => el('tr', { class: cls }, el('th', {}, label), el('td', { html: math || '' }), el('td', { html: value }));
   const mm = (x) => M.math(x, false);
+  // A formula, then its numbers on a second line (MathML does not wrap).
+  const lines = (...rows) => rows.map((x) => `<div>${mm(x)}</div>`).join('');
   if (r.hit) {
     tbl.append(row('point', '', esc(fmt(r.point))), row('N, V', '', `N = ${esc(fmt(r.N))}<br>V = ${esc(fmt(r.V))}`));
     const a = r.ambient || {};
@@ -1228,7 +1230,7 @@ function showInspect(r) {
         const den = M.row(mval(a[0]), M.mo('+'), mval(a[1]), M.mo('·'), d, M.mo('+'), mval(a[2]), M.mo('·'), M.sup(d, M.mn('2')));
         const fr = M.frac(M.mn('1'), den);
         const clamp = src.attenuation_clamp ?? keyDefault('lights', 'attenuation_clamp') ?? true;
-        tbl.append(row('f(d)', mm(M.row(M.mi('f'), M.paren(d), M.mo('='), clamp !== false ? M.row(M.mi('min'), M.paren(M.row(M.mn('1'), M.mo(','), fr))) : fr)), esc(fmt(l.f_d))));
+        tbl.append(row('f(d)', mm(M.row(M.mi('f'), M.paren(d), M.mo('='), clamp !== false ? M.row(M.mi('min'), M.paren(M.row(M.mn('1'), M.mo(','), fr))) : fr)) + `<div class="muted">a₀ a₁ a₂ = ${esc(a.map((x) => fmt(x)).join(', '))}</div>`, esc(fmt(l.f_d))));
       }
       if (l.spot) {
         const sp = l.spot;
@@ -1244,16 +1246,19 @@ function showInspect(r) {
       const ns = l.ns ?? materialOf(r.object)?.ns ?? keyDefault('materials', 'ns');
       const nsM = isNum(ns) ? M.mn(fmt(ns)) : sym.ns;
       const power = isNum(l.cos_phi_ns) ? l.cos_phi_ns : isNum(l.cos_phi) && isNum(ns) ? Math.pow(Math.max(0, l.cos_phi), ns) : null;
+      const powerM = M.row(M.sup(cosPhi, sym.ns), M.mo('='), M.sup(mval(l.cos_phi), nsM), power !== null ? M.row(M.mo('='), mval(power)) : '');
       if (l.kd_Il !== undefined) {
+        // The server's diffuse and specular include f(d), the spot factor and the shadow.
         const scale = M.row(M.mi('f'), M.mo('·'), l.spot ? M.row(M.mi('spot'), M.mo('·')) : '', M.mi('shadow'), M.mo('·'));
-        tbl.append(row('diffuse', mm(M.row(scale, sym.kd, sym.Il, NL, M.mo('='), mval(l.kd_Il), M.mo('·'), mval(l.n_dot_l))), esc(fmt(l.diffuse))));
-        tbl.append(row('specular', mm(M.row(scale, sym.ks, sym.Il, M.sup(cosPhi, sym.ns), M.mo('='), mval(l.ks_Il), M.mo('·'), M.sup(mval(l.cos_phi), nsM), M.mo('='), mval(l.ks_Il), M.mo('·'), mval(power))), esc(fmt(l.specular))));
+        const scaleV = M.row(mval(l.f_d), M.mo('·'), l.spot ? M.row(mval(l.spot.factor), M.mo('·')) : '', mval(l.shadow ?? 1), M.mo('·'));
+        tbl.append(row('diffuse', lines(M.row(scale, sym.kd, sym.Il, NL), M.row(M.mo('='), scaleV, mval(l.kd_Il), M.mo('·'), mval(l.n_dot_l))), esc(fmt(l.diffuse))));
+        tbl.append(row('specular', lines(M.row(scale, sym.ks, sym.Il, M.sup(cosPhi, sym.ns)), powerM) + `<div class="muted">k_s I_l = ${esc(fmt(l.ks_Il))}</div>`, esc(fmt(l.specular))));
       } else {
-        tbl.append(row('diffuse', mm(M.row(sym.kd, NL, M.mo('='), mval(l.kd), M.mo('·'), mval(l.n_dot_l))), esc(fmt(l.diffuse))));
-        tbl.append(row('specular', mm(M.row(sym.ks, M.sup(cosPhi, sym.ns), M.mo('='), mval(l.ks), M.mo('·'), M.sup(mval(l.cos_phi), nsM), power !== null ? M.row(M.mo('='), mval(l.ks), M.mo('·'), mval(power)) : '')), esc(fmt(l.specular))));
+        tbl.append(row('diffuse', lines(M.row(sym.kd, NL), M.row(M.mo('='), mval(l.kd), M.mo('·'), mval(l.n_dot_l))), esc(fmt(l.diffuse))));
+        tbl.append(row('specular', lines(M.row(sym.ks, M.sup(cosPhi, sym.ns)), powerM) + `<div class="muted">k_s = ${esc(fmt(l.ks))}</div>`, esc(fmt(l.specular))));
       }
       const lightTerm = M.row(M.mi('f'), M.mo('·'), M.mi('spot'), M.mo('·'), M.mi('shadow'), M.mo('·'), sym.Il, M.brack(M.mi('diff'), M.mo('+'), M.mi('spec')));
-      tbl.append(row(`term ${i}`, mm(lightTerm) + `<div class="muted">I_l = ${esc(fmt(l.Il))}</div>`, `<span class="num light-term" data-light="${l.index}">${esc(fmt(l.term))}</span>`, 'light-total'));
+      tbl.append(row(`term ${i}`, mm(l.kd_Il !== undefined ? M.row(M.mi('diffuse'), M.mo('+'), M.mi('specular')) : lightTerm) + `<div class="muted">I_l = ${esc(fmt(l.Il))}</div>`, `<span class="num light-term" data-light="${l.index}">${esc(fmt(l.term))}</span>`, 'light-total'));
     }
     tbl.append(row('sum I', mm(M.row(sym.I, M.mo('='), sym.ka, sym.Ia, M.mo('+'), M.mo('∑'), M.mt('terms'))), `<span class="num" id="insp-sum">${esc(fmt(r.sum, 4))}</span>`, 'total'));
   }

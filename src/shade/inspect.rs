@@ -1,0 +1,233 @@
+//! The pixel inspector: at the surface point a pixel shows, every term of the lecture's
+//! equation with its numbers,
+//!
+//! `I = k_a I_a + Σ_i v_i f(d_i) cos^p γ_i I_li [k_d (N·L_i) + k_s (N·H_i)^n_s]`
+//!
+//! (`(V·R_i)^n_s` for Phong's own form; `v_i` the shadow-map visibility), evaluated by the
+//! renderers' own code: the point and its interpolated normal are found by casting the
+//! pixel centre's primary ray ([`crate::trace::camera::PrimaryRays`]) into the scene, the
+//! light law is [`Light::arrival`](crate::lighting::Light::arrival), each light's term
+//! [`Surface::direct`] and the sum [`Surface::sum`], with the same power tables
+//! ([`TabledSurface`]) and shadow maps as the frame. So for Phong shading the sum is the
+//! pixel's value (to float rounding: the rasterizer interpolates `N/w` and `P/w` in
+//! screen space, the ray its barycentric coordinates). For flat and Gouraud shading the
+//! pixel's value is the method's interpolation of the model evaluated elsewhere (the
+//! polygon's centroid, its vertices); the probe still gives the model at the point, which
+//! is what those methods approximate.
+
+use crate::lighting::{specular, Light, Rgb, Source, Surface, TabledSurface};
+use crate::scene::{InvalidScene, Scene, Shading};
+use crate::shadow::ShadowMaps;
+use crate::trace::camera::PrimaryRays;
+use crate::trace::world::{Interface, World};
+use glam::Vec3;
+
+/// The model's terms at the surface point under one pixel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Probe {
+    /// Index into [`Scene::objects`].
+    pub object: usize,
+    /// The object's surface-rendering method.
+    pub method: Shading,
+    /// The surface point `P` (world space).
+    pub p: Vec3,
+    /// `N`, the unit shading normal (the vertex normals interpolated), toward the viewer.
+    pub n: Vec3,
+    /// `V`, the unit vector from `P` toward the eye.
+    pub v: Vec3,
+    /// `k_a` of the object's material.
+    pub k_a: Rgb,
+    /// `I_a`.
+    pub i_a: Rgb,
+    /// `k_a I_a` plus the material's emission: what the point shows unlit.
+    pub ambient: Rgb,
+    /// One entry per light of the scene, in order.
+    pub lights: Vec<LightProbe>,
+    /// `I`, the sum: [`Surface::sum`] at the point.
+    pub sum: Rgb,
+}
+
+/// One light's factors at the point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LightProbe {
+    /// `L`, the unit vector toward the light.
+    pub l: Vec3,
+    /// `R = 2(N·L)N − L`, the mirror direction of `L`.
+    pub r: Vec3,
+    /// `H = (L + V)/|L + V|`, the halfway vector.
+    pub h: Vec3,
+    /// `d`, the distance to the light (∞ for a directional light).
+    pub d: f32,
+    /// `f(d)` (1 for a directional light).
+    pub f_d: f32,
+    /// Warn's factor, for a spot.
+    pub spot: Option<SpotProbe>,
+    /// Whether the light arrives at all (not cut by a cone or flaps, not at the light).
+    pub reaches: bool,
+    /// The fraction of the light the shadow map lets through (1 without a map).
+    pub visibility: f32,
+    /// `N·L`.
+    pub n_dot_l: f32,
+    /// `cos φ`: `N·H` (halfway form) or `V·R` (Phong's form).
+    pub cos_phi: f32,
+    /// `cos^n_s φ` as the frame reads it (by table).
+    pub specular_power: f32,
+    /// `k_d I_l`.
+    pub kd_il: Rgb,
+    /// `k_s I_l`.
+    pub ks_il: Rgb,
+    /// `v f(d) cos^p γ k_d I_l (N·L)` (zero where the light does not light the point).
+    pub diffuse: Rgb,
+    /// `v f(d) cos^p γ k_s I_l cos^n_s φ` (zero where the light does not light the point).
+    pub specular: Rgb,
+    /// The light's term of the sum, [`Surface::direct`]: `diffuse + specular`.
+    pub term: Rgb,
+}
+
+/// Warn's spot factor at the point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpotProbe {
+    /// `cos γ`, `γ` the angle between the spot axis and the direction light → point.
+    pub cos_gamma: f32,
+    /// `p`.
+    pub exponent: f32,
+    /// `cos^p γ` as the frame reads it (by table).
+    pub factor: f32,
+    /// Whether the point is within the cone (`γ ≤ δ`; true without a cone).
+    pub in_cone: bool,
+    /// Whether the point is within every flap (true without flaps).
+    pub in_flaps: bool,
+}
+
+/// What the frame needs to probe its pixels: the scene's triangles in a BVH and the
+/// primary rays. Build it once and probe many pixels.
+pub struct Inspector<'s> {
+    scene: &'s Scene,
+    maps: &'s ShadowMaps,
+    world: World,
+    rays: PrimaryRays,
+}
+
+impl<'s> Inspector<'s> {
+    /// An inspector of `scene` rendered with the shadow maps `maps`.
+    pub fn new(scene: &'s Scene, maps: &'s ShadowMaps) -> Result<Self, InvalidScene> {
+        scene.validate()?;
+        let (w, h) = (scene.image.width, scene.image.height);
+        let rays = PrimaryRays::new(&scene.camera, w, h);
+        Ok(Inspector { scene, maps, world: World::new(scene), rays })
+    }
+
+    /// The terms at pixel `(col, row)`, or `None` where no surface covers its centre.
+    pub fn probe(&self, col: u32, row: u32) -> Result<Option<Probe>, InvalidScene> {
+        let (ray, t_min, t_max) = self.rays.ray(col as f32 + 0.5, row as f32 + 0.5);
+        let Some(hit) = self.world.nearest(&ray, t_min, t_max) else { return Ok(None) };
+        let at = Interface::at(self.scene, &self.world, &ray, &hit);
+        let scene = self.scene;
+        let surface = scene.surface(at.material)?;
+        let tabled = TabledSurface::new(&surface);
+        let object = &scene.objects[at.object];
+        let receives = object.receive_shadows && !tabled.is_constant();
+        let visible = |i: usize, p: Vec3| match receives {
+            true => self.maps.visibility(i, p, at.n_g),
+            false => 1.0,
+        };
+        let (p, n) = (at.p, at.n);
+        let v = (scene.camera.eye - p).normalize_or_zero();
+        let lights = (0..surface.lights.len())
+            .map(|k| light_probe(&tabled, k, (p, n, v), &visible))
+            .collect();
+        let material = &scene.materials[at.material];
+        Ok(Some(Probe {
+            object: at.object,
+            method: object.shading.unwrap_or(scene.render.shading),
+            p,
+            n,
+            v,
+            k_a: material.k_a,
+            i_a: scene.illumination.i_a,
+            ambient: tabled.unlit(),
+            lights,
+            sum: tabled.eval_with(p, n, v, visible),
+        }))
+    }
+
+    /// Where world point `q` projects on the image, in pixels (`None` behind the eye).
+    pub fn project(&self, q: Vec3) -> Option<[f32; 2]> {
+        let image = &self.scene.image;
+        let (w, h) = (image.width as f32, image.height as f32);
+        let clip = self.scene.camera.view_projection(w / h) * q.extend(1.0);
+        (clip.w > 0.0).then(|| {
+            let (x, y) = (clip.x / clip.w, clip.y / clip.w);
+            [(x + 1.0) * 0.5 * w, (1.0 - y) * 0.5 * h]
+        })
+    }
+}
+
+/// Light `k`'s factors at `(p, n, v)`, each by the library's own law.
+fn light_probe(
+    tabled: &TabledSurface,
+    k: usize,
+    (p, n, v): (Vec3, Vec3, Vec3),
+    visible: &impl Fn(usize, Vec3) -> f32,
+) -> LightProbe {
+    let surface = &tabled.surface;
+    let light = &surface.lights[k];
+    let arrival = light.arrival(p, |c| crate::lighting::Powers::spot(tabled, k, c));
+    let n_dot_l = n.dot(arrival.l);
+    let cos_phi = specular::cos_phi(surface.form, n, arrival.l, v);
+    let specular_power = tabled.specular_power(cos_phi);
+    let visibility = if arrival.reach && n_dot_l > 0.0 { visible(k, p) } else { 1.0 };
+    let t = surface.terms[k];
+    let lit = arrival.reach && n_dot_l > 0.0;
+    let f = if lit { arrival.factor * visibility } else { 0.0 };
+    let specular_on = surface.specular && surface.constant.is_none();
+    let term = direct(surface, tabled, k, (p, n, v), visible);
+    LightProbe {
+        l: arrival.l,
+        r: specular::reflect(n, arrival.l),
+        h: specular::halfway(arrival.l, v),
+        d: arrival.d,
+        f_d: light.attenuation().map_or(1.0, |a| a.eval(arrival.d)),
+        spot: spot_probe(tabled, k, light, p),
+        reaches: arrival.reach,
+        visibility,
+        n_dot_l,
+        cos_phi,
+        specular_power,
+        kd_il: t.kd_il,
+        ks_il: t.ks_il,
+        diffuse: t.kd_il * (n_dot_l * f),
+        specular: if specular_on { t.ks_il * (specular_power * f) } else { Rgb::ZERO },
+        term,
+    }
+}
+
+/// [`Surface::direct`] for light `k` with the frame's tables and shadows (zero where the
+/// light does not light the point, and on a constant-colour surface).
+fn direct(
+    surface: &Surface,
+    tabled: &TabledSurface,
+    k: usize,
+    pnv: (Vec3, Vec3, Vec3),
+    visible: &impl Fn(usize, Vec3) -> f32,
+) -> Rgb {
+    if surface.constant.is_some() {
+        return Rgb::ZERO;
+    }
+    let term = surface.direct(tabled, k, pnv, true, &|i, p, _| visible(i, p));
+    term.unwrap_or(Rgb::ZERO)
+}
+
+/// Warn's factor of light `k` at `p`, if it is a spot.
+fn spot_probe(tabled: &TabledSurface, k: usize, light: &Light, p: Vec3) -> Option<SpotProbe> {
+    let Source::Spot { position, warn, .. } = &light.source else { return None };
+    let offset = p - *position;
+    let cos_gamma = warn.cos_gamma((-offset).normalize_or_zero());
+    let (in_cone, in_flaps) = (warn.in_cone(cos_gamma), warn.in_flaps(offset));
+    let factor = match warn.exponent {
+        0.0 => 1.0,
+        _ if cos_gamma <= 0.0 => 0.0,
+        _ => crate::lighting::Powers::spot(tabled, k, cos_gamma),
+    };
+    Some(SpotProbe { cos_gamma, exponent: warn.exponent, factor, in_cone, in_flaps })
+}

@@ -1,0 +1,101 @@
+//! The pixel inspector ([`illum::shade::inspect`]) against the rendered frame: its sum is
+//! the pixel's value under Phong shading, and its terms add up to its sum.
+
+use illum::lighting::Rgb;
+use illum::scene::{self, Scene, Shading};
+use illum::shade::inspect::Inspector;
+use illum::shadow::ShadowMaps;
+
+/// The default scene, smaller, under `method`.
+fn scene(method: Shading) -> Scene {
+    let mut scene = scene::default_scene().with_shading(method);
+    (scene.image.width, scene.image.height) = (200, 150);
+    scene
+}
+
+/// Whether the inspector sees the same object at a pixel and its eight neighbours (away
+/// from silhouettes, where the frame's pixel and the ray may meet different surfaces).
+fn interior(inspector: &Inspector, col: u32, row: u32) -> Option<usize> {
+    let object = inspector.probe(col, row).ok()??.object;
+    for (dx, dy) in [(-1, -1), (0, -1), (1, -1), (-1, 0), (1, 0), (-1, 1), (0, 1), (1, 1)] {
+        let (c, r) = ((col as i32 + dx) as u32, (row as i32 + dy) as u32);
+        if inspector.probe(c, r).ok()??.object != object {
+            return None;
+        }
+    }
+    Some(object)
+}
+
+#[test]
+fn inspector_sum_is_the_phong_pixel_within_1_255() {
+    let scene = scene(Shading::Phong);
+    let maps = ShadowMaps::build(&scene);
+    let frame = crate::common::frame_with(&scene, &maps, Default::default());
+    let inspector = Inspector::new(&scene, &maps).unwrap();
+    let (mut checked, mut worst) = (0, 0.0f32);
+    for row in (3..147).step_by(6) {
+        for col in (3..197).step_by(6) {
+            if interior(&inspector, col, row).is_none() {
+                continue;
+            }
+            let probe = inspector.probe(col, row).unwrap().unwrap();
+            let error = (probe.sum - frame.at(col, row)).abs().max_element();
+            assert!(
+                error <= 1.0 / 255.0,
+                "pixel ({col}, {row}): inspector {} against the frame's {} (error {error})",
+                probe.sum,
+                frame.at(col, row)
+            );
+            (checked, worst) = (checked + 1, worst.max(error));
+        }
+    }
+    // Most of the image is covered: the check is not vacuous.
+    assert!(checked > 500, "only {checked} pixels checked");
+    eprintln!("{checked} pixels, largest error {worst} ({} / 255)", worst * 255.0);
+}
+
+#[test]
+fn inspector_terms_add_up_to_its_sum() {
+    let scene = scene(Shading::Phong);
+    let maps = ShadowMaps::build(&scene);
+    let inspector = Inspector::new(&scene, &maps).unwrap();
+    let (mut lit, mut shadowed, mut spot_cut) = (0, 0, 0);
+    for row in (0..150).step_by(10) {
+        for col in (0..200).step_by(10) {
+            let Some(p) = inspector.probe(col, row).unwrap() else { continue };
+            let mut total = p.ambient;
+            for l in &p.lights {
+                assert!((l.diffuse + l.specular - l.term).abs().max_element() < 1e-5);
+                total += l.term;
+                lit += usize::from(l.term != Rgb::ZERO);
+                shadowed += usize::from(l.visibility < 1.0 && l.n_dot_l > 0.0);
+                spot_cut += usize::from(l.spot.is_some_and(|s| !s.in_cone));
+            }
+            assert!((total - p.sum).abs().max_element() < 1e-5, "({col}, {row})");
+        }
+    }
+    // The default scene shows lit points, shadowed points and the spot's cone edge.
+    assert!(lit > 100 && shadowed > 5 && spot_cut > 5, "{lit} {shadowed} {spot_cut}");
+}
+
+#[test]
+fn inspector_factors_are_the_lecture_formulas() {
+    let scene = scene(Shading::Phong);
+    let maps = ShadowMaps::none();
+    let inspector = Inspector::new(&scene, &maps).unwrap();
+    let p = inspector.probe(100, 75).unwrap().expect("the teapot is at the centre");
+    let lights = &scene.illumination.lights;
+    for (probe, light) in p.lights.iter().zip(lights) {
+        let position = light.position().unwrap();
+        let d = (position - p.p).length();
+        assert!((probe.d - d).abs() < 1e-4 * d);
+        assert!((probe.l - (position - p.p) / d).length() < 1e-5);
+        let a = light.attenuation().unwrap();
+        let f = (1.0 / (a.a0 + a.a1 * d + a.a2 * d * d)).min(1.0);
+        assert!((probe.f_d - f).abs() < 1e-6, "f(d) {} against {f}", probe.f_d);
+        assert!((probe.n_dot_l - p.n.dot(probe.l)).abs() < 1e-6);
+        let h = (probe.l + p.v).normalize();
+        assert!((probe.h - h).length() < 1e-5);
+        assert!((probe.r - (2.0 * p.n.dot(probe.l) * p.n - probe.l)).length() < 1e-5);
+    }
+}
