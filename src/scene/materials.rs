@@ -11,9 +11,9 @@ use std::collections::BTreeMap;
 /// `k_d` when none is given.
 const DEFAULT_KD: f32 = 0.8;
 /// `n_s` when none is given.
-const DEFAULT_NS: f32 = 32.0;
+pub(super) const DEFAULT_NS: f32 = 32.0;
 /// The largest MTL `illum` value (the MTL specification defines 0–10).
-const MAX_ILLUM: u32 = 10;
+pub(super) const MAX_ILLUM: u32 = 10;
 
 /// Every named material, in name order.
 pub(crate) fn materials(

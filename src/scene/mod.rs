@@ -8,6 +8,8 @@
 //! - [`default_scene`]: the embedded `scenes/default.toml` (procedural shapes only).
 //! - [`Scene::surface`]: a material's prepared illumination model, in whichever colour
 //!   form the scene gives it (RGB, or spectral with `[spectral]`, [`SpectralScene`]).
+//! - [`keys`]: every scene-file key described as data (symbol, range, default), for
+//!   the explorer's generated controls ([`keys::schema_json`]).
 //! - [`settings`](Shading): what the scene asks of the renderers — the method, the
 //!   interpolation, the back-face rule, the renderer, the ray tracer's limits — each a
 //!   single type with its default and range, shared by the file, the command line and the
@@ -23,6 +25,7 @@ pub mod camera;
 mod check;
 mod error;
 mod file;
+pub mod keys;
 mod lights;
 mod locate;
 mod materials;

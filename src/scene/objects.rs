@@ -226,7 +226,7 @@ fn kind_name(kind: PrimitiveKind) -> &'static str {
 }
 
 /// The most triangles a primitive may have (about 1 GB of mesh).
-const MAX_PRIMITIVE_TRIANGLES: u64 = 20_000_000;
+pub(super) const MAX_PRIMITIVE_TRIANGLES: u64 = 20_000_000;
 
 /// A primitive's mesh from its parameters, each checked against its range.
 fn primitive(ctx: &Ctx, path: &KeyPath, f: &ObjectFile, kind: PrimitiveKind) -> Checked<Mesh> {

@@ -18,6 +18,7 @@ mod plot;
 mod raster;
 mod scene;
 mod scene_file;
+mod scene_keys;
 mod scene_locate;
 mod scene_spectral;
 mod shading;

@@ -1,0 +1,199 @@
+//! The sections of plain settings: `[image]`, `[camera]`, `[render]`, `[ambient]`,
+//! `[trace]` and `[spectral]`.
+
+use super::{choice, int, real, Key, Kind, Value, ANY, COLOUR, VEC3};
+use crate::scene::{RenderSettings, TraceSettings, MAX_DIMENSION};
+use crate::spectral::Sampling;
+
+/// `[image]`.
+pub(super) const IMAGE: &[Key] = &[
+    Key::new("image", "width", int(1..=MAX_DIMENSION), Value::Number(800.0), "image width")
+        .unit("pixels"),
+    Key::new("image", "height", int(1..=MAX_DIMENSION), Value::Number(600.0), "image height")
+        .unit("pixels"),
+    Key::new(
+        "image",
+        "background",
+        COLOUR,
+        Value::Vector(&[0.0, 0.0, 0.0]),
+        "what pixels no surface covers show",
+    )
+    .unit("intensity"),
+];
+
+/// `[camera]`: gluLookAt's eye, target and up, gluPerspective's field of view and
+/// clipping distances.
+pub(super) const CAMERA: &[Key] = &[
+    Key::new(
+        "camera",
+        "eye",
+        VEC3,
+        Value::Vector(&[0.0, 1.0, 4.0]),
+        "gluLookAt's eye: the viewer position V points to",
+    )
+    .unit("world"),
+    Key::new(
+        "camera",
+        "target",
+        VEC3,
+        Value::Vector(&[0.0, 0.0, 0.0]),
+        "the point looked at; must differ from eye",
+    )
+    .unit("world"),
+    Key::new(
+        "camera",
+        "up",
+        VEC3,
+        Value::Vector(&[0.0, 1.0, 0.0]),
+        "which way is up; non-zero, not parallel to target − eye",
+    )
+    .unit("direction"),
+    Key::new(
+        "camera",
+        "fov_y",
+        real(Some((0.0, true)), Some((180.0, true))),
+        Value::Number(45.0),
+        "vertical field of view",
+    )
+    .unit("degrees"),
+    Key::new(
+        "camera",
+        "near",
+        real(Some((0.0, true)), None),
+        Value::Number(0.1),
+        "near clipping distance",
+    )
+    .unit("world"),
+    // `far > near` depends on another key, so no bound of its own.
+    Key::new(
+        "camera",
+        "far",
+        ANY,
+        Value::Number(100.0),
+        "far clipping distance; greater than near",
+    )
+    .unit("world"),
+];
+
+const SHADINGS: &[&str] = &["flat", "gouraud", "phong", "fast-phong"];
+const BACK_FACES: &[&str] = &["auto", "two-sided", "cull"];
+
+/// `[render]`.
+pub(super) const RENDER: &[Key] = &[
+    Key::new(
+        "render",
+        "shading",
+        choice(SHADINGS),
+        Value::Text("phong"),
+        "the polygon-rendering method: constant intensity, Gouraud, Phong, fast Phong",
+    ),
+    Key::new(
+        "render",
+        "specular",
+        choice(&["blinn", "phong"]),
+        Value::Text("blinn"),
+        "the specular term: k_s I_l (N·H)^n_s, or k_s I_l (V·R)^n_s",
+    ),
+    Key::new(
+        "render",
+        "interpolation",
+        choice(&["perspective", "screen"]),
+        Value::Text("perspective"),
+        "Gouraud: perspective-correct, or the lecture's screen-space recurrences",
+    ),
+    Key::new(
+        "render",
+        "back_faces",
+        choice(BACK_FACES),
+        Value::Text("auto"),
+        "auto: cull on closed meshes, two-sided lighting on open ones",
+    ),
+    Key::new(
+        "render",
+        "fast_phong_max_angle",
+        Kind::Number {
+            min: Some(*RenderSettings::MAX_ANGLES.start() as f64),
+            max: Some(*RenderSettings::MAX_ANGLES.end() as f64),
+            min_exclusive: false,
+            max_exclusive: false,
+            integer: false,
+        },
+        Value::Number(30.0),
+        "fast Phong falls back to Phong where vertex normals differ by more than this",
+    )
+    .unit("degrees"),
+    Key::new(
+        "render",
+        "renderer",
+        choice(&["raster", "raytrace"]),
+        Value::Text("raster"),
+        "the polygon rasterizer, or the ray tracer ([trace])",
+    ),
+];
+
+/// The per-object overrides of `[render]` share its options.
+pub(super) const OBJECT_SHADINGS: &[&str] = SHADINGS;
+/// The per-object back-face rules.
+pub(super) const OBJECT_BACK_FACES: &[&str] = BACK_FACES;
+
+/// `[ambient]`.
+pub(super) const AMBIENT: &[Key] = &[Key::new(
+    "ambient",
+    "intensity",
+    COLOUR,
+    Value::Number(0.0),
+    "the ambient light level; each surface receives k_a I_a",
+)
+.symbol("I_a")
+.unit("intensity")];
+
+/// `[trace]`: the ray tracer's limits.
+pub(super) const TRACE: &[Key] = &[
+    Key::new(
+        "trace",
+        "max_depth",
+        int(TraceSettings::MAX_DEPTHS),
+        Value::Number(8.0),
+        "the recursion limit: reflections and refractions along one path",
+    ),
+    Key::new(
+        "trace",
+        "samples",
+        int(TraceSettings::SAMPLES),
+        Value::Number(1.0),
+        "n for n × n samples per pixel",
+    ),
+    Key::new(
+        "trace",
+        "frosted_samples",
+        int(TraceSettings::FROSTED_SAMPLES),
+        Value::Number(16.0),
+        "directions averaged at the first frosted surface along a path",
+    ),
+    Key::new(
+        "trace",
+        "schlick",
+        Kind::Bool,
+        Value::Bool(false),
+        "Schlick's approximation instead of the exact Fresnel reflectance",
+    ),
+];
+
+/// `[spectral]`: its presence makes the scene spectral.
+pub(super) const SPECTRAL: &[Key] = &[
+    Key::new(
+        "spectral",
+        "samples",
+        int(2..=Sampling::MAX_SAMPLES as u32),
+        Value::Number(Sampling::DEFAULT_SAMPLES as f64),
+        "the number of wavelengths from 380 to 780 nm; 81 is the CIE's 5 nm grid",
+    ),
+    Key::new(
+        "spectral",
+        "ambient",
+        Kind::Table,
+        Value::Text("D65"),
+        "the ambient light's spectrum, at the luminance [ambient] intensity",
+    )
+    .symbol("I_aλ"),
+];
