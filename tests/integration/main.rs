@@ -19,6 +19,7 @@ mod plot;
 mod raster;
 mod scene;
 mod scene_file;
+mod scene_keys;
 mod scene_locate;
 mod scene_spectral;
 mod serve;
