@@ -21,6 +21,20 @@ fn parse_toml(text: &str) -> Result<Scene, SceneError> {
     parse(text, Path::new("t.toml"), Format::Toml)
 }
 
+/// The most triangles a range probe builds: a value at the top of a primitive's range
+/// would otherwise build up to 20 million (8 s); refused by the budget instead, it has
+/// passed its range check, which comes first.
+const PROBE_TRIANGLES: u64 = 1_000_000;
+
+/// [`parse_toml`] within [`PROBE_TRIANGLES`], the budget's refusal counted as acceptance
+/// by the ranges.
+fn parse_in_budget(text: &str) -> Result<(), SceneError> {
+    match illum::scene::parse_within(text, Path::new("t.toml"), Format::Toml, PROBE_TRIANGLES) {
+        Err(e) if e.message.contains("objects would have") => Ok(()),
+        other => other.map(drop),
+    }
+}
+
 fn at(key: &Key) -> String {
     format!("{}.{}", key.section, key.name)
 }
@@ -587,7 +601,7 @@ fn the_ranges_are_the_validators() {
             let v = written(key, value);
             let text = scene(key, None, Some(&v));
             let want = error_path(key, value);
-            match (parse_toml(&text), accepted) {
+            match (parse_in_budget(&text), accepted) {
                 (Ok(_), true) => {}
                 (Err(e), false) if e.key.as_deref() == Some(want.as_str()) => {}
                 (Ok(_), false) => {

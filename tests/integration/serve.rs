@@ -95,6 +95,9 @@ fn page_and_scenes_are_served() {
     let schema = http(&server, "GET", "/api/schema", b"").json();
     assert_eq!(schema["methods"], json!(["flat", "gouraud", "phong", "fast-phong"]));
     assert_eq!(schema["limits"]["max_lights"], 16);
+    let keys = schema["keys"].as_array().unwrap();
+    let attenuation = keys.iter().find(|k| k["section"] == "lights" && k["name"] == "attenuation");
+    assert_eq!(attenuation.unwrap()["kind"]["len"], 3);
 }
 
 /// What `illum render` does with a scene file: the renderer, then the display stage.
