@@ -389,6 +389,7 @@ function updateEquations() {
 // sub-groups where the section has them.
 function buildTableBody(section, path, skip = []) {
   const body = [];
+  if (section === 'spectral' && !S.doc.spectral) body.push(el('div', { class: 'note' }, 'An RGB scene: giving a key here adds [spectral], making the scene spectral (the lecture\'s third colour form; intensities become luminances).'));
   const eq = SECTION_EQUATIONS[section];
   if (eq) body.push(equationBlock(() => eq(path)));
   const keys = keysOf(section).filter((k) => !skip.includes(k.name) && visible(k, path));
@@ -513,7 +514,8 @@ function makeRow(key, path) {
   const shown = unset ? displayDefault(key, path) : value;
   const row = el('div', { class: 'row' + (unset ? ' unset' : ''), 'data-key': `${path.join('.')}.${key.name}`, 'data-name': key.name });
   const tip = [key.doc, key.unit ? `unit: ${key.unit}` : '', `default: ${key.default === null ? 'none / depends on other keys' : JSON.stringify(key.default)}`].filter(Boolean).join('\n');
-  const label = el('label', { title: tip }, key.name, key.symbol ? el('span', { class: 'sym' }, key.symbol) : null, key.unit ? el('span', { class: 'unit' }, key.unit) : null);
+  const unit = key.unit && key.unit !== key.name ? key.unit : '';
+  const label = el('label', { title: tip }, key.name, key.symbol ? el('span', { class: 'sym' }, key.symbol) : null, unit ? el('span', { class: 'unit' }, unit) : null);
   // write(undefined) removes the key.
   const write = (v, structural = false) => {
     if (v === undefined) {
@@ -695,7 +697,9 @@ function colourEditor(key, path, value, write) {
 }
 function choiceEditor(key, value, write, unset) {
   const sel = el('select', {});
-  if (key.default === null) sel.append(el('option', { value: '' }, '(default)'));
+  // An empty choice removes the key; not for one that says what the item is.
+  const required = key.required === true || (value !== undefined && value !== null && ['type', 'primitive'].includes(key.name));
+  if (key.default === null && !required) sel.append(el('option', { value: '' }, '(default)'));
   for (const o of key.kind.options || []) sel.append(el('option', { value: o }, o));
   sel.value = value ?? '';
   sel.addEventListener('change', () => write(sel.value === '' ? undefined : sel.value, true));
@@ -1003,10 +1007,14 @@ async function sendRender() {
   const body = stateBody({ view: { ...view, scale }, session: S.session, seq: ++S.seq });
   S.inflight = true;
   const t0 = performance.now();
+  let superseded = false;
   try {
     const r = await fetch('/api/render', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body) });
     if (r.status === 204) {
-      // The server saw a newer request of this session: nothing to draw.
+      // The server saw a newer request of this session: nothing to draw. (With one
+      // request in flight this should not happen; if the state is still this one, ask
+      // again, a few times at most.)
+      superseded = (S.superseded = (S.superseded || 0) + 1) <= 3;
     } else if (!r.ok) {
       S.drawn = { ...S.drawn, version, scale: 1 };
       S.lastError = await r.text();
@@ -1028,7 +1036,8 @@ async function sendRender() {
     S.inflight = false;
   }
   // The newest state, or the next refinement of the same one; never a stale state.
-  if (S.version !== version || (progressive() && scale > 1)) sendRender();
+  if (!superseded) S.superseded = 0;
+  if (S.version !== version || superseded || (progressive() && scale > 1 && S.drawn.version === version)) sendRender();
   else markSettled();
 }
 
@@ -1048,7 +1057,7 @@ function drawImage(rgba, w, h, scale, kind) {
     c.width = W;
     c.height = H;
   }
-  const ctx = c.getContext('2d');
+  const ctx = c.getContext('2d', { willReadFrequently: true });
   const img = new ImageData(rgba, w, h);
   if (scale === 1) ctx.putImageData(img, 0, 0);
   else {
@@ -1357,7 +1366,7 @@ function drawProfile() {
     ctx0.fillStyle = '#9aa1ad';
     ctx0.font = '13px system-ui, sans-serif';
     ctx0.textAlign = 'center';
-    ctx0.fillText('Shift-click a row of the image, or pick one above and press Plot.', c.width / 2, c.height / 2);
+    ctx0.fillText('Shift-click a row of the image, or press Plot.', c.width / 2, c.height / 2);
     return;
   }
   const dpr = window.devicePixelRatio || 1;
