@@ -14,7 +14,8 @@ import { chromium } from 'playwright-core';
 const here = path.dirname(fileURLToPath(import.meta.url));
 const BIN = path.resolve(here, process.env.ILLUM_BIN || '../../target/debug/illum');
 const ROOT = path.resolve(here, '../..');
-const SHOTS = path.join(ROOT, 'docs/images/explorer');
+// SCREENSHOTS=dir saves the pictures elsewhere (the default refreshes the committed ones).
+const SHOTS = path.resolve(process.env.SCREENSHOTS || path.join(ROOT, 'docs/images/explorer'));
 const TMP = fs.mkdtempSync(path.join(os.tmpdir(), 'illum-browser-'));
 const VIEWPORT = { width: 1500, height: 1250 };
 
@@ -181,11 +182,16 @@ test('n_s of a material, through its control, changes the image (at most one ren
   // Drag the slider (many states, latest wins), then type an exact value.
   const slider = ns.locator('input[type=range]');
   const box = await slider.boundingBox();
+  const beforeDrag = renders.bodies.length;
   await page.mouse.move(box.x + box.width * 0.6, box.y + box.height / 2);
   await page.mouse.down();
   for (let i = 0; i < 12; i++) await page.mouse.move(box.x + box.width * (0.6 - i * 0.04), box.y + box.height / 2, { steps: 2 });
   await page.mouse.up();
   await settled();
+  const dragged = renders.bodies.slice(beforeDrag);
+  assert.ok(dragged.length >= 2, `the drag rendered continuously (${dragged.length} renders)`);
+  // Latest wins: the last render sent is the state the page ended with.
+  assert.deepEqual(dragged.at(-1).scene, (await page.evaluate(() => window.illum.state)).scene);
   const num = ns.locator('input[type=number]');
   await num.fill('4');
   await num.press('Enter');
@@ -350,6 +356,25 @@ test('the scanline profile plots Gouraud against Phong', async () => {
   await page.mouse.up();
   await page.waitForFunction(() => /columns (2[0-9]|3[0-9])–2(4|5)\d/.test(document.getElementById('profile-info').textContent));
   await shot('profile.png');
+});
+
+test("a value the server refuses is reported, and a choice removes the keys it no longer allows", async () => {
+  await openGroup('sec:display');
+  await row('display.transfer').locator('select').selectOption('gamma');
+  await settled();
+  assert.equal((await page.evaluate(() => window.illum.state)).scene.display.gamma, 2.2, 'gamma filled in');
+  const before = await canvasRgb();
+  const gamma = row('display.gamma').locator('input[type=number]');
+  await gamma.fill('-1');
+  await gamma.press('Enter');
+  await page.waitForFunction(() => window.illum.error !== null && window.illum.settled());
+  const status = await page.locator('#status').textContent();
+  assert.match(status, /gamma/, `the error names the key: ${status}`);
+  assert.ok((await canvasRgb()).rgb.equals(before.rgb), 'the last good image stays');
+  await row('display.transfer').locator('select').selectOption('linear');
+  await settled();
+  const display = (await page.evaluate(() => window.illum.state)).scene.display ?? {};
+  assert.equal(display.gamma, undefined, 'gamma left with its transfer curve');
 });
 
 test('add a light, change its type, remove it', async () => {

@@ -526,7 +526,7 @@ function makeRow(key, path) {
       getTable(path, true)[key.name] = v;
       row.classList.remove('unset');
     }
-    if (structural || key.kind.type === 'choice' || key.name === 'primitive' || key.name === 'mesh') {
+    if (structural || key.kind.type === 'choice' || ['primitive', 'mesh', 'name'].includes(key.name)) {
       choiceChanged(path);
       changed({ rebuild: true });
     } else changed();
