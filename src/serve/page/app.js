@@ -965,6 +965,16 @@ function ditherEq(path) {
   if (m === 'none') return '<div class="subst">each pixel to its nearest level</div>';
   return `<div class="subst">error diffusion (${esc(m)})${eff(path, 'serpentine') ? ', serpentine' : ''}</div>`;
 }
+// The object's transform M = T · R_z · R_y · R_x · S with its values.
+function transformEq(path) {
+  const t = getTable(path) || {};
+  const tr = t.translate ?? [0, 0, 0];
+  const rot = t.rotate ?? [0, 0, 0];
+  const sc = t.scale ?? 1;
+  const R = (axis, a) => M.row(M.sub(M.mi('R'), M.mi(axis)), M.paren(M.row(mval(a), M.mo('°'))));
+  return M.math(M.row(M.mi('M'), M.mo('='), M.mi('T'), M.paren(mval(tr)), M.mo('·'), R('z', rot[2]), R('y', rot[1]), R('x', rot[0]), M.mo('·'), M.mi('S'), M.paren(mval(sc))));
+}
+
 const SECTION_EQUATIONS = {
   ambient: ambientEq,
   render: renderEq,
@@ -980,6 +990,7 @@ const SUBGROUP_EQUATIONS = {
   'materials:Reflection': materialEq,
   'materials:Transparency and mirrors': transparencyEq,
   'display:Transfer curve': transferEq,
+  'objects:Transform': transformEq,
   'display:Halftone and dither': ditherEq,
 };
 
