@@ -23,6 +23,8 @@ pub(crate) struct Ctx<'a> {
     pub max_triangles: u64,
     /// The triangles of the objects built so far.
     pub triangles: std::cell::Cell<u64>,
+    /// Objects' meshes kept from earlier parses, if the caller keeps them.
+    pub meshes: Option<&'a super::MeshCache>,
     tree: OnceCell<Option<Node>>,
 }
 
@@ -31,9 +33,15 @@ pub(crate) type Checked<T> = Result<T, SceneError>;
 
 impl<'a> Ctx<'a> {
     /// A context for `text` read from `file`.
-    pub fn new(text: &'a str, file: &'a Path, format: Format, max_triangles: u64) -> Self {
-        let triangles = std::cell::Cell::new(0);
-        Ctx { text, file, format, max_triangles, triangles, tree: OnceCell::new() }
+    pub fn new(
+        text: &'a str,
+        file: &'a Path,
+        format: Format,
+        options: &super::Options<'a>,
+    ) -> Self {
+        let (triangles, tree) = (std::cell::Cell::new(0), OnceCell::new());
+        let max_triangles = options.max_triangles.min(super::MAX_TRIANGLES);
+        Ctx { text, file, format, max_triangles, triangles, meshes: options.meshes, tree }
     }
 
     fn tree(&self) -> Option<&Node> {

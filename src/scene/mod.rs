@@ -29,6 +29,7 @@ pub mod keys;
 mod lights;
 mod locate;
 mod materials;
+mod meshes;
 mod objects;
 mod settings;
 mod spectral;
@@ -36,6 +37,7 @@ mod validate;
 
 pub use camera::Camera;
 pub use error::SceneError;
+pub use meshes::MeshCache;
 pub use settings::{BackFaces, Interpolation, RenderSettings, Renderer, Shading, TraceSettings};
 pub use spectral::SpectralScene;
 pub use validate::InvalidScene;
@@ -103,19 +105,34 @@ pub fn load(path: &Path) -> Result<Scene, SceneError> {
 /// Parses and validates scene `text` read from `origin` (named in errors; relative mesh
 /// paths resolve against its directory).
 pub fn parse(text: &str, origin: &Path, format: Format) -> Result<Scene, SceneError> {
-    parse_within(text, origin, format, MAX_TRIANGLES)
+    parse_with(text, origin, format, &Options::default())
 }
 
-/// As [`parse`], refusing a scene of more than `max_triangles` triangles in all (at most
-/// [`MAX_TRIANGLES`]): a primitive whose size its parameters give is refused before its
-/// mesh is made, a mesh file once it is read.
-pub fn parse_within(
+/// How [`parse_with`] builds a scene beyond what its text says.
+#[derive(Clone, Copy)]
+pub struct Options<'a> {
+    /// The most triangles the scene may have in all (at most [`MAX_TRIANGLES`]): a
+    /// primitive whose size its parameters give is refused before its mesh is made, a
+    /// mesh file once it is read.
+    pub max_triangles: u64,
+    /// Where objects' meshes are kept between parses (an interactive editor's), if any.
+    pub meshes: Option<&'a MeshCache>,
+}
+
+impl Default for Options<'_> {
+    fn default() -> Self {
+        Options { max_triangles: MAX_TRIANGLES, meshes: None }
+    }
+}
+
+/// As [`parse`], with `options`.
+pub fn parse_with(
     text: &str,
     origin: &Path,
     format: Format,
-    max_triangles: u64,
+    options: &Options,
 ) -> Result<Scene, SceneError> {
-    let ctx = check::Ctx::new(text, origin, format, max_triangles.min(MAX_TRIANGLES));
+    let ctx = check::Ctx::new(text, origin, format, options);
     let file: file::SceneFile = match format {
         Format::Toml => toml::from_str(text).map_err(|e| ctx.toml_error(&e))?,
         Format::Json => serde_json::from_str(text).map_err(|e| ctx.json_error(&e))?,

@@ -84,10 +84,46 @@ fn object(
         }
         None => None,
     };
+    let parts = match ctx.meshes {
+        Some(cache) => {
+            let key = format!("{}\n{}", ctx.file.display(), geometry_key(f));
+            cache.get_or(key, || placed_parts(ctx, path, f))?
+        }
+        None => std::sync::Arc::new(placed_parts(ctx, path, f)?),
+    };
+    let name = f.name.clone().unwrap_or_else(|| default_name(f));
+    let several = parts.len() > 1;
+    let mut objects = Vec::with_capacity(parts.len());
+    for (part, mesh, mtl) in parts.iter() {
+        let triangles = mesh.triangles.len() as u64;
+        within_budget(ctx, path, triangles)?;
+        ctx.triangles.set(ctx.triangles.get() + triangles);
+        let material = match (material, mtl) {
+            (Some(m), _) => m,
+            (None, Some(mtl)) => table.add(mtl.clone()),
+            (None, None) => table.fallback(),
+        };
+        let name = if several { format!("{name}/{part}") } else { name.clone() };
+        objects.push(Object {
+            shading: f.shading,
+            back_faces: f.back_faces,
+            cast_shadows: f.cast_shadows.unwrap_or(true),
+            receive_shadows: f.receive_shadows.unwrap_or(true),
+            ..Object::new(&name, mesh.clone(), material)
+        });
+    }
+    Ok(objects)
+}
+
+/// A mesh part: its name, its mesh and its file's material.
+pub(crate) type Part = (String, Mesh, Option<Material>);
+
+/// An object's parts in world space: its mesh file's or its primitive's, transformed.
+fn placed_parts(ctx: &Ctx, path: &KeyPath, f: &ObjectFile) -> Checked<Vec<Part>> {
     let transform = transform(ctx, path, f)?;
     let normals = f.normals.unwrap_or_default();
     let weld = f.weld.unwrap_or(false);
-    let parts = match (&f.mesh, f.primitive) {
+    let mut parts = match (&f.mesh, f.primitive) {
         (Some(_), Some(_)) => {
             return Err(ctx.error(&path.key("primitive"), "give `mesh` or `primitive`, not both"))
         }
@@ -100,33 +136,24 @@ fn object(
             vec![(kind_name(kind).to_string(), primitive(ctx, path, f, kind)?, None)]
         }
     };
-    let name = f.name.clone().unwrap_or_else(|| default_name(f));
-    let several = parts.len() > 1;
-    let mut objects = Vec::with_capacity(parts.len());
-    for (part, mut mesh, mtl) in parts {
-        let triangles = mesh.triangles.len() as u64;
-        within_budget(ctx, path, triangles)?;
-        ctx.triangles.set(ctx.triangles.get() + triangles);
-        place(ctx, path, &mut mesh, transform, normals, weld)?;
-        let material = match (material, mtl) {
-            (Some(m), _) => m,
-            (None, Some(mtl)) => table.add(mtl),
-            (None, None) => table.fallback(),
-        };
-        let name = if several { format!("{name}/{part}") } else { name.clone() };
-        objects.push(Object {
-            shading: f.shading,
-            back_faces: f.back_faces,
-            cast_shadows: f.cast_shadows.unwrap_or(true),
-            receive_shadows: f.receive_shadows.unwrap_or(true),
-            ..Object::new(&name, mesh, material)
-        });
+    for (_, mesh, _) in &mut parts {
+        within_budget(ctx, path, mesh.triangles.len() as u64)?;
+        place(ctx, path, mesh, transform, normals, weld)?;
     }
-    Ok(objects)
+    Ok(parts)
 }
 
-/// A mesh part: its name, its mesh and its file's material.
-type Part = (String, Mesh, Option<Material>);
+/// What an object's parts are made of: every key of its geometry and transform (not its
+/// name, material or flags), as written.
+fn geometry_key(f: &ObjectFile) -> String {
+    format!(
+        "{:?}",
+        (
+            (&f.mesh, f.primitive, f.segments, f.rings, f.sides, f.subdivisions, f.capped),
+            (f.major, f.minor, f.level, f.translate, f.rotate, f.scale, f.normals, f.weld),
+        )
+    )
+}
 
 /// The parts of an OBJ file, its path relative to the scene file's directory.
 fn mesh_file(
@@ -285,7 +312,7 @@ fn check_triangles(ctx: &Ctx, path: &KeyPath, triangles: u64) -> Checked<()> {
 }
 
 /// Refuses `triangles` more when the scene's objects would then exceed its budget
-/// ([`super::parse_within`]).
+/// ([`super::Options::max_triangles`]).
 fn within_budget(ctx: &Ctx, path: &KeyPath, triangles: u64) -> Checked<()> {
     let total = ctx.triangles.get() + triangles;
     if total > ctx.max_triangles {

@@ -1,11 +1,12 @@
 //! What the explorer keeps between two states, so that a change rebuilds only what it
 //! touches: the parsed scene of each recent document (an inspector click after a render
-//! parses nothing), and the shadow maps, keyed by what they are made of — the lights and
+//! parses nothing), each object's world-space mesh while its geometry and transform keys
+//! stay ([`MeshCache`]: a material edit re-tessellates nothing), and the shadow maps, keyed by what they are made of — the lights and
 //! the objects — so a material, camera, method or display change reuses them.
 
 use super::document::Document;
 use super::ApiError;
-use crate::scene::Scene;
+use crate::scene::{MeshCache, Scene};
 use crate::shadow::ShadowMaps;
 use serde_json::Value;
 use std::sync::{Arc, Mutex};
@@ -18,6 +19,7 @@ const MAPS: usize = 2;
 /// The caches, each a short most-recent-first list (a state is one of a few recent ones).
 #[derive(Default)]
 pub struct Cache {
+    meshes: MeshCache,
     scenes: Recent<Arc<Scene>>,
     maps: Recent<Arc<ShadowMaps>>,
 }
@@ -48,6 +50,11 @@ impl Cache {
         let key = format!("{}\n{}\n{}", doc.origin, part("lights"), part("objects"));
         let built = self.maps.get_or(key, MAPS, || Ok::<_, ApiError>(Arc::new(build())));
         built.unwrap_or_default()
+    }
+
+    /// Objects' world-space meshes, kept while their geometry keys stay.
+    pub fn meshes(&self) -> &MeshCache {
+        &self.meshes
     }
 
     /// How many times each cache has built.

@@ -3,12 +3,12 @@
 //! resolve against and may not leave.
 //!
 //! A document becomes a [`Scene`] through the same parser as a scene file
-//! ([`scene::parse_within`]), so the page, `illum render` and the exported TOML read one
+//! ([`scene::parse_with`]), so the page, `illum render` and the exported TOML read one
 //! format with one set of checks, and an error names the key as the command line does.
 
 use super::limits::Limits;
 use super::ApiError;
-use crate::scene::{self, Format, Scene, SceneError};
+use crate::scene::{self, Format, MeshCache, Scene, SceneError};
 use serde_json::Value;
 use std::path::{Component, Path, PathBuf};
 
@@ -48,13 +48,20 @@ impl Document {
     /// The scene, parsed and validated with its meshes resolved in `folder` (the folder
     /// of its file) and read only from inside `root` (the served folder or its upload's),
     /// within the server's limits.
-    pub fn to_scene(&self, folder: &Path, root: &Path, limits: &Limits) -> Result<Scene, ApiError> {
+    /// Objects whose geometry is unchanged take their meshes from `meshes`.
+    pub fn to_scene(
+        &self,
+        (folder, root): (&Path, &Path),
+        limits: &Limits,
+        meshes: &MeshCache,
+    ) -> Result<Scene, ApiError> {
         limits.check_document(&self.scene)?;
         check_mesh_paths(&self.scene, folder, root)?;
         let text = serde_json::to_string(&self.scene)
             .map_err(|e| ApiError::bad(format!("{}: {e}", self.origin)))?;
         let origin = folder.join(file_name(&self.origin));
-        let scene = scene::parse_within(&text, &origin, Format::Json, limits.max_triangles)
+        let options = scene::Options { max_triangles: limits.max_triangles, meshes: Some(meshes) };
+        let scene = scene::parse_with(&text, &origin, Format::Json, &options)
             .map_err(|e| ApiError::bad(self.describe(e)))?;
         limits.check_scene(&scene)?;
         Ok(scene)

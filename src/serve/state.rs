@@ -134,7 +134,8 @@ impl App {
             Some(place) => (place.file.parent().unwrap_or(&place.root).to_path_buf(), place.root),
             None => (self.uploads.join("none"), self.uploads.join("none")),
         };
-        self.cache.scene(doc, || doc.to_scene(&folder, &root, &self.limits))
+        let meshes = self.cache.meshes();
+        self.cache.scene(doc, || doc.to_scene((&folder, &root), &self.limits, meshes))
     }
 
     /// The shadow maps of `scene`, built once while `doc`'s lights and objects stay.

@@ -706,3 +706,26 @@ fn each_methods_name_reads_back_from_a_file() {
     }
     assert_eq!(Shading::FastPhong.name(), "fast-phong");
 }
+
+/// A scene parsed with a [`illum::scene::MeshCache`] is the scene parsed without one, and
+/// only objects whose geometry or transform changed are built again.
+#[test]
+fn parsing_with_a_mesh_cache_gives_the_same_scene_and_rebuilds_only_what_changed() {
+    use illum::scene::{parse, parse_with, Format, MeshCache, Options};
+    let origin = std::path::Path::new("scenes/default.toml");
+    let cache = MeshCache::default();
+    let options = Options { meshes: Some(&cache), ..Options::default() };
+    let text = illum::scene::DEFAULT_SCENE;
+    let first = parse_with(text, origin, Format::Toml, &options).unwrap();
+    assert_eq!(cache.len(), 4, "one entry per object");
+    let edited = text.replace("ns = 80", "ns = 7").replace("fov_y = 38", "fov_y = 30");
+    let again = parse_with(&edited, origin, Format::Toml, &options).unwrap();
+    assert_eq!(cache.len(), 4, "a material and camera change built no mesh");
+    assert_eq!(again, parse(&edited, origin, Format::Toml).unwrap());
+    assert_ne!(again, first);
+    let moved = edited.replace("translate = [-2.1, 0.65, 1.0]", "translate = [-2.0, 0.65, 1.0]");
+    let moved = parse_with(&moved, origin, Format::Toml, &options).unwrap();
+    assert_eq!(cache.len(), 5, "the moved sphere was built again");
+    assert_ne!(moved.objects[2].mesh, again.objects[2].mesh);
+    assert_eq!(moved.objects[1].mesh, again.objects[1].mesh);
+}

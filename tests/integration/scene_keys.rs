@@ -29,7 +29,8 @@ const PROBE_TRIANGLES: u64 = 1_000_000;
 /// [`parse_toml`] within [`PROBE_TRIANGLES`], the budget's refusal counted as acceptance
 /// by the ranges.
 fn parse_in_budget(text: &str) -> Result<(), SceneError> {
-    match illum::scene::parse_within(text, Path::new("t.toml"), Format::Toml, PROBE_TRIANGLES) {
+    let options = illum::scene::Options { max_triangles: PROBE_TRIANGLES, meshes: None };
+    match illum::scene::parse_with(text, Path::new("t.toml"), Format::Toml, &options) {
         Err(e) if e.message.contains("objects would have") => Ok(()),
         other => other.map(drop),
     }
