@@ -78,11 +78,34 @@ pub fn apply(
         (Some(w), Some(h)) if w as u64 * h as u64 * 3 <= MAX_OUTPUT_BYTES => (w, h),
         _ => return Err(too_large),
     };
+    if let Method::None = stage.method {
+        return Ok(pixel_by_pixel(&stage, out_w, out_h, pixels));
+    }
     let planes: Vec<Vec<u8>> = (0..stage.devices.len())
         .into_par_iter()
         .map(|c| levels_of(&stage, c, width as usize, pixels))
         .collect();
     Ok(interleave(&stage.devices, &planes, out_w, out_h))
+}
+
+/// `method = "none"` in one pass: each pixel's channels to their nearest levels and file
+/// codes, what [`levels_of`] and [`interleave`] give in three (the explorer's frames go
+/// through here: the three passes took 7 ms at 800×600).
+fn pixel_by_pixel(stage: &Resolved, width: u32, height: u32, pixels: &[Rgb]) -> Image8 {
+    const CHUNK: usize = 4096;
+    let channels = stage.devices.len();
+    let mut data = vec![0u8; pixels.len() * channels];
+    let code = |c: usize, i: f32| stage.devices[c].byte(stage.devices[c].nearest_code(i));
+    (data.par_chunks_mut(CHUNK * channels).zip(pixels.par_chunks(CHUNK))).for_each(|(out, px)| {
+        for (o, p) in out.chunks_exact_mut(channels).zip(px) {
+            if stage.grey {
+                o[0] = code(0, p.dot(LUMINANCE));
+            } else {
+                o.iter_mut().enumerate().for_each(|(c, o)| *o = code(c, p[c]));
+            }
+        }
+    });
+    Image8 { width, height, channels: channels as u8, data }
 }
 
 /// The device levels of channel `c`.

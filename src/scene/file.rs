@@ -66,6 +66,37 @@ impl<'de> Visitor<'de> for TripleVisitor {
     }
 }
 
+/// A vector key (`[x, y, z]`, a flap's `[min, max]`): exactly `N` numbers. serde's own
+/// arrays read the first `N` elements and, from TOML, ignore the rest
+/// (`eye = [0, 1, 4, "junk"]` was accepted); JSON refused them. Now both refuse.
+fn exactly<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Result<Option<[f32; N]>, D::Error> {
+    d.deserialize_seq(ExactVisitor::<N>).map(Some)
+}
+
+struct ExactVisitor<const N: usize>;
+
+impl<'de, const N: usize> Visitor<'de> for ExactVisitor<N> {
+    type Value = [f32; N];
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        write!(f, "an array of {N} numbers")
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<[f32; N], A::Error> {
+        let mut v = [0.0; N];
+        for (i, c) in v.iter_mut().enumerate() {
+            *c = seq.next_element()?.ok_or_else(|| de::Error::invalid_length(i, &self))?;
+        }
+        let mut extra = 0;
+        while seq.next_element::<de::IgnoredAny>()?.is_some() {
+            extra += 1;
+        }
+        if extra > 0 {
+            return Err(de::Error::invalid_length(N + extra, &self));
+        }
+        Ok(v)
+    }
+}
+
 /// The whole file.
 #[derive(DeriveDeserialize, Debug, Default)]
 #[serde(deny_unknown_fields)]
@@ -113,8 +144,11 @@ pub(crate) struct ImageFile {
 #[derive(DeriveDeserialize, Debug, Default)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct CameraFile {
+    #[serde(default, deserialize_with = "exactly")]
     pub eye: Option<[f32; 3]>,
+    #[serde(default, deserialize_with = "exactly")]
     pub target: Option<[f32; 3]>,
+    #[serde(default, deserialize_with = "exactly")]
     pub up: Option<[f32; 3]>,
     pub fov_y: Option<f32>,
     pub near: Option<f32>,
@@ -155,10 +189,14 @@ pub(crate) enum LightKind {
 pub(crate) struct LightFile {
     #[serde(rename = "type")]
     pub kind: LightKind,
+    #[serde(default, deserialize_with = "exactly")]
     pub position: Option<[f32; 3]>,
+    #[serde(default, deserialize_with = "exactly")]
     pub direction: Option<[f32; 3]>,
+    #[serde(default, deserialize_with = "exactly")]
     pub target: Option<[f32; 3]>,
     pub intensity: Option<Triple>,
+    #[serde(default, deserialize_with = "exactly")]
     pub attenuation: Option<[f32; 3]>,
     pub attenuation_clamp: Option<bool>,
     pub exponent: Option<f32>,
@@ -176,8 +214,11 @@ pub(crate) struct LightFile {
 #[derive(DeriveDeserialize, Debug)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct FlapsFile {
+    #[serde(default, deserialize_with = "exactly")]
     pub x: Option<[f32; 2]>,
+    #[serde(default, deserialize_with = "exactly")]
     pub y: Option<[f32; 2]>,
+    #[serde(default, deserialize_with = "exactly")]
     pub z: Option<[f32; 2]>,
 }
 
@@ -234,7 +275,9 @@ pub(crate) struct ObjectFile {
     pub minor: Option<f32>,
     pub level: Option<u32>,
     pub material: Option<String>,
+    #[serde(default, deserialize_with = "exactly")]
     pub translate: Option<[f32; 3]>,
+    #[serde(default, deserialize_with = "exactly")]
     pub rotate: Option<[f32; 3]>,
     pub scale: Option<Triple>,
     pub normals: Option<NormalMode>,

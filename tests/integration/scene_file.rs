@@ -529,3 +529,44 @@ fn bad_meshes_name_file_line_and_key() {
     let prefix = located(&path, text, "segments", "objects[0].segments");
     assert!(e.starts_with(&format!("{prefix}not a parameter of a mesh file")), "{e}");
 }
+
+// ---- vectors ----
+
+/// A vector key holds exactly its numbers, in TOML as in JSON: extra elements are an
+/// error naming the file, line and key (TOML used to ignore them).
+#[test]
+fn a_vector_has_exactly_its_length() {
+    let dir = test_dir("vector_length");
+    let cases = [
+        ("[camera]\neye = [0, 1, 4, \"junk\", {a = 1}]\n", "eye = ", "camera.eye"),
+        ("[camera]\ntarget = [0, 0, 0, 0]\n", "target = ", "camera.target"),
+        ("[camera]\nup = [0, 1]\n", "up = ", "camera.up"),
+        (
+            "[[lights]]\ntype = \"point\"\nposition = [0, 1, 2]\nattenuation = [1, 0, 0, -5]\n",
+            "attenuation = ",
+            "lights[0].attenuation",
+        ),
+        (
+            "[[lights]]\ntype = \"spot\"\nposition = [0, 1, 2]\ndirection = [0, -1, 0]\n\
+             flaps = { x = [-1, 1, 2] }\n",
+            "flaps = ",
+            "lights[0].flaps.x",
+        ),
+        (
+            "[[objects]]\nprimitive = \"cube\"\ntranslate = [1, 2, 3, 4]\n",
+            "translate = ",
+            "objects[0].translate",
+        ),
+    ];
+    for (i, (text, needle, key)) in cases.iter().enumerate() {
+        let (path, message) = load_err(&dir, &format!("v{i}.toml"), text);
+        let at = located(&path, text, needle, key);
+        assert!(message.starts_with(&at), "{message}\nexpected it to start with {at}");
+        assert!(message.contains("an array of"), "{message}");
+    }
+    let json = r#"{"camera": {"eye": [0, 1, 4, 5]}}"#;
+    let (_, message) = load_err(&dir, "v.json", json);
+    assert!(message.contains("camera.eye") && message.contains("an array of 3"), "{message}");
+    // The right lengths still load.
+    load_ok(&dir, "ok.toml", "[camera]\neye = [0, 1, 4]\n[[lights]]\ntype = \"spot\"\nposition = [0, 3, 0]\ndirection = [0, -1, 0]\nflaps = { x = [-1, 1] }\n");
+}
