@@ -116,7 +116,44 @@ fn drag(addr: std::net::SocketAddr, doc: &Value, d: &Drag, session: &str) -> Mea
     Measured { frames, fps: frames as f64 / seconds, latency, render: quantile(&mut renders, 0.5) }
 }
 
+/// The median milliseconds of `f` over 11 runs after one warm-up.
+fn ms<T>(mut f: impl FnMut() -> T) -> f64 {
+    illum::bench::median_ms(11, &mut f)
+}
+
+/// Where one state's time goes on the server, stage by stage (the default scene).
+fn stages() {
+    use illum::scene::{parse, parse_with, Format, MeshCache, Options, DEFAULT_SCENE};
+    use illum::serve::views;
+    use illum::shadow::ShadowMaps;
+    let origin = std::path::Path::new("scenes/default.toml");
+    let scene = parse(DEFAULT_SCENE, origin, Format::Toml).unwrap();
+    let cache = MeshCache::default();
+    let cached = Options { meshes: Some(&cache), ..Options::default() };
+    let maps = ShadowMaps::build(&scene);
+    let none = ShadowMaps::none();
+    let pixels = views::linear(&scene, &maps).unwrap();
+    println!("| stage (default scene, 800×600) | median ms |");
+    println!("|---|---|");
+    let rows: [(&str, f64); 6] = [
+        ("parse and tessellate", ms(|| parse(DEFAULT_SCENE, origin, Format::Toml).unwrap())),
+        (
+            "parse, meshes from the cache",
+            ms(|| parse_with(DEFAULT_SCENE, origin, Format::Toml, &cached).unwrap()),
+        ),
+        ("build both shadow maps", ms(|| ShadowMaps::build(&scene))),
+        ("Phong frame, maps given", ms(|| views::linear(&scene, &maps).unwrap())),
+        ("Phong frame, no shadows", ms(|| views::linear(&scene, &none).unwrap())),
+        ("display stage (linear)", ms(|| views::displayed(&scene, &pixels).unwrap())),
+    ];
+    for (stage, median) in rows {
+        println!("| {stage} | {median:.1} |");
+    }
+    println!();
+}
+
 fn main() {
+    stages();
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..").into();
     let config = Config { root, port: 0, ..Config::default() };
     let server = Server::bind(&config).expect("bind").spawn().expect("spawn");

@@ -95,7 +95,11 @@ fn pixel_by_pixel(stage: &Resolved, width: u32, height: u32, pixels: &[Rgb]) -> 
     const CHUNK: usize = 4096;
     let channels = stage.devices.len();
     let mut data = vec![0u8; pixels.len() * channels];
-    let code = |c: usize, i: f32| stage.devices[c].byte(stage.devices[c].nearest_code(i));
+    // Each level's file code once per device, not an integer division per value.
+    let bytes: Vec<[u8; 256]> = (stage.devices.iter())
+        .map(|d| std::array::from_fn(|j| d.byte(j.min(d.levels() as usize - 1) as u8)))
+        .collect();
+    let code = |c: usize, i: f32| bytes[c][stage.devices[c].nearest_code(i) as usize];
     (data.par_chunks_mut(CHUNK * channels).zip(pixels.par_chunks(CHUNK))).for_each(|(out, px)| {
         for (o, p) in out.chunks_exact_mut(channels).zip(px) {
             if stage.grey {
