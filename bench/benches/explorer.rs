@@ -20,10 +20,13 @@ const DRAG: Duration = Duration::from_secs(4);
 /// Input events per second (a 60 Hz display's pointer events).
 const EVENTS_PER_SECOND: f64 = 60.0;
 
+/// The document at drag position `t` in [0, 1], from the drag's first document.
+type State = Box<dyn Fn(&Value, f64) -> Value>;
+
 /// One drag: the document at drag position `t` in [0, 1].
 struct Drag {
     name: &'static str,
-    state: fn(&Value, f64) -> Value,
+    state: State,
 }
 
 fn with(doc: &Value, change: impl FnOnce(&mut Value)) -> Value {
@@ -32,52 +35,42 @@ fn with(doc: &Value, change: impl FnOnce(&mut Value)) -> Value {
     doc
 }
 
+/// Dragging the porcelain's `n_s` from 5 to 200 under `method`.
+fn ns_under(method: &'static str) -> State {
+    Box::new(move |d, t| {
+        with(d, |s| {
+            s["render"]["shading"] = json!(method);
+            s["materials"]["porcelain"]["ns"] = json!(5.0 + 195.0 * t)
+        })
+    })
+}
+
 fn drags() -> Vec<Drag> {
     vec![
         Drag {
             name: "Phong, n_s 5 → 200",
-            state: |d, t| with(d, |s| s["materials"]["porcelain"]["ns"] = json!(5.0 + 195.0 * t)),
+            state: Box::new(|d, t| {
+                with(d, |s| s["materials"]["porcelain"]["ns"] = json!(5.0 + 195.0 * t))
+            }),
         },
         Drag {
             name: "Phong, camera fov_y 30° → 50°",
-            state: |d, t| with(d, |s| s["camera"]["fov_y"] = json!(30.0 + 20.0 * t)),
+            state: Box::new(|d, t| with(d, |s| s["camera"]["fov_y"] = json!(30.0 + 20.0 * t))),
         },
         Drag {
             name: "Phong, display gamma 1 → 2.6",
-            state: |d, t| {
+            state: Box::new(|d, t| {
                 with(d, |s| s["display"] = json!({"transfer": "gamma", "gamma": 1.0 + 1.6 * t}))
-            },
+            }),
         },
-        Drag {
-            name: "Gouraud, n_s 5 → 200",
-            state: |d, t| {
-                with(d, |s| {
-                    s["render"]["shading"] = json!("gouraud");
-                    s["materials"]["porcelain"]["ns"] = json!(5.0 + 195.0 * t)
-                })
-            },
-        },
-        Drag {
-            name: "fast Phong, n_s 5 → 200",
-            state: |d, t| {
-                with(d, |s| {
-                    s["render"]["shading"] = json!("fast-phong");
-                    s["materials"]["porcelain"]["ns"] = json!(5.0 + 195.0 * t)
-                })
-            },
-        },
-        Drag {
-            name: "flat, n_s 5 → 200",
-            state: |d, t| {
-                with(d, |s| {
-                    s["render"]["shading"] = json!("flat");
-                    s["materials"]["porcelain"]["ns"] = json!(5.0 + 195.0 * t)
-                })
-            },
-        },
+        Drag { name: "Gouraud, n_s 5 → 200", state: ns_under("gouraud") },
+        Drag { name: "fast Phong, n_s 5 → 200", state: ns_under("fast-phong") },
+        Drag { name: "flat, n_s 5 → 200", state: ns_under("flat") },
         Drag {
             name: "Phong, light 0 x −4 → 0 (maps rebuilt)",
-            state: |d, t| with(d, |s| s["lights"][0]["position"][0] = json!(-4.0 + 4.0 * t)),
+            state: Box::new(|d, t| {
+                with(d, |s| s["lights"][0]["position"][0] = json!(-4.0 + 4.0 * t))
+            }),
         },
     ]
 }

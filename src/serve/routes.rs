@@ -6,7 +6,8 @@
 use super::document::Document;
 use super::views::{self, Rgba};
 use super::{probe, ApiError, App};
-use crate::scene::{Renderer, Shading};
+use crate::scene::{Renderer, Scene, Shading};
+use crate::shadow::ShadowMaps;
 use axum::body::{Body, Bytes};
 use axum::extract::{DefaultBodyLimit, Query, State};
 use axum::http::{header, StatusCode};
@@ -244,16 +245,21 @@ struct PixelRequest {
 async fn inspect(State(app): Shared, body: Bytes) -> Answer {
     let r: PixelRequest = parse(&body)?;
     let doc = Document { origin: r.origin, scene: r.scene };
-    let task = Arc::clone(&app);
-    let answer = on_pool(
-        &app,
-        || false,
-        move || {
-            let scene = task.scene(&doc)?;
-            probe::inspect(&scene, &task.maps(&doc, &scene), r.x, r.y)
-        },
-    );
-    json_answer(&answer.await?)
+    json_of_scene(&app, doc, move |scene, maps| probe::inspect(scene, maps, r.x, r.y)).await
+}
+
+/// `answer(scene, maps)` of `doc`'s scene and shadow maps, on the pool, as JSON.
+async fn json_of_scene<T: serde::Serialize + Send + 'static>(
+    app: &Arc<App>,
+    doc: Document,
+    answer: impl FnOnce(&Scene, &ShadowMaps) -> Result<T, ApiError> + Send + 'static,
+) -> Answer {
+    let task = Arc::clone(app);
+    let work = move || {
+        let scene = task.scene(&doc)?;
+        answer(&scene, &task.maps(&doc, &scene))
+    };
+    json_answer(&on_pool(app, || false, work).await?)
 }
 
 #[derive(Deserialize)]
@@ -267,16 +273,7 @@ struct RowRequest {
 async fn profile(State(app): Shared, body: Bytes) -> Answer {
     let r: RowRequest = parse(&body)?;
     let doc = Document { origin: r.origin, scene: r.scene };
-    let task = Arc::clone(&app);
-    let answer = on_pool(
-        &app,
-        || false,
-        move || {
-            let scene = task.scene(&doc)?;
-            views::profile(&scene, &task.maps(&doc, &scene), r.row)
-        },
-    );
-    json_answer(&answer.await?)
+    json_of_scene(&app, doc, move |scene, maps| views::profile(scene, maps, r.row)).await
 }
 
 async fn export(State(app): Shared, body: Bytes) -> Answer {
