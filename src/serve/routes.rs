@@ -22,18 +22,31 @@ use std::time::Instant;
 
 type Shared = State<Arc<App>>;
 
-/// The page's files, embedded in the binary.
+/// The page's files, embedded in the binary: its HTML, its style and its five scripts
+/// (classic scripts sharing one scope, loaded in this order).
 const INDEX_HTML: &str = include_str!("page/index.html");
-const APP_JS: &str = include_str!("page/app.js");
 const APP_CSS: &str = include_str!("page/app.css");
+const SCRIPTS: [(&str, &str); 5] = [
+    ("/document.js", include_str!("page/document.js")),
+    ("/controls.js", include_str!("page/controls.js")),
+    ("/equations.js", include_str!("page/equations.js")),
+    ("/views.js", include_str!("page/views.js")),
+    ("/app.js", include_str!("page/app.js")),
+];
 
 /// Every endpoint.
 pub fn router(app: Arc<App>) -> Router {
     let limit = app.limits.max_body_bytes;
-    Router::new()
+    let mut router = Router::new()
         .route("/", get(|| async { page("text/html; charset=utf-8", INDEX_HTML) }))
-        .route("/app.js", get(|| async { page("text/javascript; charset=utf-8", APP_JS) }))
-        .route("/app.css", get(|| async { page("text/css; charset=utf-8", APP_CSS) }))
+        .route("/app.css", get(|| async { page("text/css; charset=utf-8", APP_CSS) }));
+    for (path, script) in SCRIPTS {
+        router = router.route(
+            path,
+            get(move || async move { page("text/javascript; charset=utf-8", script) }),
+        );
+    }
+    router
         .route("/api/schema", get(schema))
         .route("/api/scenes", get(scenes))
         .route("/api/scene", get(scene))

@@ -86,7 +86,9 @@ fn page_and_scenes_are_served() {
     let page = http(&server, "GET", "/", b"");
     assert_eq!(page.status, 200);
     assert!(page.text().contains("<html"), "{}", page.text());
-    for asset in ["/app.js", "/app.css"] {
+    for asset in
+        ["/app.css", "/document.js", "/controls.js", "/equations.js", "/views.js", "/app.js"]
+    {
         assert_eq!(http(&server, "GET", asset, b"").status, 200, "{asset}");
     }
     let scenes = http(&server, "GET", "/api/scenes", b"").json();
