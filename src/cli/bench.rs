@@ -10,8 +10,8 @@ use std::time::Instant;
 /// Options of `illum bench`.
 #[derive(clap::Args, Debug, Clone)]
 pub struct BenchArgs {
-    /// Frames timed per workload (the median is reported).
-    #[arg(long, default_value_t = 15)]
+    /// Frames timed per workload (the median is reported), 1 to 10000.
+    #[arg(long, default_value_t = 15, value_parser = parse_frames)]
     pub frames: usize,
     /// Only the workloads whose name contains this text.
     #[arg(long)]
@@ -19,6 +19,16 @@ pub struct BenchArgs {
     /// Image size, WxH.
     #[arg(long, default_value = "1920x1080", value_parser = super::parse_size)]
     pub size: (u32, u32),
+}
+
+/// `--frames`: 1 to 10,000 (0 would time nothing; a huge count would run for days).
+fn parse_frames(s: &str) -> Result<usize, String> {
+    let n: usize = s.parse().map_err(|_| format!("expected a number of frames, got {s:?}"))?;
+    if (1..=10_000).contains(&n) {
+        Ok(n)
+    } else {
+        Err(format!("must be in 1..=10000, got {n}"))
+    }
 }
 
 /// One timed configuration: a scene with its method set.
@@ -72,7 +82,7 @@ fn bench_trace(width: u32, height: u32, frames: usize) -> anyhow::Result<()> {
 /// Runs the benchmark and prints one line per workload.
 pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     let (width, height) = args.size;
-    let frames = args.frames.max(1);
+    let frames = args.frames;
     println!(
         "illum bench: {width}x{height}, median of {frames} frames, {} threads, SIMD {} x {}",
         rayon::current_num_threads(),

@@ -123,7 +123,7 @@ impl PlotKind {
     /// The figure this plot draws.
     pub fn figure(&self) -> Result<Figure, PlotError> {
         match self {
-            PlotKind::CosPower { n_s } => Ok(cos_power::cos_power_figure(n_s)),
+            PlotKind::CosPower { n_s } => cos_power::cos_power_figure(n_s),
             PlotKind::Fresnel { dielectrics, metals, band, schlick } => {
                 let dielectrics = if dielectrics.is_empty() {
                     fresnel::DEFAULT_DIELECTRICS.map(|(n, e)| (n.to_string(), e)).to_vec()

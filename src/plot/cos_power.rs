@@ -1,6 +1,6 @@
 //! The lecture's figure of `cos^n_s φ`: how the specular highlight narrows as `n_s` grows.
 
-use super::{Figure, Legend, Panel, Series};
+use super::{Figure, Legend, Panel, PlotError, Series};
 use crate::lighting::specular::cos_power;
 
 /// The lecture's exponents: from a dull surface (1) to a near mirror (200).
@@ -23,8 +23,12 @@ pub fn cos_power_series(n_s: &[f64], steps: usize) -> Vec<Series> {
         .collect()
 }
 
-/// The figure: one panel of [`cos_power_series`].
-pub fn cos_power_figure(n_s: &[f64]) -> Figure {
+/// The figure: one panel of [`cos_power_series`]; each `n_s` must be a number ≥ 0, as
+/// the material key `ns` (a negative, infinite or NaN exponent has no curve to show).
+pub fn cos_power_figure(n_s: &[f64]) -> Result<Figure, PlotError> {
+    if let Some(n) = n_s.iter().find(|n| !(n.is_finite() && **n >= 0.0)) {
+        return Err(PlotError(format!("--ns: each n_s must be a number ≥ 0, got {n}")));
+    }
     let panel = Panel {
         x_label: "φ (degrees), angle between V and R".into(),
         y_label: "cosⁿˢ φ".into(),
@@ -34,7 +38,7 @@ pub fn cos_power_figure(n_s: &[f64]) -> Figure {
         legend: Legend::UpperRight,
         ..Panel::default()
     };
-    Figure {
+    Ok(Figure {
         title: "Specular reflection: cosⁿˢ φ for several nₛ".into(), panels: vec![panel]
-    }
+    })
 }

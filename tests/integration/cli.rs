@@ -627,3 +627,24 @@ fn a_bad_scene_or_output_name_exits_2() {
     let left: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert_eq!(left, ["bad.toml"], "only the scene is left");
 }
+
+/// Flags get the validation of what they mirror: `--frames` counts at least one frame,
+/// `--ns` is an exponent the model takes; bad values exit 2 and write nothing.
+#[test]
+fn bad_bench_and_plot_flags_exit_2() {
+    let dir = test_dir("bad_flags");
+    for frames in ["0", "99999999999"] {
+        let out = illum(&["bench", "--frames", frames, "--filter", "none"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "--frames {frames}: {err}");
+        assert!(err.contains("--frames"), "{err}");
+    }
+    for ns in ["-1", "nan", "inf"] {
+        let path = dir.join(format!("cos-{ns}.png"));
+        let out = illum(&["plot", "cos-power", "--ns", ns, "-o", path.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "--ns {ns}: {err}");
+        assert!(err.contains("--ns"), "{err}");
+        assert!(!path.exists(), "--ns {ns} wrote a plot");
+    }
+}

@@ -247,7 +247,7 @@ fn figures() -> Vec<(&'static str, Figure)> {
     let profile = vec![("ramp".to_string(), (0..100).map(|x| x as f64 / 100.0).collect())];
     let view = ScanlineView { row: 0, channel: Channel::Luma, columns: None, span: 1 };
     vec![
-        ("cos-power", cos_power_figure(&DEFAULT_N_S)),
+        ("cos-power", cos_power_figure(&DEFAULT_N_S).unwrap()),
         ("fresnel", fresnel_figure(&dielectrics(), &METALS, Band::G, true).unwrap()),
         ("attenuation", attenuation_figure(a, 10.0).unwrap()),
         ("spot", spot_figure(&[1.0, 10.0], Some(30.0)).unwrap()),
@@ -292,7 +292,7 @@ fn every_plot_renders_svg_with_text() {
 
 #[test]
 fn render_writes_files_and_checks_names() {
-    let fig = cos_power_figure(&[1.0, 10.0]);
+    let fig = cos_power_figure(&[1.0, 10.0]).unwrap();
     for ext in ["png", "svg"] {
         let path = temp(&format!("cos.{ext}"));
         render(&fig, &path, (400, 300)).unwrap();
@@ -306,4 +306,14 @@ fn render_writes_files_and_checks_names() {
     let dir = temp("no-such-dir").join("cos.png");
     let err = format!("{:#}", render(&fig, &dir, (400, 300)).unwrap_err());
     assert!(err.contains("no-such-dir"), "{err}");
+}
+
+/// `--ns` takes what the material key `ns` takes: a number ≥ 0.
+#[test]
+fn cos_power_refuses_exponents_the_model_does_not_take() {
+    for bad in [-1.0, f64::NAN, f64::INFINITY] {
+        let err = cos_power_figure(&[1.0, bad]).unwrap_err();
+        assert!(err.to_string().contains("--ns"), "{err}");
+    }
+    assert!(cos_power_figure(&[0.0]).is_ok());
 }
