@@ -83,10 +83,16 @@ impl ShadowSettings {
     }
 }
 
+impl ShadowSettings {
+    /// No shadows; a 1024² map, bias 0.002, slope bias 2, PCF radius 1 when switched on:
+    /// what a light's absent shadow keys take.
+    pub const DEFAULT: ShadowSettings =
+        ShadowSettings { enabled: false, map_size: 1024, bias: 0.002, slope_bias: 2.0, pcf: 1 };
+}
+
 impl Default for ShadowSettings {
-    /// No shadows; a 1024² map, bias 0.002, slope bias 2, PCF radius 1 when switched on.
     fn default() -> Self {
-        ShadowSettings { enabled: false, map_size: 1024, bias: 0.002, slope_bias: 2.0, pcf: 1 }
+        ShadowSettings::DEFAULT
     }
 }
 

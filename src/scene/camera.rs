@@ -52,15 +52,21 @@ impl Camera {
     }
 }
 
+impl Camera {
+    /// What a scene file's absent `[camera]` keys take (`docs/scene-format.md`, and the
+    /// explorer's key table, `scene::keys`, read it).
+    pub const DEFAULT: Camera = Camera {
+        eye: Vec3::new(0.0, 1.0, 4.0),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_y: 45.0,
+        near: 0.1,
+        far: 100.0,
+    };
+}
+
 impl Default for Camera {
     fn default() -> Self {
-        Camera {
-            eye: Vec3::new(0.0, 1.0, 4.0),
-            target: Vec3::ZERO,
-            up: Vec3::Y,
-            fov_y: 45.0,
-            near: 0.1,
-            far: 100.0,
-        }
+        Camera::DEFAULT
     }
 }

@@ -161,9 +161,15 @@ pub struct ImageSettings {
     pub background: Rgb,
 }
 
+impl ImageSettings {
+    /// What a scene file's absent `[image]` keys take.
+    pub const DEFAULT: ImageSettings =
+        ImageSettings { width: 800, height: 600, background: Rgb::ZERO };
+}
+
 impl Default for ImageSettings {
     fn default() -> Self {
-        ImageSettings { width: 800, height: 600, background: Rgb::ZERO }
+        ImageSettings::DEFAULT
     }
 }
 

@@ -142,8 +142,14 @@ impl TraceSettings {
     }
 }
 
+impl TraceSettings {
+    /// What a scene file's absent `[trace]` keys take.
+    pub const DEFAULT: TraceSettings =
+        TraceSettings { max_depth: 8, samples: 1, frosted_samples: 16, schlick: false };
+}
+
 impl Default for TraceSettings {
     fn default() -> Self {
-        TraceSettings { max_depth: 8, samples: 1, frosted_samples: 16, schlick: false }
+        TraceSettings::DEFAULT
     }
 }

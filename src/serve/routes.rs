@@ -182,8 +182,9 @@ async fn render(State(app): Shared, body: Bytes) -> Answer {
     }
     let doc = Document { origin: r.origin, scene: r.scene };
     let (session, seq) = (r.session, r.seq);
-    app.is_superseded(&session, seq);
+    // Noted on arrival, checked again once a slot is free (a newer one may have come).
     let stale = || !session.is_empty() && app.is_superseded(&session, seq);
+    stale();
     let task = Arc::clone(&app);
     match on_pool(&app, stale, move || draw(&task, &doc, view)).await? {
         None => Ok(StatusCode::NO_CONTENT.into_response()),

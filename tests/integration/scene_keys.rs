@@ -168,8 +168,8 @@ fn first_code(cell: &str) -> &str {
 /// A default as the document writes it.
 #[derive(Debug, PartialEq)]
 enum DocDefault {
-    Number(f64),
-    Vector(Vec<f64>),
+    Number(f32),
+    Vector(Vec<f32>),
     Bool(bool),
     Text(String),
     Required,
@@ -188,7 +188,7 @@ fn doc_default(cell: &str) -> DocDefault {
         }
     }
     let s = s.trim();
-    let vector = || -> Option<Vec<f64>> {
+    let vector = || -> Option<Vec<f32>> {
         let inner = s.strip_prefix('[')?.strip_suffix(']')?;
         inner.split(',').map(|v| v.trim().parse().ok()).collect()
     };
@@ -437,7 +437,7 @@ fn literal(v: &Value) -> Option<String> {
     })
 }
 
-fn vector(v: &[f64]) -> String {
+fn vector<T: ToString>(v: &[T]) -> String {
     let v: Vec<String> = v.iter().map(|c| c.to_string()).collect();
     format!("[{}]", v.join(", "))
 }
@@ -570,7 +570,7 @@ fn probes(b: Bounds) -> Vec<(f64, bool)> {
 fn written(key: &Key, value: f64) -> String {
     match (key.kind, key.default) {
         (Kind::Vector { .. }, Value::Vector(v)) => {
-            let mut v = v.to_vec();
+            let mut v: Vec<f64> = v.iter().map(|&c| c.into()).collect();
             *v.last_mut().unwrap() = value;
             vector(&v)
         }

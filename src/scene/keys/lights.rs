@@ -7,6 +7,9 @@ const POSITIONED: &[&str] = &["point", "spot"];
 const AIMED: &[&str] = &["directional", "spot"];
 const SPOT: &[&str] = &["spot"];
 
+/// The code's own shadow defaults.
+const SHADOW: ShadowSettings = ShadowSettings::DEFAULT;
+
 const fn light(name: &'static str, kind: Kind, default: Value, doc: &'static str) -> Key {
     Key::new("lights", name, kind, default, doc)
 }
@@ -73,20 +76,26 @@ pub(super) const LIGHTS: &[Key] = &[
     )
     .unit("world")
     .applies(SPOT),
-    light("shadows", Kind::Bool, Value::Bool(false), "whether the light casts shadows"),
+    light("shadows", Kind::Bool, Value::Bool(SHADOW.enabled), "whether the light casts shadows"),
     light(
         "shadow_map_size",
         int(ShadowSettings::MAP_SIZES),
-        Value::Number(1024.0),
+        Value::Number(SHADOW.map_size as f32),
         "the depth map's width and height",
     )
     .unit("texels"),
-    light("shadow_bias", NON_NEGATIVE, Value::Number(0.002), "constant depth bias").unit("depth"),
-    light("shadow_slope_bias", NON_NEGATIVE, Value::Number(2.0), "slope-scaled depth bias"),
+    light("shadow_bias", NON_NEGATIVE, Value::Number(SHADOW.bias), "constant depth bias")
+        .unit("depth"),
+    light(
+        "shadow_slope_bias",
+        NON_NEGATIVE,
+        Value::Number(SHADOW.slope_bias),
+        "slope-scaled depth bias",
+    ),
     light(
         "pcf",
         int(ShadowSettings::PCF),
-        Value::Number(1.0),
+        Value::Number(SHADOW.pcf as f32),
         "percentage-closer filtering radius: a (2·pcf + 1)² kernel",
     )
     .unit("texels"),

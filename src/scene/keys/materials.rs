@@ -37,7 +37,7 @@ pub(super) const MATERIALS: &[Key] = &[
     material(
         "ns",
         NON_NEGATIVE,
-        Value::Number(DEFAULT_NS as f64),
+        Value::Number(DEFAULT_NS),
         "specular-reflection parameter: the exponent of cos^n_s φ",
     )
     .symbol("n_s"),

@@ -100,9 +100,9 @@ pub enum Kind {
 #[serde(untagged)]
 pub enum Value {
     /// A number.
-    Number(f64),
+    Number(f32),
     /// An array of numbers.
-    Vector(&'static [f64]),
+    Vector(&'static [f32]),
     /// A bool.
     Bool(bool),
     /// A string (a choice, or a spectrum's name).

@@ -2,20 +2,37 @@
 //! `[trace]` and `[spectral]`.
 
 use super::{choice, int, real, Key, Kind, Value, ANY, COLOUR, VEC3};
-use crate::scene::{RenderSettings, TraceSettings, MAX_DIMENSION};
+use crate::scene::{Camera, ImageSettings, RenderSettings, TraceSettings, MAX_DIMENSION};
 use crate::spectral::Sampling;
+
+// The defaults are the code's own, read from the settings' `DEFAULT`s.
+const IMG: ImageSettings = ImageSettings::DEFAULT;
+const CAM: Camera = Camera::DEFAULT;
+const TRACING: TraceSettings = TraceSettings::DEFAULT;
 
 /// `[image]`.
 pub(super) const IMAGE: &[Key] = &[
-    Key::new("image", "width", int(1..=MAX_DIMENSION), Value::Number(800.0), "image width")
-        .unit("pixels"),
-    Key::new("image", "height", int(1..=MAX_DIMENSION), Value::Number(600.0), "image height")
-        .unit("pixels"),
+    Key::new(
+        "image",
+        "width",
+        int(1..=MAX_DIMENSION),
+        Value::Number(IMG.width as f32),
+        "image width",
+    )
+    .unit("pixels"),
+    Key::new(
+        "image",
+        "height",
+        int(1..=MAX_DIMENSION),
+        Value::Number(IMG.height as f32),
+        "image height",
+    )
+    .unit("pixels"),
     Key::new(
         "image",
         "background",
         COLOUR,
-        Value::Vector(&[0.0, 0.0, 0.0]),
+        Value::Vector(&[IMG.background.x, IMG.background.y, IMG.background.z]),
         "what pixels no surface covers show",
     )
     .unit("intensity"),
@@ -28,7 +45,7 @@ pub(super) const CAMERA: &[Key] = &[
         "camera",
         "eye",
         VEC3,
-        Value::Vector(&[0.0, 1.0, 4.0]),
+        Value::Vector(&[CAM.eye.x, CAM.eye.y, CAM.eye.z]),
         "gluLookAt's eye: the viewer position V points to",
     )
     .unit("world"),
@@ -36,7 +53,7 @@ pub(super) const CAMERA: &[Key] = &[
         "camera",
         "target",
         VEC3,
-        Value::Vector(&[0.0, 0.0, 0.0]),
+        Value::Vector(&[CAM.target.x, CAM.target.y, CAM.target.z]),
         "the point looked at; must differ from eye",
     )
     .unit("world"),
@@ -44,7 +61,7 @@ pub(super) const CAMERA: &[Key] = &[
         "camera",
         "up",
         VEC3,
-        Value::Vector(&[0.0, 1.0, 0.0]),
+        Value::Vector(&[CAM.up.x, CAM.up.y, CAM.up.z]),
         "which way is up; non-zero, not parallel to target − eye",
     )
     .unit("direction"),
@@ -52,7 +69,7 @@ pub(super) const CAMERA: &[Key] = &[
         "camera",
         "fov_y",
         real(Some((0.0, true)), Some((180.0, true))),
-        Value::Number(45.0),
+        Value::Number(CAM.fov_y),
         "vertical field of view",
     )
     .unit("degrees"),
@@ -60,7 +77,7 @@ pub(super) const CAMERA: &[Key] = &[
         "camera",
         "near",
         real(Some((0.0, true)), None),
-        Value::Number(0.1),
+        Value::Number(CAM.near),
         "near clipping distance",
     )
     .unit("world"),
@@ -69,7 +86,7 @@ pub(super) const CAMERA: &[Key] = &[
         "camera",
         "far",
         ANY,
-        Value::Number(100.0),
+        Value::Number(CAM.far),
         "far clipping distance; greater than near",
     )
     .unit("world"),
@@ -153,28 +170,28 @@ pub(super) const TRACE: &[Key] = &[
         "trace",
         "max_depth",
         int(TraceSettings::MAX_DEPTHS),
-        Value::Number(8.0),
+        Value::Number(TRACING.max_depth as f32),
         "the recursion limit: reflections and refractions along one path",
     ),
     Key::new(
         "trace",
         "samples",
         int(TraceSettings::SAMPLES),
-        Value::Number(1.0),
+        Value::Number(TRACING.samples as f32),
         "n for n × n samples per pixel",
     ),
     Key::new(
         "trace",
         "frosted_samples",
         int(TraceSettings::FROSTED_SAMPLES),
-        Value::Number(16.0),
+        Value::Number(TRACING.frosted_samples as f32),
         "directions averaged at the first frosted surface along a path",
     ),
     Key::new(
         "trace",
         "schlick",
         Kind::Bool,
-        Value::Bool(false),
+        Value::Bool(TRACING.schlick),
         "Schlick's approximation instead of the exact Fresnel reflectance",
     ),
 ];
@@ -185,7 +202,7 @@ pub(super) const SPECTRAL: &[Key] = &[
         "spectral",
         "samples",
         int(2..=Sampling::MAX_SAMPLES as u32),
-        Value::Number(Sampling::DEFAULT_SAMPLES as f64),
+        Value::Number(Sampling::DEFAULT_SAMPLES as f32),
         "the number of wavelengths from 380 to 780 nm; 81 is the CIE's 5 nm grid",
     ),
     Key::new(
