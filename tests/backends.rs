@@ -1,5 +1,6 @@
 //! The SIMD backends' checks on their own: the lanes' operations (`simd`), the wide paths
-//! against the scalar path (`wide`, `shading`) and the golden images (`golden`), the
+//! against the scalar path (`wide`, `shading`, `shadow_lookup`) and the golden images
+//! (`golden`), the
 //! same modules the integration binary runs. They are a separate, small test binary so
 //! that `.ci/run` can build them for each backend's feature in seconds
 //! (`cargo test --features simd-sse2 --test backends`) rather than the whole integration
@@ -15,6 +16,8 @@ mod common;
 mod golden;
 #[path = "integration/shading.rs"]
 mod shading;
+#[path = "integration/shadow_lookup.rs"]
+mod shadow_lookup;
 #[path = "integration/simd.rs"]
 mod simd;
 #[path = "integration/wide.rs"]

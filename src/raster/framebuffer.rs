@@ -186,17 +186,23 @@ impl Frame {
         self.gather(|t, i| t.depth[i])
     }
 
-    fn gather<T: Copy + Default>(&self, value: impl Fn(&Tile, usize) -> T) -> Vec<T> {
-        let mut out = vec![T::default(); self.width as usize * self.height as usize];
-        for tile in &self.tiles {
-            for r in 0..tile.height {
-                let start = ((tile.y0 + r) * self.width + tile.x0) as usize;
-                let row = &mut out[start..start + tile.width as usize];
-                for (c, o) in row.iter_mut().enumerate() {
-                    *o = value(tile, (r * tile.width) as usize + c);
+    fn gather<T: Copy + Default + Send>(&self, value: impl Fn(&Tile, usize) -> T + Sync) -> Vec<T> {
+        use rayon::prelude::*;
+        let width = self.width as usize;
+        let mut out = vec![T::default(); width * self.height as usize];
+        // One band of tile rows at a time: the tiles of a band fill disjoint rows.
+        let bands = out.par_chunks_mut((width * TILE as usize).max(1));
+        bands.zip(self.tiles.par_chunks(self.tiles_x.max(1) as usize)).for_each(|(band, tiles)| {
+            for tile in tiles {
+                for r in 0..tile.height as usize {
+                    let start = r * width + tile.x0 as usize;
+                    let row = &mut band[start..start + tile.width as usize];
+                    for (c, o) in row.iter_mut().enumerate() {
+                        *o = value(tile, r * tile.width as usize + c);
+                    }
                 }
             }
-        }
+        });
         out
     }
 }

@@ -13,10 +13,12 @@ use super::ApiError;
 use crate::display;
 use crate::lighting::Rgb;
 use crate::output::Image8;
+use crate::raster::Frame;
 use crate::scene::{Renderer, Scene, Shading};
-use crate::shade::{render, Request};
+use crate::shade::{render_into, Request};
 use crate::shadow::ShadowMaps;
 use crate::trace;
+use std::cell::RefCell;
 
 /// An image for the page: RGBA8, rows top to bottom.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -66,10 +68,34 @@ pub fn linear(scene: &Scene, maps: &ShadowMaps) -> Result<Vec<Rgb>, ApiError> {
     match scene.render.renderer {
         Renderer::Raster => {
             let request = Request { maps: Some(maps), ..Request::default() };
-            Ok(render(scene, &request).map_err(bad)?.pixels())
+            with_frame(|frame| {
+                render_into(frame, scene, &request).map_err(bad)?;
+                Ok(frame.pixels())
+            })
         }
         Renderer::Raytrace => trace::render(scene, false).map_err(bad),
     }
+}
+
+/// The largest frame a pool thread keeps between requests, in pixels (16 bytes each).
+const KEPT_FRAME_PIXELS: u32 = 1 << 22;
+
+thread_local! {
+    /// This pool thread's last frame: the next render of the same size reuses it rather
+    /// than allocating (and faulting in) 16 bytes a pixel again.
+    static FRAME: RefCell<Frame> = RefCell::new(Frame::new(0, 0, Rgb::ZERO));
+}
+
+/// `f` with this thread's frame, which is dropped afterwards if larger than
+/// [`KEPT_FRAME_PIXELS`].
+fn with_frame<T>(f: impl FnOnce(&mut Frame) -> T) -> T {
+    FRAME.with_borrow_mut(|frame| {
+        let out = f(frame);
+        if frame.width.saturating_mul(frame.height) > KEPT_FRAME_PIXELS {
+            *frame = Frame::new(0, 0, Rgb::ZERO);
+        }
+        out
+    })
 }
 
 /// The display stage of the scene on `pixels`.

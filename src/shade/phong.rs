@@ -114,14 +114,7 @@ impl<S: Shadowing> TriangleShader for Phong<'_, S> {
             return fast.eval_with_wide(p, n, v, mask, |_, _, _| F32s::splat(1.0));
         }
         fast.eval_with_wide(p, n, v, mask, |i, p, lit| {
-            let (pk, lanes) = (p.to_lanes(), lit.bits());
-            F32s::from_array(std::array::from_fn(|k| {
-                if lanes & (1 << k) != 0 {
-                    self.shadow.visibility(&s.face, i, pk[k])
-                } else {
-                    0.0
-                }
-            }))
+            self.shadow.visibility_wide(&s.face, i, p, lit)
         })
     }
 

@@ -11,6 +11,7 @@
 use super::ObjectView;
 use crate::raster::{Gradients, Plane, ScreenTriangle};
 use crate::shadow::ShadowMaps;
+use crate::simd::{F32s, Mask, Vec3s};
 use glam::Vec3;
 
 /// Whether and how a shader tests shadows.
@@ -38,6 +39,8 @@ pub trait Shadowing: Sync {
     fn face_of<'p>(&self, planes: &'p Self::Planes) -> &'p Self::Face;
     /// The fraction of light `light` reaching `p` on `face`.
     fn visibility(&self, face: &Self::Face, light: usize, p: Vec3) -> f32;
+    /// [`Shadowing::visibility`] of one point per lane (lanes outside `wanted`: any value).
+    fn visibility_wide(&self, face: &Self::Face, light: usize, p: Vec3s, wanted: Mask) -> F32s;
 }
 
 /// No shadows: nothing stored, nothing tested.
@@ -69,6 +72,10 @@ impl Shadowing for Unshadowed {
     #[inline]
     fn visibility(&self, _: &(), _: usize, _: Vec3) -> f32 {
         1.0
+    }
+    #[inline]
+    fn visibility_wide(&self, _: &(), _: usize, _: Vec3s, _: Mask) -> F32s {
+        F32s::splat(1.0)
     }
 }
 
@@ -151,5 +158,16 @@ impl Shadowing for Shadowed<'_> {
     #[inline]
     fn visibility(&self, face: &GeometricNormal, light: usize, p: Vec3) -> f32 {
         self.maps.visibility(light, p, face.0)
+    }
+
+    #[inline]
+    fn visibility_wide(
+        &self,
+        face: &GeometricNormal,
+        light: usize,
+        p: Vec3s,
+        wanted: Mask,
+    ) -> F32s {
+        self.maps.visibility_wide(light, p, face.0, wanted)
     }
 }

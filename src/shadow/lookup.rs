@@ -23,15 +23,83 @@
 //! Percentage-closer filtering: with `pcf = k` the `(2k + 1)²` texels centred on `P`'s are
 //! each tested and the visibility is the lit fraction (`k = 0`: one tap, 0 or 1). Points
 //! off the map (outside a spot's square, beyond a directional map's bounds) are lit:
-//! nothing that casts lies there.
+//! nothing that casts lies there; so are the taps of a kernel that fall off its edge.
+//!
+//! The test is written once, generic over [`MapReal`]: `f32` for one point, and
+//! [`F32s`] for [`crate::simd::LANES`] points at once (the SIMD shaders' pixels), each
+//! tap then one gather. Both run the same IEEE operations in the same order, so a lane
+//! gives exactly what the scalar test gives for its point.
 
-use super::frustum::{self, Projection, View};
+use super::blocks::BLOCK;
+use super::frustum::{cube_face, Projection, View};
 use super::map::{Face, LightMap, MapKind};
-use glam::{Vec2, Vec3};
+use crate::lighting::real::{Real, Vector};
+use crate::simd::{F32s, Grid, Mask, Vec3s, LANES};
+use glam::Vec3;
+use std::ops::Div;
 
 /// The steepest receiver slope used, `tan θ` (θ ≈ 87°): beyond it the receiver-plane
 /// extrapolation and the slope bias would grow without bound.
 pub const MAX_SLOPE: f32 = 20.0;
+
+/// What the shadow test needs of a number type beyond [`Real`]: `/`, `√`, truncation and
+/// reading the depth map.
+pub trait MapReal: Real + Div<Output = Self> {
+    /// `√x`.
+    fn sqrt(self) -> Self;
+    /// Truncated toward zero (for values within `i32`; the test masks any other).
+    fn trunc(self) -> Self;
+    /// The stored depth at (`row`, `col`), both clamped into the map.
+    fn read(map: &Grid, row: Self, col: Self) -> Self;
+}
+
+impl MapReal for f32 {
+    #[inline(always)]
+    fn sqrt(self) -> f32 {
+        f32::sqrt(self)
+    }
+    #[inline(always)]
+    fn trunc(self) -> f32 {
+        f32::trunc(self)
+    }
+    #[inline(always)]
+    fn read(map: &Grid, row: f32, col: f32) -> f32 {
+        map.read_one(row, col)
+    }
+}
+
+impl MapReal for F32s {
+    #[inline(always)]
+    fn sqrt(self) -> F32s {
+        F32s::sqrt(self)
+    }
+    #[inline(always)]
+    fn trunc(self) -> F32s {
+        F32s::trunc(self)
+    }
+    #[inline(always)]
+    fn read(map: &Grid, row: F32s, col: F32s) -> F32s {
+        map.read(row, col)
+    }
+}
+
+/// `a ≥ b`.
+#[inline(always)]
+fn ge<R: Real>(a: R, b: R) -> R::Mask {
+    b.le(a)
+}
+
+/// `|x|`.
+#[inline(always)]
+fn abs<R: Real>(x: R) -> R {
+    R::select(x.lt(R::splat(0.0)), R::splat(0.0) - x, x)
+}
+
+/// `a` or `b`.
+#[inline(always)]
+fn or<M: Copy + std::ops::BitAnd<Output = M> + std::ops::Not<Output = M>>(a: M, b: M) -> M {
+    !(!a & !b)
+}
 
 impl LightMap {
     /// The fraction in `[0, 1]` of this light reaching `p` on a surface with geometric
@@ -39,71 +107,210 @@ impl LightMap {
     #[inline]
     pub fn visibility(&self, p: Vec3, n_g: Vec3) -> f32 {
         let face = match self.kind {
-            MapKind::Cube => &self.faces[frustum::cube_face(p - self.origin)],
+            MapKind::Cube => &self.faces[cube_face(p - self.origin)],
             MapKind::Perspective | MapKind::Directional => &self.faces[0],
         };
-        let s = &self.settings;
-        face.visibility(p, n_g, s.bias * self.extent, s.slope_bias, s.pcf)
+        face.test(p, n_g, &self.settings_in_world())
     }
+
+    /// [`LightMap::visibility`] of [`LANES`] points on one plane (normal `n_g`); lanes
+    /// outside `wanted` may hold anything, and give any value.
+    #[inline]
+    pub fn visibility_wide(&self, p: Vec3s, n_g: Vec3, wanted: Mask) -> F32s {
+        let bias = self.settings_in_world();
+        let face = match self.kind {
+            MapKind::Cube => match self.common_cube_face(p, wanted) {
+                Some(f) => f,
+                // Lanes on different faces: each by the scalar test (the same law).
+                None => {
+                    let (lanes, points) = (wanted.bits(), p.to_lanes());
+                    let each = |k: usize| lanes & (1 << k) != 0;
+                    let v =
+                        std::array::from_fn(|k| each(k).then(|| self.visibility(points[k], n_g)));
+                    return F32s::from_array(v.map(|v| v.unwrap_or(1.0)));
+                }
+            },
+            MapKind::Perspective | MapKind::Directional => 0,
+        };
+        self.faces[face].test(p, n_g, &bias)
+    }
+
+    /// The cube face every wanted lane of `p` lies on, if they share one: per lane the
+    /// choice of [`cube_face`], made branch-free.
+    #[inline(always)]
+    fn common_cube_face(&self, p: Vec3s, wanted: Mask) -> Option<usize> {
+        let q = p - Vec3s::splat(self.origin);
+        let zero = F32s::splat(0.0);
+        let (ax, ay, az) = (q.x.max(-q.x), q.y.max(-q.y), q.z.max(-q.z));
+        let side =
+            |c: F32s, base: f32| c.lt(zero).select(F32s::splat(base + 1.0), F32s::splat(base));
+        let x_major = ax.ge(ay) & ax.ge(az);
+        let face = x_major.select(side(q.x, 0.0), ay.ge(az).select(side(q.y, 2.0), side(q.z, 4.0)));
+        let lanes = wanted.bits();
+        let first = face.lane(lanes.trailing_zeros() as usize % LANES);
+        let same = face.ge(F32s::splat(first)) & face.le(F32s::splat(first));
+        (lanes != 0 && same.bits() & lanes == lanes).then_some(first as usize)
+    }
+
+    /// The settings the test takes, the constant bias in world units.
+    fn settings_in_world(&self) -> Bias {
+        let s = &self.settings;
+        Bias { constant: s.bias * self.extent, slope: s.slope_bias, pcf: s.pcf }
+    }
+}
+
+/// The bias and filter of a test: `b = constant + slope · |∇d|`, `(2 pcf + 1)²` taps.
+#[derive(Clone, Copy, Debug)]
+pub struct Bias {
+    /// The constant bias, world units.
+    pub constant: f32,
+    /// The slope bias, texels of the receiver's slope.
+    pub slope: f32,
+    /// The filter radius in texels.
+    pub pcf: u32,
 }
 
 impl Face {
     /// Percentage-closer filtered shadow test of `p` (see the module documentation), with
     /// the constant bias `bias` in world units.
     pub fn visibility(&self, p: Vec3, n_g: Vec3, bias: f32, slope_bias: f32, pcf: u32) -> f32 {
+        self.test(p, n_g, &Bias { constant: bias, slope: slope_bias, pcf })
+    }
+
+    /// The test of the module documentation, in any [`MapReal`]: one point or a lane each.
+    #[inline(always)]
+    pub fn test<R: MapReal>(&self, p: R::V, n_g: Vec3, bias: &Bias) -> R {
+        let Some(map) = Grid::new(&self.depth, self.size as usize) else { return R::splat(1.0) };
         let view = &self.view;
-        let e = view.eye(p);
-        let Some((x, y)) = view.ndc(e) else { return 1.0 };
-        let n = self.size as f32;
-        let (u, v) = ((x * 0.5 + 0.5) * n, (0.5 - y * 0.5) * n);
-        if !(u >= 0.0 && u < n && v >= 0.0 && v < n) {
-            return 1.0; // off the map (or not a number)
+        let q = p - R::V::splat(view.origin);
+        let e = [q.dot_splat(view.right), q.dot_splat(view.up), q.dot_splat(view.forward)];
+        let (u, v, on_map) = self.map_position(e);
+        if !R::any(on_map) {
+            return R::splat(1.0);
         }
-        let d = e.z;
-        let texel = view.texel_size(d, self.size);
+        let d = e[2];
+        let texel = self.texel_size(d);
         let grad = receiver_gradient(view, e, view.eye_direction(n_g), texel);
-        let b = bias + slope_bias * grad.length();
-        let (col, row, k) = (u as i64, v as i64, pcf as i64);
-        let last = self.size as i64 - 1;
-        let (c0, c1) = ((col - k).max(0), (col + k).min(last));
-        let (r0, r1) = ((row - k).max(0), (row + k).min(last));
-        let taps = (2 * k + 1) * (2 * k + 1);
-        // Taps off the map are lit; the rest compare `d_tap − b` stepped along each row.
-        let mut lit = taps - (c1 - c0 + 1) * (r1 - r0 + 1);
-        for r in r0..=r1 {
-            let offset = Vec2::new(c0 as f32 + 0.5 - u, r as f32 + 0.5 - v);
-            let mut d_tap = d - b + grad.dot(offset);
-            let start = (r * self.size as i64) as usize;
-            for &stored in &self.depth[start + c0 as usize..=start + c1 as usize] {
-                lit += i64::from(d_tap <= stored);
-                d_tap += grad.x;
+        let d_minus_b = d - (R::splat(bias.constant) + R::splat(bias.slope) * grad.length);
+        let (col, row, k) = (u.trunc(), v.trunc(), bias.pcf as i32);
+        let (zero, one, half) = (R::splat(0.0), R::splat(1.0), R::splat(0.5));
+        if let Some(lit) = self.decided_by_blocks(&grad, d_minus_b, (col, row), on_map, bias.pcf) {
+            return R::select(on_map, lit, one);
+        }
+        let last = R::splat(self.size as f32 - 1.0);
+        let mut lit = zero;
+        for dr in -k..=k {
+            let r = row + R::splat(dr as f32);
+            let row_on = ge(r, zero) & r.le(last);
+            let d_row = d_minus_b + grad.y * (r + half - v);
+            for dc in -k..=k {
+                let c = col + R::splat(dc as f32);
+                let d_tap = d_row + grad.x * (c + half - u);
+                let off = !(row_on & ge(c, zero) & c.le(last));
+                lit = lit + R::select(or(off, d_tap.le(R::read(&map, r, c))), one, zero);
             }
         }
-        lit as f32 / taps as f32
+        let taps = ((2 * k + 1) * (2 * k + 1)) as f32;
+        R::select(on_map, lit / R::splat(taps), one)
     }
+
+    /// The visibility (1 or 0) where the bounds of the blocks of the centre texels
+    /// `(col, row)` decide every lane on the map ([`super::blocks`]), or `None`.
+    ///
+    /// The tap depths `d_tap − b` lie within `(d − b) ± (|∂d/∂u| + |∂d/∂v|)(k + ½)`: a
+    /// tap's offset from `(u, v)` is at most `k + ½` texels in each axis. The interval is
+    /// widened by 2⁻⁹ texel for the rounding of the offsets and by a relative 2⁻²⁰ for
+    /// that of the sums, so a decided lane is what the taps would give.
+    #[inline(always)]
+    fn decided_by_blocks<R: MapReal>(
+        &self,
+        grad: &Gradient<R>,
+        d_minus_b: R,
+        (col, row): (R, R),
+        on_map: R::Mask,
+        pcf: u32,
+    ) -> Option<R> {
+        let blocks = self.blocks.as_ref().filter(|b| b.reach >= pcf)?;
+        let grid = Grid::new(&blocks.least, blocks.side as usize)?;
+        let tops = Grid::new(&blocks.greatest, blocks.side as usize)?;
+        let per_block = R::splat(1.0 / BLOCK as f32); // a power of two: exact
+        let (bc, br) = ((col * per_block).trunc(), (row * per_block).trunc());
+        let reach = R::splat(pcf as f32 + 0.5 + 1.0 / 512.0);
+        let margin = (abs(grad.x) + abs(grad.y)) * reach;
+        let slack = (abs(d_minus_b) + margin) * R::splat(1.0 / (1 << 20) as f32);
+        let lit = (d_minus_b + margin + slack).le(R::read(&grid, br, bc));
+        let dark = (d_minus_b - margin - slack).gt(R::read(&tops, br, bc));
+        let undecided = on_map & !or(lit, dark);
+        (!R::any(undecided)).then(|| R::select(lit, R::splat(1.0), R::splat(0.0)))
+    }
+
+    /// `(u, v)`, the position of eye-space `e` on the map in texels, and where it is on
+    /// the map (in front of a perspective light, inside `[0, N)²`; false for NaN).
+    #[inline(always)]
+    fn map_position<R: MapReal>(&self, e: [R; 3]) -> (R, R, R::Mask) {
+        let (x, y, in_front) = match self.view.projection {
+            Projection::Perspective { tan_half } => {
+                let s = e[2] * R::splat(tan_half);
+                (e[0] / s, e[1] / s, e[2].gt(R::splat(0.0)))
+            }
+            Projection::Orthographic { half } => {
+                (e[0] / R::splat(half), e[1] / R::splat(half), R::all())
+            }
+        };
+        let (n, half, zero) = (R::splat(self.size as f32), R::splat(0.5), R::splat(0.0));
+        let (u, v) = ((x * half + half) * n, (half - y * half) * n);
+        (u, v, in_front & ge(u, zero) & u.lt(n) & ge(v, zero) & v.lt(n))
+    }
+
+    /// [`View::texel_size`] at linear depth `d`.
+    #[inline(always)]
+    fn texel_size<R: MapReal>(&self, d: R) -> R {
+        let size = self.size as f32;
+        match self.view.projection {
+            Projection::Perspective { tan_half } => R::splat(2.0 * tan_half) * d / R::splat(size),
+            Projection::Orthographic { half } => R::splat(2.0 * half / size),
+        }
+    }
+}
+
+/// `∇d` per texel and its length.
+struct Gradient<R> {
+    x: R,
+    y: R,
+    length: R,
 }
 
 /// `∇d = (∂d/∂u, ∂d/∂v)` per texel of the plane through eye-space point `e` with
 /// eye-space normal `n`: orthographic `s (−n_x, n_y)/n_z`; perspective
 /// `s (−n_x, n_y)/(n · e/d)` (`u` runs along `right`, `v` against `up`). Its length is
-/// limited to `MAX_SLOPE · s`; a zero or non-finite normal gives zero.
-#[inline]
-fn receiver_gradient(view: &View, e: Vec3, n: Vec3, texel: f32) -> Vec2 {
+/// limited to `MAX_SLOPE · s` (the steepest slope in the same direction); a zero or
+/// non-finite normal gives zero.
+#[inline(always)]
+fn receiver_gradient<R: MapReal>(view: &View, e: [R; 3], n: Vec3, texel: R) -> Gradient<R> {
     let den = match view.projection {
-        Projection::Perspective { .. } => n.dot(e / e.z),
-        Projection::Orthographic { .. } => n.z,
+        Projection::Perspective { .. } => {
+            (R::splat(n.x) * e[0] + R::splat(n.y) * e[1] + R::splat(n.z) * e[2]) / e[2]
+        }
+        Projection::Orthographic { .. } => R::splat(n.z),
     };
-    let towards = Vec2::new(-n.x, n.y);
-    let limit = MAX_SLOPE * texel;
-    let g = towards * (texel / den);
-    if g.length() <= limit {
-        return g;
-    }
-    // Near grazing (or edge-on): the steepest allowed slope in the same direction.
-    let dir = (towards * den.signum()).normalize_or_zero();
-    if dir.is_finite() {
-        dir * limit
-    } else {
-        Vec2::ZERO
+    let (tx, ty) = (-n.x, n.y);
+    let s = texel / den;
+    let (gx, gy) = (R::splat(tx) * s, R::splat(ty) * s);
+    let length = (gx * gx + gy * gy).sqrt();
+    let limit = R::splat(MAX_SLOPE) * texel;
+    let within = length.le(limit); // false for NaN (an edge-on plane, den = 0)
+                                   // Near grazing (or edge-on): the steepest allowed slope in the same direction.
+    let t = (tx * tx + ty * ty).sqrt();
+    let (sx, sy, steep) = match t > 0.0 && t.is_finite() {
+        true => {
+            let sign = R::select(den.lt(R::splat(0.0)), R::splat(-1.0), R::splat(1.0));
+            (R::splat(tx / t) * limit * sign, R::splat(ty / t) * limit * sign, limit)
+        }
+        false => (R::splat(0.0), R::splat(0.0), R::splat(0.0)),
+    };
+    Gradient {
+        x: R::select(within, gx, sx),
+        y: R::select(within, gy, sy),
+        length: R::select(within, length, steep),
     }
 }

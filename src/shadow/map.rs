@@ -19,6 +19,7 @@
 //! cube map 1 GiB + 1.5 GiB. A depth-only frame in the rasterizer would save the 12
 //! bytes a texel of the colour buffer, which a map never reads.
 
+use super::blocks::Blocks;
 use super::frustum::{self, Projection, View};
 use crate::lighting::{Light, Rgb, ShadowSettings, Source};
 use crate::mesh::Mesh;
@@ -53,6 +54,8 @@ pub struct Face {
     /// Linear depth of the nearest caster per texel, row-major from the top; `+∞` where
     /// none.
     pub depth: Vec<f32>,
+    /// The depth bounds per block that let lookups skip the filter, if computed.
+    pub blocks: Option<Blocks>,
 }
 
 /// The depth map of one light, with its settings.
@@ -122,7 +125,7 @@ impl Face {
             let clip: Vec<Vec4> = mesh.positions.par_iter().map(|p| m * p.extend(1.0)).collect();
             draw(frame, &DepthOnly, &clip, &mesh.triangles, Cull::None);
         }
-        Face { view, size, depth: linear_depths(frame, &view) }
+        Face { view, size, depth: linear_depths(frame, &view), blocks: None }
     }
 
     /// The stored depth at texel `(col, row)`.
@@ -240,7 +243,11 @@ impl LightMap {
         }
         let (kind, views, origin) = views(light, &geometry, settings)?;
         let size = settings.map_size;
-        let render = |v| Face::render_with(v, size, &geometry.casters, scratch);
+        let render = |v| {
+            let face = Face::render_with(v, size, &geometry.casters, scratch);
+            let blocks = Blocks::of(&face.depth, size, settings.pcf);
+            Face { blocks: Some(blocks), ..face }
+        };
         let faces = views.into_iter().map(render).collect();
         Some(LightMap { kind, faces, origin, settings, extent: geometry.extent() })
     }

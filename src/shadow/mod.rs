@@ -12,6 +12,8 @@
 //!   with a depth-only shader;
 //! - [`lookup`]: the test, with a constant plus slope-scaled bias, receiver-plane depth and
 //!   percentage-closer filtering;
+//! - [`blocks`]: depth bounds per block of a map, with which a lookup far from a shadow
+//!   edge is decided without reading its taps;
 //! - [`dump`]: each map as a PNG (`illum render --dump-shadow-maps DIR`).
 //!
 //! What shadows cost per light is measured by `illum bench` ([`crate::bench::shadow`]).
@@ -29,6 +31,7 @@
 //! to let the light pass. Geometry nearer to a light than [`frustum::MIN_NEAR_FRACTION`]
 //! of its farthest object is clipped from its map.
 
+pub mod blocks;
 pub mod dump;
 pub mod frustum;
 pub mod lookup;
@@ -38,6 +41,7 @@ pub use map::{Face, LightMap, MapKind};
 
 use crate::lighting::ShadowSettings;
 use crate::scene::Scene;
+use crate::simd::{F32s, Mask, Vec3s};
 use glam::Vec3;
 
 /// The shadow maps of a frame: one optional [`LightMap`] per light of the scene.
@@ -96,6 +100,16 @@ impl ShadowMaps {
         match self.get(i) {
             Some(map) => map.visibility(p, n_g),
             None => 1.0,
+        }
+    }
+
+    /// [`ShadowMaps::visibility`] of [`crate::simd::LANES`] points on one plane (normal
+    /// `n_g`); lanes outside `wanted` give any value.
+    #[inline]
+    pub fn visibility_wide(&self, i: usize, p: Vec3s, n_g: Vec3, wanted: Mask) -> F32s {
+        match self.get(i) {
+            Some(map) => map.visibility_wide(p, n_g, wanted),
+            None => F32s::splat(1.0),
         }
     }
 

@@ -152,6 +152,56 @@ impl F32s {
     }
 }
 
+impl F32s {
+    /// Each lane truncated toward zero, for lanes within the range of `i32` (others, and
+    /// NaN, give a backend's own value).
+    #[inline(always)]
+    pub fn trunc(self) -> F32s {
+        self.trunc_and_index().0
+    }
+}
+
+/// A row-major grid of `f32` (a depth map) checked once for [`Grid::read`]: whole rows,
+/// at most `i32::MAX` entries, at most 2²⁴ rows and columns (each index bound then an
+/// exact `f32`).
+#[derive(Clone, Copy, Debug)]
+pub struct Grid<'a> {
+    cells: &'a [f32],
+    width: usize,
+    rows: usize,
+}
+
+impl<'a> Grid<'a> {
+    /// `cells` as rows of `width`, or `None` if they do not fit the limits above.
+    pub fn new(cells: &'a [f32], width: usize) -> Option<Self> {
+        let rows = cells.len().checked_div(width)?;
+        let fits = rows > 0 && rows * width == cells.len() && cells.len() <= i32::MAX as usize;
+        (fits && width <= 1 << 24 && rows <= 1 << 24).then_some(Grid { cells, width, rows })
+    }
+
+    /// `cells[r · width + c]` per lane, at row `r` and column `c` each first clamped into
+    /// the grid (NaN to 0) and truncated: every read is in bounds, whatever the lanes hold.
+    #[inline(always)]
+    pub fn read(&self, row: F32s, col: F32s) -> F32s {
+        let clamp = |x: F32s, n: usize| x.max(F32s::splat(0.0)).min(F32s::splat((n - 1) as f32));
+        let (_, r) = clamp(row, self.rows).trunc_and_index();
+        let (_, c) = clamp(col, self.width).trunc_and_index();
+        let width = self.width as i32; // ≤ 2²⁴ (checked in `new`)
+        let index: [i32; LANES] = std::array::from_fn(|k| r[k] * width + c[k]);
+        // SAFETY (indices): `max` gives 0 for NaN and `rows − 1`, `width − 1` are exact
+        // f32 (≤ 2²⁴, `new`), so each `r` is in `0..rows` and each `c` in `0..width`;
+        // `r·width + c < rows·width = len ≤ i32::MAX` (`new`): no overflow, in bounds.
+        unsafe { F32s::gather(self.cells, index) }
+    }
+
+    /// The scalar [`Grid::read`], with the same clamping.
+    #[inline(always)]
+    pub fn read_one(&self, row: f32, col: f32) -> f32 {
+        let clamp = |x: f32, n: usize| x.max(0.0).min((n - 1) as f32) as usize;
+        self.cells[clamp(row, self.rows) * self.width + clamp(col, self.width)]
+    }
+}
+
 /// The most entries [`F32s::lerp_table`] reads from: every index below it is exactly an
 /// `f32`.
 pub const MAX_TABLE: usize = (1 << 24) + 2;

@@ -25,6 +25,7 @@ mod scene_spectral;
 mod serve;
 mod shading;
 mod shadow;
+mod shadow_lookup;
 mod simd;
 mod spectral;
 mod trace;
