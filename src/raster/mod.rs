@@ -22,7 +22,7 @@ pub mod scratch;
 
 pub use attr::{Attr, Gradients, Plane};
 pub use framebuffer::{Fragment, Frame, Tile, TILE};
-pub use pipeline::{draw, draw_transparent, Cull};
+pub use pipeline::{draw, draw_depth, draw_transparent, Cull};
 
 use crate::lighting::Rgb;
 use crate::simd::{Mask, Vec3s, LANES};

@@ -67,6 +67,19 @@ pub fn draw<S: TriangleShader>(
     draw_into(frame, shader, clip, triangles, cull, Sink::Opaque);
 }
 
+/// Rasterizes `triangles` into `frame`'s depth alone (a shadow map): the depth test and
+/// write of [`draw`], the colour left as it is — the 12 bytes a pixel a depth map never
+/// reads are never written (nor, in a new frame, faulted in).
+pub fn draw_depth<S: TriangleShader>(
+    frame: &mut Frame,
+    shader: &S,
+    clip: &[Vec4],
+    triangles: &[[u32; 3]],
+    cull: Cull,
+) {
+    draw_into(frame, shader, clip, triangles, cull, Sink::Depth);
+}
+
 /// Rasterizes transparent `triangles` with transparency coefficient `k_t`: every fragment
 /// nearer than the opaque surface is kept (an A-buffer), for
 /// [`Frame::resolve_transparency`] to blend in depth order whatever the submission order.
@@ -86,6 +99,8 @@ pub fn draw_transparent<S: TriangleShader>(
 enum Sink {
     /// Depth-tested writes of colour and depth.
     Opaque,
+    /// Depth-tested writes of depth alone.
+    Depth,
     /// Fragments kept for blending (depth-tested against the opaque depth, not written).
     Fragments { k_t: f32 },
 }
@@ -445,6 +460,7 @@ fn write(tile: &mut Tile, sink: Sink, i: usize, z: f32, colour: crate::lighting:
             tile.depth[i] = z;
             tile.color[i] = colour;
         }
+        Sink::Depth => tile.depth[i] = z,
         Sink::Fragments { k_t } => {
             tile.fragments.push(Fragment { pixel: i as u32, z, colour, k_t })
         }

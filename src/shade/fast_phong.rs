@@ -397,15 +397,19 @@ impl<const L: usize, S: Shadowing> TriangleShader for FastPhong<'_, L, S> {
 
     // Wide: the exact-Phong fallback triangles take Phong's wide path (and match plain
     // Phong pixel for pixel); the Taylor triangles evaluate their polynomials for all
-    // lanes at once (`Forward::lanes`), or lane by lane when shadows are tested.
+    // lanes at once (`Forward::lanes`), shadows by the wide lookup.
     const WIDE: bool = true;
 
     #[inline]
     fn shade_wide(&self, s: &Self::Setup, c: &Self::Cursor, mask: Mask) -> Vec3s {
         match (s, c) {
             (Setup::Exact(planes), Cursor::Exact(e)) => self.exact.shade_wide(planes, e, mask),
-            (Setup::Fast { lights, .. }, Cursor::Fast(f, _)) if !S::ENABLED => {
-                self.taylor_wide(lights, f, mask)
+            (Setup::Fast { lights, shadow, .. }, Cursor::Fast(f, position)) => {
+                self.taylor_wide(lights, f, mask, |k, lit| {
+                    let face = self.shadow().face_of(shadow);
+                    let p = self.shadow().points_wide(shadow, position);
+                    self.shadow().visibility_wide(face, k, p, lit)
+                })
             }
             _ => shade_lanes(self, s, c, mask),
         }
@@ -429,17 +433,24 @@ impl<const L: usize, S: Shadowing> TriangleShader for FastPhong<'_, L, S> {
 }
 
 impl<const L: usize, S: Shadowing> FastPhong<'_, L, S> {
-    /// The Taylor terms of [`TriangleShader::shade`] for all lanes at once (no shadows):
-    /// `I = k_a I_a + Σ_i [k_d I_li D_i + k_s I_li F_i S_i^n_s]` where `D_i > 0`.
+    /// The Taylor terms of [`TriangleShader::shade`] for all lanes at once:
+    /// `I = k_a I_a + Σ_i v_i [k_d I_li D_i + k_s I_li F_i S_i^n_s]` where `D_i > 0`, `v_i`
+    /// light `i`'s shadow visibility (`visible(i, lanes)`; 1 without shadows).
     #[inline(always)]
-    fn taylor_wide(&self, lights: &[LightPoly; L], f: &[LightCursor; L], mask: Mask) -> Vec3s {
+    fn taylor_wide(
+        &self,
+        lights: &[LightPoly; L],
+        f: &[LightCursor; L],
+        mask: Mask,
+        visible: impl Fn(usize, Mask) -> F32s,
+    ) -> Vec3s {
         let surface = self.view.surface();
         if let Some(constant) = surface.constant {
             return Vec3s::splat(constant);
         }
         let zero = F32s::splat(0.0);
         let mut i = Vec3s::splat(surface.ambient);
-        for (p, c) in lights.iter().zip(f.iter()) {
+        for (k, (p, c)) in lights.iter().zip(f.iter()).enumerate() {
             let diffuse = c.diffuse.lanes(p.diffuse.xx);
             let lit = mask & diffuse.gt(zero);
             if !lit.any() {
@@ -447,8 +458,10 @@ impl<const L: usize, S: Shadowing> FastPhong<'_, L, S> {
             }
             let power = self.view.model.specular_power(c.specular.lanes(p.specular.xx));
             let spec = c.factor.lanes(p.factor.xx) * power;
+            let v = if S::ENABLED { visible(k, lit) } else { F32s::splat(1.0) };
             let channel = |kd: f32, ks: f32| {
-                lit.select(F32s::splat(kd) * diffuse + F32s::splat(ks) * spec, zero)
+                let term = F32s::splat(kd) * diffuse + F32s::splat(ks) * spec;
+                lit.select(if S::ENABLED { term * v } else { term }, zero)
             };
             i += Vec3s {
                 x: channel(p.kd.x, p.ks.x),

@@ -35,6 +35,9 @@ pub trait Shadowing: Sync {
     fn step(&self, planes: &Self::Planes, cursor: &mut Self::Cursor);
     /// The surface point under the cursor.
     fn point(&self, cursor: &Self::Cursor) -> Vec3;
+    /// The surface points of the cursor's pixel and the next `LANES − 1` to its right,
+    /// one per lane (`P/w` and `1/w` stepped by a multiply, as Phong's wide path does).
+    fn points_wide(&self, planes: &Self::Planes, cursor: &Self::Cursor) -> Vec3s;
     /// The face of `planes`.
     fn face_of<'p>(&self, planes: &'p Self::Planes) -> &'p Self::Face;
     /// The fraction of light `light` reaching `p` on `face`.
@@ -64,6 +67,10 @@ impl Shadowing for Unshadowed {
     #[inline]
     fn point(&self, _: &()) -> Vec3 {
         Vec3::ZERO
+    }
+    #[inline]
+    fn points_wide(&self, _: &(), _: &()) -> Vec3s {
+        Vec3s::splat(Vec3::ZERO)
     }
     #[inline]
     fn face_of<'p>(&self, planes: &'p ()) -> &'p () {
@@ -148,6 +155,13 @@ impl Shadowing for Shadowed<'_> {
     #[inline]
     fn point(&self, c: &PositionCursor) -> Vec3 {
         c.position / c.inv_w
+    }
+
+    #[inline]
+    fn points_wide(&self, s: &PositionPlanes, c: &PositionCursor) -> Vec3s {
+        let k = F32s::lane_index();
+        let inv_w = F32s::splat(c.inv_w) + k * F32s::splat(s.inv_w.a);
+        Vec3s::ramp(c.position, s.position.a).scale(F32s::splat(1.0) / inv_w)
     }
 
     #[inline]

@@ -51,9 +51,11 @@ fn block_bounds(depth: &[f32], size: u32, reach: u32, (bx, by): (u32, u32)) -> (
     let ((c0, c1, off_x), (r0, r1, off_y)) = (span(bx), span(by));
     let (mut least, mut greatest) = (f32::INFINITY, f32::NEG_INFINITY);
     for r in r0..=r1 {
+        // Comparisons rather than `f32::min`/`max` (whose NaN rule keeps the loop scalar):
+        // a map holds no NaN (a NaN depth fails the rasterizer's depth test).
         for &d in &depth[r * size as usize + c0..=r * size as usize + c1] {
-            least = least.min(d);
-            greatest = greatest.max(d);
+            least = if d < least { d } else { least };
+            greatest = if d > greatest { d } else { greatest };
         }
     }
     (least, if off_x || off_y { f32::INFINITY } else { greatest })

@@ -97,16 +97,28 @@ impl View {
     /// `d = n + z_win (f − n)`; `+∞` stays `+∞` (nothing drawn).
     #[inline]
     pub fn linear_depth(&self, z_win: f32) -> f32 {
-        if !z_win.is_finite() {
-            return f32::INFINITY;
-        }
+        self.linear_depth_fn()(z_win)
+    }
+
+    /// [`View::linear_depth`] with the projection chosen once: a branch-free function
+    /// for converting a whole map (the compiler vectorises the loop calling it).
+    #[inline]
+    pub fn linear_depth_fn(&self) -> impl Fn(f32) -> f32 + Sync {
         let (n, f) = (self.near, self.far);
-        match self.projection {
-            Projection::Perspective { .. } => {
+        let perspective = matches!(self.projection, Projection::Perspective { .. });
+        let (two_fn, f_plus_n, f_minus_n) = (2.0 * f * n, f + n, f - n);
+        move |z_win: f32| {
+            let d = if perspective {
                 let z_ndc = 2.0 * z_win - 1.0;
-                2.0 * f * n / ((f + n) - z_ndc * (f - n))
+                two_fn / (f_plus_n - z_ndc * f_minus_n)
+            } else {
+                n + z_win * f_minus_n
+            };
+            if z_win.is_finite() {
+                d
+            } else {
+                f32::INFINITY
             }
-            Projection::Orthographic { .. } => n + z_win * (f - n),
         }
     }
 

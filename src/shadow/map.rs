@@ -13,17 +13,17 @@
 //!   that casts or receives shadows.
 //!
 //! Near and far planes are fitted per light to the geometry (see [`super::frustum`]).
-//! Memory: a face is rendered into a [`Frame`] (16 bytes a texel: colour and depth) and its
-//! depth copied out as linear depth (4 bytes a texel); one frame is reused for every face
-//! of a size ([`Scratch`]), so the peak is one frame plus the maps kept — for an 8192²
-//! cube map 1 GiB + 1.5 GiB. A depth-only frame in the rasterizer would save the 12
-//! bytes a texel of the colour buffer, which a map never reads.
+//! Memory: a face is rendered into the depth of a [`Frame`] (`raster::draw_depth`: its
+//! colour buffer is allocated but never written, so never faulted in) and copied out as
+//! linear depth (4 bytes a texel), with the bounds of its blocks ([`super::blocks`]); one
+//! frame is reused for every face of a size ([`Scratch`]), so the peak is one frame's
+//! depth plus the maps kept — for an 8192² cube map 256 MiB + 1.5 GiB.
 
 use super::blocks::Blocks;
 use super::frustum::{self, Projection, View};
 use crate::lighting::{Light, Rgb, ShadowSettings, Source};
 use crate::mesh::Mesh;
-use crate::raster::{draw, Cull, Frame, Gradients, ScreenTriangle, TriangleShader, TILE};
+use crate::raster::{draw_depth, Cull, Frame, Gradients, ScreenTriangle, TriangleShader, TILE};
 use crate::scene::{Object, Scene};
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
@@ -123,7 +123,7 @@ impl Face {
         let m = view.clip_matrix();
         for mesh in casters {
             let clip: Vec<Vec4> = mesh.positions.par_iter().map(|p| m * p.extend(1.0)).collect();
-            draw(frame, &DepthOnly, &clip, &mesh.triangles, Cull::None);
+            draw_depth(frame, &DepthOnly, &clip, &mesh.triangles, Cull::None);
         }
         Face { view, size, depth: linear_depths(frame, &view), blocks: None }
     }
@@ -141,13 +141,14 @@ fn linear_depths(frame: &Frame, view: &View) -> Vec<f32> {
     let mut depth = vec![0.0; width * frame.height as usize];
     // One band of tile rows at a time: the tiles of a band fill disjoint rows.
     let bands = depth.par_chunks_mut(width * TILE as usize);
+    let linear = view.linear_depth_fn();
     bands.zip(frame.tiles.par_chunks(frame.tiles_x as usize)).for_each(|(band, tiles)| {
         for tile in tiles {
             for r in 0..tile.height as usize {
                 let src = &tile.depth[r * tile.width as usize..(r + 1) * tile.width as usize];
                 let start = r * width + tile.x0 as usize;
                 for (d, z) in band[start..start + src.len()].iter_mut().zip(src) {
-                    *d = view.linear_depth(*z);
+                    *d = linear(*z);
                 }
             }
         }
