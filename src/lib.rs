@@ -10,7 +10,7 @@
 //!
 //! | layer | modules | what |
 //! |---|---|---|
-//! | 0 | [`range`], [`simd`] | documented ranges of settings; SIMD lanes |
+//! | 0 | [`range`], [`simd`], [`input`] | documented ranges of settings; SIMD lanes; bounded reads of input files |
 //! | 1 | [`lighting`] | the illumination models, one file per term |
 //! | 2 | [`spectral`], [`mesh`], [`output`], [`raster`] | spectra; meshes; image files; the rasterizer |
 //! | 3 | [`display`] | gamma, levels, halftone, dither |
@@ -25,6 +25,7 @@
 
 pub mod bench;
 pub mod display;
+pub mod input;
 pub mod lighting;
 pub mod mesh;
 pub mod output;

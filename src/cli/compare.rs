@@ -52,14 +52,12 @@ pub fn caption(method: Shading) -> &'static str {
 pub fn run(args: &CompareArgs) -> Result<()> {
     check_output(&args.output)?;
     let scene = args.scene.load()?;
-    let cells = Shading::ALL.map(|method| cell(&scene, method));
-    let cells = cells.into_iter().collect::<Result<Vec<_>>>()?;
-    let (w, h) = (cells[0].width, cells[0].height);
+    let (w, h) = scene.display.output_size(scene.image.width, scene.image.height)?;
     let bar = label_height(h);
     let cols = if args.layout == Layout::Row { 4 } else { 2 };
-    let rows = 4 / cols;
-    let (gw, gh) = (w * cols, (h + bar) * rows);
-    illum::scene::check_size(gw, gh).map_err(super::BadInput)?;
+    let (gw, gh) = grid_size(args, (w, h), cols)?;
+    let cells = Shading::ALL.map(|method| cell(&scene, method));
+    let cells = cells.into_iter().collect::<Result<Vec<_>>>()?;
     let mut grid =
         Image8 { width: gw, height: gh, channels: 3, data: vec![24; (gw * gh * 3) as usize] };
     for (k, (method, cell)) in Shading::ALL.into_iter().zip(&cells).enumerate() {
@@ -73,6 +71,30 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     save(&args.output, &grid).with_context(|| format!("writing {}", args.output.display()))?;
     eprintln!("wrote {} ({gw}x{gh})", args.output.display());
     Ok(())
+}
+
+/// The grid's size for cells of `cell` pixels in `cols` columns, within the image limits;
+/// the error names the cell size the user gave (`--size` or the scene's `[image]`).
+fn grid_size(args: &CompareArgs, (w, h): (u32, u32), cols: u32) -> Result<(u32, u32)> {
+    let rows = 4 / cols;
+    let (gw, gh) = (w as u64 * cols as u64, (h + label_height(h)) as u64 * rows as u64);
+    let fits = |v: u64| u32::try_from(v).ok();
+    let checked = fits(gw).zip(fits(gh)).map(|(gw, gh)| (gw, gh, illum::scene::check_size(gw, gh)));
+    if let Some((gw, gh, Ok(()))) = checked {
+        return Ok((gw, gh));
+    }
+    let given = match args.scene.size {
+        Some((sw, sh)) => format!("--size {sw}x{sh}"),
+        None => "the scene's [image] size".to_string(),
+    };
+    let layout = if cols == 4 { "four cells in a row" } else { "a 2x2 grid of cells" };
+    Err(super::BadInput(format!(
+        "{given}: {layout} with their labels make a {gw}x{gh} image, more than the limit of \
+         {} pixels a side and {} in all; lower the size (or use --layout grid)",
+        illum::scene::MAX_DIMENSION,
+        illum::scene::MAX_PIXELS
+    ))
+    .into())
 }
 
 /// One method's image after the scene's display stage, as RGB.

@@ -25,7 +25,14 @@ pub struct LevelsArgs {
 /// Prints the ladder to standard output (and plots it with `--plot`).
 pub fn run(args: &LevelsArgs) -> anyhow::Result<()> {
     let i0 = args.i0 as f32;
+    let max = illum::plot::levels::MAX_N;
+    if args.n > max {
+        return Err(BadInput(format!("-n {}: must be in 1..={max}", args.n)).into());
+    }
     levels_ladder(i0, args.n).map_err(|e| BadInput(flag_message(&e)))?;
+    if let Some(path) = &args.plot {
+        illum::plot::Format::from_path(path).map_err(|e| BadInput(e.to_string()))?;
+    }
     let mut out = io::stdout().lock();
     match write_ladder(&mut out, i0, args.n).and_then(|()| out.flush()) {
         Err(e) if e.kind() != io::ErrorKind::BrokenPipe => return Err(e.into()),

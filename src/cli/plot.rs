@@ -145,6 +145,7 @@ impl PlotKind {
             }
             &PlotKind::Levels { i0, n } => levels::levels_figure(i0, n),
             PlotKind::Scanline { images, row, channel, from, to, span } => {
+                plot::check_series_count("the images", images.len())?;
                 let profiles = images
                     .iter()
                     .map(|p| Ok((label(p), scanline::read_row(p, *row, *channel)?)))
@@ -176,6 +177,7 @@ fn label(path: &std::path::Path) -> String {
 pub fn run(args: &PlotArgs) -> anyhow::Result<()> {
     let output = args.output.clone().unwrap_or_else(|| format!("{}.png", args.kind.name()).into());
     plot::Format::from_path(&output).map_err(|e| BadInput(e.to_string()))?;
+    plot::check_size(args.size).map_err(|e| BadInput(e.0))?;
     let figure = args.kind.figure().map_err(|e| BadInput(e.0))?;
     plot::render(&figure, &output, args.size)?;
     println!("wrote {}", output.display());

@@ -56,7 +56,20 @@ impl SceneArgs {
         self.display.apply_to(&mut scene.display);
         // The file's [display] was valid when it loaded: what fails now is a flag's.
         scene.display.validate().map_err(|e| BadInput(display_flag_error(&e)))?;
+        let (w, h) = (scene.image.width, scene.image.height);
+        scene.display.output_size(w, h).map_err(|e| self.output_size_error(&e))?;
         Ok(scene)
+    }
+
+    /// The display stage's output too large, in the words of the flags that made it so
+    /// (the scene file's own keys were checked when it loaded).
+    fn output_size_error(&self, e: &DisplayError) -> anyhow::Error {
+        let flags = match (self.size.is_some(), self.display.halftone.is_some()) {
+            (true, true) => "--size with --halftone",
+            (true, false) => "--size",
+            _ => "--halftone",
+        };
+        BadInput(format!("{flags}: {}", e.detail())).into()
     }
 }
 

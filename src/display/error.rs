@@ -123,7 +123,13 @@ impl DisplayError {
                 format!("the image is {width} × {height} but {len} pixels were given")
             }
             DisplayError::TooLarge { width, height, n } => format!(
-                "a {width} × {height} image halftoned with n = {n} would become too large to hold"
+                "a {width} × {height} image halftoned with n = {n} becomes {} × {} = {} \
+                 pixels, more than the limit of {}; lower the halftone pattern size or the \
+                 image size",
+                *width as u64 * *n as u64,
+                *height as u64 * *n as u64,
+                *width as u64 * *height as u64 * (*n as u64).pow(2),
+                super::MAX_OUTPUT_PIXELS
             ),
         }
     }

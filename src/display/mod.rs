@@ -51,8 +51,9 @@ use spec::{Method, Resolved};
 /// Linear luminance weights (Rec. 709 / sRGB primaries), for `grey`.
 pub const LUMINANCE: Rgb = Rgb::new(0.2126, 0.7152, 0.0722);
 
-/// The largest output image [`apply`] makes (halftoning multiplies the size by n²).
-pub const MAX_OUTPUT_BYTES: u64 = 1 << 32;
+/// The largest output image [`apply`] makes, in pixels: the same limit as the rendered
+/// image's (`scene::MAX_PIXELS`), after halftoning multiplies its size by n².
+pub const MAX_OUTPUT_PIXELS: u64 = 100_000_000;
 
 /// Runs the display stage on a `width × height` row-major linear image.
 ///
@@ -68,16 +69,8 @@ pub fn apply(
     if pixels.len() as u64 != width as u64 * height as u64 {
         return Err(DisplayError::PixelCount { width, height, len: pixels.len() });
     }
+    let (out_w, out_h) = spec.output_size(width, height)?;
     let stage = spec.resolve()?;
-    let scale = match &stage.method {
-        Method::Halftone(pattern) => pattern.size(),
-        _ => 1,
-    };
-    let too_large = DisplayError::TooLarge { width, height, n: scale };
-    let (out_w, out_h) = match (width.checked_mul(scale), height.checked_mul(scale)) {
-        (Some(w), Some(h)) if w as u64 * h as u64 * 3 <= MAX_OUTPUT_BYTES => (w, h),
-        _ => return Err(too_large),
-    };
     if let Method::None = stage.method {
         return Ok(pixel_by_pixel(&stage, out_w, out_h, pixels));
     }

@@ -136,6 +136,21 @@ impl DisplaySpec {
         self.resolve().map(|_| ())
     }
 
+    /// The size of the image this stage makes of a `width × height` one (halftoning
+    /// with an n × n pattern makes it n times larger each way), or an error naming
+    /// `pattern` beyond [`super::MAX_OUTPUT_PIXELS`]. Checked before rendering.
+    pub fn output_size(&self, width: u32, height: u32) -> Result<(u32, u32), DisplayError> {
+        let n = match self.resolve()?.method {
+            Method::Halftone(pattern) => pattern.size(),
+            _ => 1,
+        };
+        let too_large = DisplayError::TooLarge { width, height, n };
+        match (width.checked_mul(n), height.checked_mul(n)) {
+            (Some(w), Some(h)) if w as u64 * h as u64 <= super::MAX_OUTPUT_PIXELS => Ok((w, h)),
+            _ => Err(too_large),
+        }
+    }
+
     /// Validates and builds the stage.
     pub(crate) fn resolve(&self) -> Result<Resolved, DisplayError> {
         self.check_unused_keys()?;

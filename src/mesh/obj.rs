@@ -21,6 +21,7 @@
 
 use super::error::MeshError;
 use super::{mtl, Mesh, NormalMode};
+use crate::input::{self, Kind};
 use crate::lighting::Material;
 use std::cell::RefCell;
 use std::path::Path;
@@ -52,19 +53,39 @@ pub struct Checked {
     pub text: String,
     /// Number of faces.
     pub faces: usize,
+    /// Number of triangles the faces split into (a face of `k` corners makes `k − 2`).
+    pub triangles: u64,
     /// Whether every face corner names a normal (`v//vn` or `v/vt/vn`).
     pub all_normals: bool,
 }
 
 /// Loads an OBJ file and its MTL materials: one [`ObjPart`] per object/group/material.
 pub fn load(path: &Path, options: &ObjOptions) -> Result<Vec<ObjPart>, MeshError> {
+    load_within(path, options, u64::MAX)
+}
+
+/// As [`load`], refusing a file whose faces make more than `max_triangles` triangles
+/// once it is checked, before its meshes are built.
+pub fn load_within(
+    path: &Path,
+    options: &ObjOptions,
+    max_triangles: u64,
+) -> Result<Vec<ObjPart>, MeshError> {
     let error = |line, message| MeshError { file: path.to_path_buf(), line, message };
-    let bytes = std::fs::read(path).map_err(|e| error(None, format!("cannot read: {e}")))?;
+    let bytes = input::read(path, Kind::Obj).map_err(|e| error(None, e.message))?;
     let text = String::from_utf8_lossy(&bytes);
     let text = text.strip_prefix('\u{feff}').unwrap_or(&text); // a UTF-8 byte-order mark
     let checked = check(text).map_err(|(l, m)| error(Some(l), m))?;
     if checked.faces == 0 {
         return Err(error(None, "the file has no faces".into()));
+    }
+    if checked.triangles > max_triangles {
+        let message = format!(
+            "its faces make {} triangles, more than the {max_triangles} left within the \
+             scene's limit; use a smaller mesh or fewer objects",
+            checked.triangles
+        );
+        return Err(error(None, message));
     }
     let directory = path.parent().unwrap_or(Path::new("")).to_path_buf();
     let materials = RefCell::new(Vec::new());
@@ -103,13 +124,9 @@ fn load_mtl(
     materials: &RefCell<Vec<Material>>,
     error: &RefCell<Option<MeshError>>,
 ) -> tobj::MTLLoadResult {
-    let parsed = match std::fs::read(path) {
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-            return Err(tobj::LoadError::OpenFileFailed)
-        }
-        Err(e) => {
-            Err(MeshError { file: path.into(), line: None, message: format!("cannot read: {e}") })
-        }
+    let parsed = match input::read(path, Kind::Mtl) {
+        Err(e) if e.not_found => return Err(tobj::LoadError::OpenFileFailed),
+        Err(e) => Err(MeshError { file: e.file, line: None, message: e.message }),
         Ok(bytes) => mtl::parse(path, &String::from_utf8_lossy(&bytes)),
     };
     match parsed {
@@ -178,7 +195,12 @@ struct Counts {
 /// Checks an OBJ text line by line; the error is `(1-based line, message)`.
 pub fn check(text: &str) -> Result<Checked, (usize, String)> {
     let mut counts = Counts::default();
-    let mut out = Checked { text: String::with_capacity(text.len()), faces: 0, all_normals: true };
+    let mut out = Checked {
+        text: String::with_capacity(text.len()),
+        faces: 0,
+        triangles: 0,
+        all_normals: true,
+    };
     for (index, raw) in text.lines().enumerate() {
         let content = raw.split('#').next().unwrap_or_default();
         let words: Vec<&str> = content.split_whitespace().collect();
@@ -257,6 +279,7 @@ fn check_face(values: &[&str], counts: &Counts, out: &mut Checked) -> Result<(),
         }
     }
     out.faces += 1;
+    out.triangles += values.len() as u64 - 2;
     Ok(())
 }
 

@@ -26,6 +26,7 @@ pub fn cos_power_series(n_s: &[f64], steps: usize) -> Vec<Series> {
 /// The figure: one panel of [`cos_power_series`]; each `n_s` must be a number ≥ 0, as
 /// the material key `ns` (a negative, infinite or NaN exponent has no curve to show).
 pub fn cos_power_figure(n_s: &[f64]) -> Result<Figure, PlotError> {
+    super::check_series_count("--ns", n_s.len())?;
     if let Some(n) = n_s.iter().find(|n| !(n.is_finite() && **n >= 0.0)) {
         return Err(PlotError(format!("--ns: each n_s must be a number ≥ 0, got {n}")));
     }

@@ -78,6 +78,7 @@ pub fn fresnel_figure(
     band: Band,
     with_schlick: bool,
 ) -> Result<Figure, PlotError> {
+    super::check_series_count("--dielectrics", dielectrics.len())?;
     let panel = Panel {
         x_label: "θ (degrees), angle of incidence".into(),
         y_label: "w(θ), Fresnel reflectance".into(),

@@ -7,6 +7,9 @@ use crate::display::levels::levels_ladder;
 /// The monitor black level `I_0` and the number of steps `n` of the default plot.
 pub const DEFAULT: (f32, u32) = (0.01, 16);
 
+/// The largest `n` plotted (and printed by `illum levels`): 10,001 levels.
+pub const MAX_N: u32 = 10_000;
+
 /// `I_k = I_0^((n−k)/n)` for `k = 0..=n`, from [`crate::display::levels::levels_ladder`]
 /// (the ladder the display stage quantises to).
 pub fn ladder(i0: f32, n: u32) -> Result<Vec<f64>, PlotError> {
@@ -14,8 +17,8 @@ pub fn ladder(i0: f32, n: u32) -> Result<Vec<f64>, PlotError> {
     if !(i0 > 0.0 && i0 < 1.0) {
         return Err(PlotError(format!("--i0 must lie strictly between 0 and 1, got {i0}")));
     }
-    if n < 1 {
-        return Err(PlotError(format!("-n must be at least 1, got {n}")));
+    if !(1..=MAX_N).contains(&n) {
+        return Err(PlotError(format!("-n must be in 1..={MAX_N}, got {n}")));
     }
     let ladder = levels_ladder(i0, n).map_err(|e| PlotError(e.to_string()))?;
     Ok(ladder.into_iter().map(f64::from).collect())

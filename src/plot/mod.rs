@@ -32,6 +32,31 @@ use std::path::Path;
 #[error("{0}")]
 pub struct PlotError(pub String);
 
+/// The most curves (or input images) one plot draws: each flag that lists them
+/// (`--ns`, `--exponents`, `--dielectrics`, the images of `scanline`) takes at most this many.
+pub const MAX_SERIES: usize = 32;
+
+/// An error unless `count` values given to `flag` are at most [`MAX_SERIES`].
+pub fn check_series_count(flag: &str, count: usize) -> Result<(), PlotError> {
+    if count > MAX_SERIES {
+        return Err(PlotError(format!("{flag}: at most {MAX_SERIES} values, got {count}")));
+    }
+    Ok(())
+}
+
+/// The smallest and the largest plot, in pixels.
+pub const SIZES: ((u32, u32), (u32, u32)) = ((200, 150), (8000, 8000));
+
+/// An error unless `size` lies within [`SIZES`].
+pub fn check_size(size: (u32, u32)) -> Result<(), PlotError> {
+    let ((w0, h0), (w1, h1)) = SIZES;
+    if (w0..=w1).contains(&size.0) && (h0..=h1).contains(&size.1) {
+        return Ok(());
+    }
+    let (w, h) = size;
+    Err(PlotError(format!("--size {w}x{h}: out of range, a plot is {w0}x{h0} to {w1}x{h1}")))
+}
+
 /// The default image size in pixels: small enough for a README.
 pub const DEFAULT_SIZE: (u32, u32) = (640, 400);
 
@@ -164,17 +189,17 @@ impl Format {
     }
 }
 
-/// Draws `fig` to `path` (format from the extension) at `size` pixels.
+/// Draws `fig` to `path` (format from the extension) at `size` pixels, written through
+/// a temporary file renamed into place ([`crate::output::write_atomic`]).
 pub fn render(fig: &Figure, path: &Path, size: (u32, u32)) -> anyhow::Result<()> {
     let bytes = render_bytes(fig, Format::from_path(path)?, size)?;
-    std::fs::write(path, bytes).with_context(|| format!("writing {}", path.display()))
+    crate::output::write_atomic(path, |w| Ok(w.write_all(&bytes)?))
+        .with_context(|| format!("writing {}", path.display()))
 }
 
 /// The encoded image of `fig` in `format`.
 pub fn render_bytes(fig: &Figure, format: Format, size: (u32, u32)) -> anyhow::Result<Vec<u8>> {
-    if size.0 < 200 || size.1 < 150 || size.0 > 8000 || size.1 > 8000 {
-        bail!("plot size {}x{} is out of range (200x150 to 8000x8000)", size.0, size.1);
-    }
+    check_size(size)?;
     font::register()?;
     match format {
         Format::Png => draw::png(fig, size),

@@ -3,7 +3,7 @@
 //! the eye exaggerates into Mach bands; Phong shading's profile has no such jumps.
 
 use super::{Figure, Legend, Panel, PlotError, Series};
-use std::fs::File;
+use crate::input::{self, Kind};
 use std::path::Path;
 
 /// Which intensity of a pixel to follow.
@@ -31,14 +31,20 @@ impl Channel {
     }
 }
 
+/// The most bytes a PNG read by [`read_row`] may decode to (a 16384 × 16384 RGBA image).
+pub const MAX_DECODED_BYTES: u64 = 16384 * 16384 * 4;
+
 /// The stored values (0–1) of row `row` (0 = top) of the PNG at `path`, in `channel`.
 pub fn read_row(path: &Path, row: u32, channel: Channel) -> Result<Vec<f64>, PlotError> {
     let fail = |e: &dyn std::fmt::Display| PlotError(format!("{}: {e}", path.display()));
-    let file = File::open(path).map_err(|e| fail(&e))?;
-    let mut decoder = png::Decoder::new(std::io::BufReader::new(file));
+    let bytes = input::read(path, Kind::Image).map_err(|e| PlotError(e.to_string()))?;
+    let mut decoder = png::Decoder::new(std::io::Cursor::new(bytes));
     decoder.set_transformations(png::Transformations::normalize_to_color8());
     let mut reader = decoder.read_info().map_err(|e| fail(&e))?;
     let size = reader.output_buffer_size().ok_or_else(|| fail(&"too large to decode"))?;
+    if size as u64 > MAX_DECODED_BYTES {
+        return Err(fail(&format!("decodes to {size} bytes, more than {MAX_DECODED_BYTES}")));
+    }
     let mut buf = vec![0; size];
     let frame = reader.next_frame(&mut buf).map_err(|e| fail(&e))?;
     if row >= frame.height {

@@ -50,6 +50,7 @@ fn check(exponents: &[f64], cone: Option<f64>) -> Result<(), PlotError> {
 
 /// The figure, with the cone's edges `γ = ±δ` marked.
 pub fn spot_figure(exponents: &[f64], cone: Option<f64>) -> Result<Figure, PlotError> {
+    super::check_series_count("--exponents", exponents.len())?;
     let series = spot_series(exponents, cone, 720)?;
     let markers = cone
         .map(|d| [-d, d].map(|x| Marker { x, label: format!("cone ±δ, δ = {d}°") }))

@@ -5,8 +5,8 @@ use super::check::{Checked, Ctx};
 use super::error::KeyPath;
 use super::file::{CameraFile, ImageFile, RenderFile, SceneFile};
 use super::{
-    check_size, lights, materials, objects, spectral, Camera, ImageSettings, RenderSettings, Scene,
-    MAX_DIMENSION,
+    budget, check_size, lights, materials, objects, spectral, Camera, ImageSettings,
+    RenderSettings, Scene, MAX_DIMENSION,
 };
 use crate::lighting::Illumination;
 
@@ -22,6 +22,7 @@ pub(crate) fn scene(ctx: &Ctx, file: SceneFile) -> Checked<Scene> {
         None => glam::Vec3::ZERO,
     };
     let lights = lights::lights(ctx, &root.key("lights"), &file.lights)?;
+    budget::check_shadow_budget(&lights).map_err(|m| ctx.error(&root.key("lights"), m))?;
     let mut materials = materials::materials(ctx, &root.key("materials"), &file.materials)?;
     let objects = objects::objects(ctx, &root.key("objects"), &file.objects, &mut materials)?;
     let form = file.render.specular.unwrap_or_default();
@@ -33,7 +34,7 @@ pub(crate) fn scene(ctx: &Ctx, file: SceneFile) -> Checked<Scene> {
     let trace = file.trace;
     trace.check().map_err(|e| ctx.error(&root.key("trace").key(e.key), e.message))?;
     let display = file.display;
-    display.validate().map_err(|e| {
+    display.output_size(image.width, image.height).map_err(|e| {
         let table = root.key("display");
         ctx.error(&e.key().map_or(table.clone(), |k| table.key(k)), e.detail())
     })?;

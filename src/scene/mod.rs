@@ -20,6 +20,7 @@
 //! file per section), `spectral` (the third colour form), `check` and `locate` (turning a
 //! key path into a line).
 
+pub mod budget;
 mod build;
 pub mod camera;
 mod check;
@@ -52,7 +53,7 @@ pub const MAX_TRIANGLES: u64 = 50_000_000;
 /// The largest image width or height accepted, in pixels.
 pub const MAX_DIMENSION: u32 = 16384;
 /// The largest image accepted, in pixels (width × height).
-pub const MAX_PIXELS: u64 = 100_000_000;
+pub const MAX_PIXELS: u64 = crate::display::MAX_OUTPUT_PIXELS;
 
 /// Checks an image size against [`MAX_DIMENSION`] and [`MAX_PIXELS`].
 pub fn check_size(width: u32, height: u32) -> Result<(), String> {
@@ -97,8 +98,8 @@ pub fn load(path: &Path) -> Result<Scene, SceneError> {
     let format = Format::from_path(path).ok_or_else(|| {
         SceneError::file(path, "unknown scene format: the file name must end in .toml or .json")
     })?;
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| SceneError::file(path, format!("cannot read the scene file: {e}")))?;
+    let text = crate::input::read_text(path, crate::input::Kind::Scene)
+        .map_err(|e| SceneError { file: e.file, line: e.line, key: None, message: e.message })?;
     parse(&text, path, format)
 }
 

@@ -166,7 +166,9 @@ fn mesh_file(
     reject_parameters(ctx, path, f, None)?;
     let key = path.key("mesh");
     let resolved = resolve(ctx.file, file);
-    let parts = obj::load(&resolved, &options).map_err(|e| ctx.error(&key, e.to_string()))?;
+    let left = ctx.max_triangles.saturating_sub(ctx.triangles.get());
+    let parts =
+        obj::load_within(&resolved, &options, left).map_err(|e| ctx.error(&key, e.to_string()))?;
     if parts.is_empty() {
         return Err(ctx.error(&key, format!("{}: no faces", resolved.display())));
     }

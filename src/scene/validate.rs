@@ -49,6 +49,12 @@ pub enum InvalidScene {
         /// What is wrong.
         message: String,
     },
+    /// The lights' shadow maps together exceed [`super::budget::MAX_SHADOW_TEXELS`].
+    #[error("lights: {0}")]
+    Shadows(String),
+    /// The display stage's settings are invalid or its output too large.
+    #[error(transparent)]
+    Display(#[from] crate::display::DisplayError),
     /// The spectra of a spectral scene do not match its lights or materials.
     #[error(transparent)]
     Spectral(#[from] SpectralError),
@@ -56,7 +62,7 @@ pub enum InvalidScene {
 
 impl Scene {
     /// Checks the image size, the `[render]` and `[trace]` settings, every light's shadow
-    /// settings, every material's values, every object's references and the spectra.
+    /// settings and all their maps' texels, the display stage's output size, every material's values, every object's references and the spectra.
     pub fn validate(&self) -> Result<(), InvalidScene> {
         check_size(self.image.width, self.image.height).map_err(InvalidScene::Image)?;
         let setting = |section| move |error| InvalidScene::Setting { section, error };
@@ -68,6 +74,9 @@ impl Scene {
         for (light, l) in self.illumination.lights.iter().enumerate() {
             l.shadow.check().map_err(|error| InvalidScene::Light { light, error })?;
         }
+        super::budget::check_shadow_budget(&self.illumination.lights)
+            .map_err(InvalidScene::Shadows)?;
+        self.display.output_size(self.image.width, self.image.height)?;
         for m in &self.materials {
             let material = m.name.clone();
             m.check().map_err(|error| InvalidScene::Material { material, error })?;

@@ -136,7 +136,9 @@ fn relative_only(relative: &Path) -> bool {
 /// The `mtllib` names of the OBJ file at `path` (none if it cannot be read: the scene's
 /// own parser reports that).
 fn mtl_libraries(path: &Path) -> Vec<String> {
-    let Ok(text) = std::fs::read_to_string(path) else { return Vec::new() };
+    let Ok(text) = crate::input::read_text(path, crate::input::Kind::Obj) else {
+        return Vec::new();
+    };
     // As the OBJ reader takes it: the rest of the line, which may hold spaces.
     text.lines()
         .filter_map(|line| line.trim_start().strip_prefix("mtllib"))

@@ -103,8 +103,8 @@ impl App {
             return Document::from_text(origin, scene::DEFAULT_SCENE, Format::Toml);
         };
         let format = Format::from_path(&place.file).unwrap_or(Format::Toml);
-        let text = std::fs::read_to_string(&place.file)
-            .map_err(|e| ApiError::bad(format!("{origin}: cannot read: {e}")))?;
+        let text = crate::input::read_text(&place.file, crate::input::Kind::Scene)
+            .map_err(|e| ApiError::bad(format!("{origin}: {}", e.message)))?;
         Document::from_text(origin, &text, format)
     }
 

@@ -524,7 +524,8 @@ fn scene(key: &Key, on: Option<&str>, value: Option<&str>) -> String {
                 _ => None,
             };
             let (transfer, method) = (pick("transfer"), pick("method"));
-            let mut s = String::from("[display]\n");
+            // A small image, so that halftoning stays within the output limit at any n.
+            let mut s = String::from("[image]\nwidth = 64\nheight = 48\n[display]\n");
             if let Some(t) = transfer.filter(|_| name != "transfer") {
                 s += &format!("transfer = \"{t}\"\n");
             }

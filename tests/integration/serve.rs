@@ -252,7 +252,7 @@ fn bad_documents_get_a_400_naming_the_key() {
         (
             Box::new(|s| {
                 s["image"] = json!({"width": 1000, "height": 800});
-                s["display"] = json!({"method": "halftone", "pattern": 16});
+                s["display"] = json!({"method": "halftone", "pattern": 8});
             }),
             "output pixels",
         ),
