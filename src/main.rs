@@ -1,6 +1,6 @@
 //! The `illum` command line: render scenes, compare the shading methods, benchmark.
 
-// One unsafe block, the FFI call in `restore_sigpipe`, allowed there alone.
+// The unsafe blocks are the FFI calls of `restore_sigpipe` and `signals`, allowed there alone.
 #![deny(unsafe_code)]
 
 mod cli;
@@ -33,6 +33,7 @@ enum Command {
 
 fn main() {
     restore_sigpipe();
+    cli::signals::watch();
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Render(a) => cli::render::run(a),

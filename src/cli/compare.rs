@@ -1,7 +1,7 @@
 //! `illum compare`: the four polygon-rendering methods side by side, labelled.
 
 use super::render::{check_output, SceneArgs};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use illum::display;
 use illum::output::text::{draw_text, text_width};
 use illum::output::{save, Image8};
@@ -68,7 +68,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
         let tx = x0 as f32 + (w as f32 - text_width(text, size)).max(0.0) * 0.5;
         draw_text(&mut grid, text, tx, y0 as f32 + bar as f32 * 0.12, size, [235, 235, 235]);
     }
-    save(&args.output, &grid).with_context(|| format!("writing {}", args.output.display()))?;
+    save(&args.output, &grid)?;
     eprintln!("wrote {} ({gw}x{gh})", args.output.display());
     Ok(())
 }

@@ -6,6 +6,7 @@ pub mod levels;
 pub mod plot;
 pub mod render;
 pub mod serve;
+pub mod signals;
 
 use std::fmt;
 

@@ -4,7 +4,7 @@
 //! the same rule as the key ([`Scene`]'s own checks), so the renderers see one scene.
 
 use super::BadInput;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use illum::display::{self, DisplayArgs, DisplayError};
 use illum::lighting::SpecularForm;
 use illum::output::save;
@@ -41,7 +41,11 @@ impl SceneArgs {
     /// Loads the scene and applies the overrides.
     pub fn load(&self) -> Result<Scene> {
         let mut scene = match &self.scene {
-            Some(path) => scene::load(path)?,
+            Some(path) => {
+                let (scene, warnings) = scene::load_with_warnings(path)?;
+                warnings.iter().for_each(|w| eprintln!("illum: warning: {w}"));
+                scene
+            }
             None => scene::default_scene(),
         };
         if let Some(form) = self.specular {
@@ -145,7 +149,49 @@ impl RenderArgs {
         t.schlick |= self.schlick;
         // The file's values were checked when it loaded: what fails now is a flag's.
         t.check().map_err(|e| BadInput(format!("--{}: {}", e.key.replace('_', "-"), e.message)))?;
+        self.check_renderer_flags(scene.render.renderer)?;
         Ok(scene)
+    }
+
+    /// A flag that only one renderer reads, given while the other renders, is an error
+    /// (it would change nothing): `--samples`, `--max-depth` and `--schlick` are the ray
+    /// tracer's; `--shading`, `--interpolation`, `--scalar`, `--reference` and `--stats`
+    /// the rasterizer's.
+    fn check_renderer_flags(&self, renderer: Renderer) -> Result<()> {
+        let (given, other, switch) = match renderer {
+            Renderer::Raster => (self.tracer_flags(), "ray tracer", "raytrace"),
+            Renderer::Raytrace => (self.raster_flags(), "rasterizer", "raster"),
+        };
+        match given.first() {
+            None => Ok(()),
+            Some(flag) => Err(BadInput(format!(
+                "{flag}: only the {other} reads it, and this scene is rendered by the other \
+                 renderer; add --renderer {switch} or leave out {flag}"
+            ))
+            .into()),
+        }
+    }
+
+    /// The ray tracer's own flags that were given.
+    fn tracer_flags(&self) -> Vec<&'static str> {
+        let given = [
+            (self.samples.is_some(), "--samples"),
+            (self.max_depth.is_some(), "--max-depth"),
+            (self.schlick, "--schlick"),
+        ];
+        given.into_iter().filter_map(|(g, flag)| g.then_some(flag)).collect()
+    }
+
+    /// The rasterizer's own flags that were given.
+    fn raster_flags(&self) -> Vec<&'static str> {
+        let given = [
+            (self.shading.is_some(), "--shading"),
+            (self.scene.interpolation.is_some(), "--interpolation"),
+            (self.scalar, "--scalar"),
+            (self.reference, "--reference"),
+            (self.stats, "--stats"),
+        ];
+        given.into_iter().filter_map(|(g, flag)| g.then_some(flag)).collect()
     }
 }
 
@@ -233,7 +279,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     };
     let (w, h) = (scene.image.width, scene.image.height);
     let image = display::apply(&scene.display, w, h, &pixels)?;
-    save(&args.output, &image).with_context(|| format!("writing {}", args.output.display()))?;
+    save(&args.output, &image)?;
     eprintln!("wrote {} ({}x{})", args.output.display(), image.width, image.height);
     Ok(())
 }

@@ -5,7 +5,7 @@
 //! unparsed strings, and keeps no line numbers for error messages. `tobj` still resolves
 //! `usemtl` names (see [`super::obj`]).
 //!
-//! Keys read (others, such as texture maps, are ignored), with the defaults of
+//! Keys read (others, such as texture maps, are ignored with a warning, once per key), with the defaults of
 //! tinyobjloader where a key is absent:
 //!
 //! | key | meaning | maps to | default | valid |
@@ -62,6 +62,16 @@ struct Entry {
 /// Parses an MTL file's text into materials, in file order. The error names `file`, the
 /// line and the key.
 pub fn parse(file: &Path, text: &str) -> Result<Vec<Material>, MeshError> {
+    parse_with_warnings(file, text).map(|(materials, _)| materials)
+}
+
+/// As [`parse`], also returning a warning (`FILE:LINE: …`) for each statement not read
+/// (texture maps, `Pr`, …), once per statement, at its first line.
+pub fn parse_with_warnings(
+    file: &Path,
+    text: &str,
+) -> Result<(Vec<Material>, Vec<String>), MeshError> {
+    let mut ignored: Vec<(usize, &str)> = Vec::new();
     let mut materials = Vec::new();
     let mut current: Option<Entry> = None;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text); // a UTF-8 byte-order mark
@@ -82,13 +92,22 @@ pub fn parse(file: &Path, text: &str) -> Result<Vec<Material>, MeshError> {
             continue;
         }
         if !is_read(key) {
+            if !ignored.iter().any(|(_, k)| *k == key) {
+                ignored.push((index + 1, key));
+            }
             continue;
         }
         let entry = current.as_mut().ok_or_else(|| error(format!("{key} before any newmtl")))?;
         set(entry, key, &values).map_err(|m| error(format!("{key}: {m}")))?;
     }
     materials.extend(current.take().map(|e| to_material(&e)));
-    Ok(materials)
+    let warnings = ignored.iter().map(|(line, key)| {
+        format!(
+            "{}:{line}: MTL statement `{key}` is not read and is ignored (first use)",
+            file.display()
+        )
+    });
+    Ok((materials, warnings.collect()))
 }
 
 /// Whether `key` is one this module reads.

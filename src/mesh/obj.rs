@@ -17,7 +17,10 @@
 //! every face corner names one; otherwise the normals are averaged.
 //!
 //! A missing MTL file (or an undefined `usemtl` name) gives parts with `material: None`,
-//! without a warning. MTL syntax: see [`super::mtl`].
+//! with a warning ([`load_within`]), as does each statement not read (`vp`, `cstype`, …),
+//! once per kind. `mtllib` paths are relative to the OBJ file's directory; where they
+//! may lead is the caller's policy (see `docs/scene-format.md`). MTL syntax: see
+//! [`super::mtl`].
 
 use super::error::MeshError;
 use super::{mtl, Mesh, NormalMode};
@@ -57,20 +60,26 @@ pub struct Checked {
     pub triangles: u64,
     /// Whether every face corner names a normal (`v//vn` or `v/vt/vn`).
     pub all_normals: bool,
+    /// Each statement this reader ignores, once, with the line of its first use.
+    pub ignored: Vec<(usize, String)>,
+    /// Each `usemtl` name, once, with the line of its first use.
+    pub usemtl: Vec<(usize, String)>,
 }
 
 /// Loads an OBJ file and its MTL materials: one [`ObjPart`] per object/group/material.
 pub fn load(path: &Path, options: &ObjOptions) -> Result<Vec<ObjPart>, MeshError> {
-    load_within(path, options, u64::MAX)
+    load_within(path, options, u64::MAX).map(|(parts, _)| parts)
 }
 
 /// As [`load`], refusing a file whose faces make more than `max_triangles` triangles
-/// once it is checked, before its meshes are built.
+/// once it is checked, before its meshes are built; also returns the warnings, each
+/// `FILE:LINE: message`: statements ignored (once per kind), `usemtl` names no MTL file
+/// defines, MTL files not found and statements the MTL reader ignores.
 pub fn load_within(
     path: &Path,
     options: &ObjOptions,
     max_triangles: u64,
-) -> Result<Vec<ObjPart>, MeshError> {
+) -> Result<(Vec<ObjPart>, Vec<String>), MeshError> {
     let error = |line, message| MeshError { file: path.to_path_buf(), line, message };
     let bytes = input::read(path, Kind::Obj).map_err(|e| error(None, e.message))?;
     let text = String::from_utf8_lossy(&bytes);
@@ -90,6 +99,7 @@ pub fn load_within(
     let directory = path.parent().unwrap_or(Path::new("")).to_path_buf();
     let materials = RefCell::new(Vec::new());
     let mtl_error = RefCell::new(None);
+    let warnings = RefCell::new(Vec::new());
     let load_options = tobj::LoadOptions {
         single_index: false,
         triangulate: false,
@@ -97,13 +107,15 @@ pub fn load_within(
         ignore_lines: true,
     };
     let loaded = tobj::load_obj_buf(&mut checked.text.as_bytes(), &load_options, |name| {
-        load_mtl(&directory.join(name), &materials, &mtl_error)
+        load_mtl(&directory.join(name), &materials, &mtl_error, &warnings)
     });
     if let Some(e) = mtl_error.into_inner() {
         return Err(e);
     }
     let (models, _) = loaded.map_err(|e| error(None, format!("OBJ parse error: {e}")))?;
     let materials = materials.into_inner();
+    let mut warnings = warnings.into_inner();
+    warnings.extend(obj_warnings(path, &checked, &materials));
     let use_given = options.normals == NormalMode::Auto && checked.all_normals;
     let mut parts = Vec::with_capacity(models.len());
     for model in models {
@@ -113,7 +125,24 @@ pub fn load_within(
             parts.push(ObjPart { name: model.name, mesh, material });
         }
     }
-    Ok(parts)
+    Ok((parts, warnings))
+}
+
+/// The warnings of the OBJ text itself: ignored statements and undefined `usemtl` names.
+fn obj_warnings(path: &Path, checked: &Checked, materials: &[Material]) -> Vec<String> {
+    let at = |line: &usize| format!("{}:{line}", path.display());
+    let ignored = checked.ignored.iter().map(|(line, key)| {
+        format!("{}: OBJ statement `{key}` is not read and is ignored (first use)", at(line))
+    });
+    let undefined =
+        checked.usemtl.iter().filter(|(_, name)| !materials.iter().any(|m| m.name == *name));
+    let undefined = undefined.map(|(line, name)| {
+        format!(
+            "{}: usemtl `{name}`: no MTL file defines it; its faces get the default material",
+            at(line)
+        )
+    });
+    ignored.chain(undefined).collect()
 }
 
 /// tobj's material loader: parses the MTL file at `path` into `materials` and hands tobj
@@ -123,14 +152,23 @@ fn load_mtl(
     path: &Path,
     materials: &RefCell<Vec<Material>>,
     error: &RefCell<Option<MeshError>>,
+    warnings: &RefCell<Vec<String>>,
 ) -> tobj::MTLLoadResult {
     let parsed = match input::read(path, Kind::Mtl) {
-        Err(e) if e.not_found => return Err(tobj::LoadError::OpenFileFailed),
+        Err(e) if e.not_found => {
+            let message = format!(
+                "{}: mtllib: MTL file not found; its materials are not used",
+                path.display()
+            );
+            warnings.borrow_mut().push(message);
+            return Err(tobj::LoadError::OpenFileFailed);
+        }
         Err(e) => Err(MeshError { file: e.file, line: None, message: e.message }),
-        Ok(bytes) => mtl::parse(path, &String::from_utf8_lossy(&bytes)),
+        Ok(bytes) => mtl::parse_with_warnings(path, &String::from_utf8_lossy(&bytes)),
     };
     match parsed {
-        Ok(parsed) => {
+        Ok((parsed, ignored)) => {
+            warnings.borrow_mut().extend(ignored);
             let names: String = parsed.iter().map(|m| format!("newmtl {}\n", m.name)).collect();
             materials.borrow_mut().extend(parsed);
             tobj::load_mtl_buf(&mut names.as_bytes())
@@ -200,11 +238,14 @@ pub fn check(text: &str) -> Result<Checked, (usize, String)> {
         faces: 0,
         triangles: 0,
         all_normals: true,
+        ignored: Vec::new(),
+        usemtl: Vec::new(),
     };
     for (index, raw) in text.lines().enumerate() {
         let content = raw.split('#').next().unwrap_or_default();
         let words: Vec<&str> = content.split_whitespace().collect();
         let keep = check_line(&words, &mut counts, &mut out).map_err(|m| (index + 1, m))?;
+        note(&words, index + 1, &mut out);
         match (keep, words.first()) {
             (false, _) => {}
             // Vertex colours are not used, and tobj rejects a file where only some `v` have them.
@@ -218,6 +259,22 @@ pub fn check(text: &str) -> Result<Checked, (usize, String)> {
         out.text.push('\n');
     }
     Ok(out)
+}
+
+/// The statements read (or, for `l` and `p`, dropped on purpose): any other is noted.
+const READ: [&str; 11] = ["v", "vt", "vn", "f", "l", "p", "o", "g", "s", "usemtl", "mtllib"];
+
+/// Notes the first use of an ignored statement and of each `usemtl` name.
+fn note(words: &[&str], line: usize, out: &mut Checked) {
+    let Some((&key, values)) = words.split_first() else { return };
+    let (list, name) = match key {
+        "usemtl" => (&mut out.usemtl, values.join(" ")),
+        _ if READ.contains(&key) => return,
+        _ => (&mut out.ignored, key.to_string()),
+    };
+    if !list.iter().any(|(_, n)| *n == name) {
+        list.push((line, name));
+    }
 }
 
 /// Checks one line's words; returns whether tobj should see the line (lines and points

@@ -9,6 +9,8 @@ use anyhow::{bail, Context, Result};
 use std::fs;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Mutex;
 
 /// An 8-bit image ready for a file: 1 channel (grey) or 3 (RGB), rows top to bottom.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -79,27 +81,70 @@ pub fn save(path: &Path, image: &Image8) -> Result<()> {
 }
 
 /// Writes through a temporary file beside `path`, renamed into place on success and
-/// removed on failure, so no half-written file is ever left at `path`.
+/// removed on failure, so no half-written file is ever left at `path`. The temporary
+/// file is named `.illum-PID-N.tmp` (short, so any legal output name works) and is
+/// registered while it exists, so that a signal ending the program removes it too
+/// ([`remove_temp_files`]). A `path` that already exists and is not a regular file (a
+/// device such as `/dev/null`, a FIFO) is written directly: it is never replaced.
 pub fn write_atomic(path: &Path, body: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()> {
+    if fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
+        let file = fs::OpenOptions::new().write(true).open(path);
+        let file = file.with_context(|| format!("{}: cannot open", path.display()))?;
+        return write_all(file, body).with_context(|| format!("{}: cannot write", path.display()));
+    }
     let tmp = temp_path(path);
-    let result = (|| {
-        let file =
-            fs::File::create(&tmp).with_context(|| format!("{}: cannot create", tmp.display()))?;
-        let mut w = BufWriter::new(file);
-        body(&mut w)?;
-        w.flush()?;
-        w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
-        fs::rename(&tmp, path).with_context(|| format!("{}: cannot write", path.display()))
-    })();
+    let file = fs::OpenOptions::new().write(true).create_new(true).open(&tmp);
+    let file = file.with_context(|| {
+        format!("{}: cannot create a temporary file beside it ({})", path.display(), tmp.display())
+    })?;
+    register(&tmp, true);
+    let result = write_all(file, body)
+        .with_context(|| format!("{}: cannot write", path.display()))
+        .and_then(|()| {
+            fs::rename(&tmp, path).with_context(|| format!("{}: cannot write", path.display()))
+        });
     if result.is_err() {
         let _ = fs::remove_file(&tmp);
     }
+    register(&tmp, false);
     result
 }
 
+/// Runs `body` on a buffered `file`, then flushes and syncs it.
+fn write_all(file: fs::File, body: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()> {
+    let mut w = BufWriter::new(file);
+    body(&mut w)?;
+    w.flush()?;
+    w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
+    Ok(())
+}
+
+/// The temporary files [`write_atomic`] has open.
+static TEMP_FILES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Adds `tmp` to (or removes it from) the registry of temporary files.
+fn register(tmp: &Path, add: bool) {
+    let mut files = TEMP_FILES.lock().unwrap_or_else(|e| e.into_inner());
+    files.retain(|f| f != tmp);
+    if add {
+        files.push(tmp.to_path_buf());
+    }
+}
+
+/// Removes every temporary file [`write_atomic`] is writing, for a program about to end
+/// on a signal (`SIGINT`, `SIGTERM`). Writes that go on afterwards fail and leave nothing.
+pub fn remove_temp_files() {
+    let files = TEMP_FILES.lock().unwrap_or_else(|e| e.into_inner());
+    for f in files.iter() {
+        let _ = fs::remove_file(f);
+    }
+}
+
+/// `.illum-PID-N.tmp` in `path`'s directory, `N` counting this process's files.
 fn temp_path(path: &Path) -> PathBuf {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    path.with_file_name(format!(".illum-{}-{n}.tmp", std::process::id()))
 }
 
 fn write_png(w: &mut dyn Write, image: &Image8) -> Result<()> {

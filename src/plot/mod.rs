@@ -24,7 +24,7 @@ pub mod spot;
 
 pub use draw::clip_runs;
 
-use anyhow::{bail, Context};
+use anyhow::bail;
 use std::path::Path;
 
 /// Bad plot parameters or an unreadable input image, with a message naming what is wrong.
@@ -194,7 +194,6 @@ impl Format {
 pub fn render(fig: &Figure, path: &Path, size: (u32, u32)) -> anyhow::Result<()> {
     let bytes = render_bytes(fig, Format::from_path(path)?, size)?;
     crate::output::write_atomic(path, |w| Ok(w.write_all(&bytes)?))
-        .with_context(|| format!("writing {}", path.display()))
 }
 
 /// The encoded image of `fig` in `format`.

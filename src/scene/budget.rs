@@ -36,6 +36,6 @@ pub fn check_shadow_budget(lights: &[Light]) -> Result<(), String> {
         "the shadow maps of the {casting} lights with shadows would take {total} texels \
          ({} MiB), more than the limit of {MAX_SHADOW_TEXELS}; lower `shadow_map_size` or \
          set `shadows = false` on some lights",
-        total * 4 >> 20
+        (total * 4) >> 20
     ))
 }

@@ -25,6 +25,10 @@ pub(crate) fn scene(ctx: &Ctx, file: SceneFile) -> Checked<Scene> {
     budget::check_shadow_budget(&lights).map_err(|m| ctx.error(&root.key("lights"), m))?;
     let mut materials = materials::materials(ctx, &root.key("materials"), &file.materials)?;
     let objects = objects::objects(ctx, &root.key("objects"), &file.objects, &mut materials)?;
+    if objects.is_empty() {
+        let message = "the scene has no objects: the image shows only the background";
+        ctx.warnings.borrow_mut().push(format!("{}: {message}", ctx.file.display()));
+    }
     let form = file.render.specular.unwrap_or_default();
     let mut illumination = Illumination { i_a, lights, form };
     let mut spectral = spectral::spectral(ctx, &file, &mut illumination, &mut materials)?;

@@ -25,6 +25,8 @@ pub(crate) struct Ctx<'a> {
     pub triangles: std::cell::Cell<u64>,
     /// Objects' meshes kept from earlier parses, if the caller keeps them.
     pub meshes: Option<&'a super::MeshCache>,
+    /// What loading noticed without refusing (ignored mesh-file statements, no objects).
+    pub warnings: std::cell::RefCell<Vec<String>>,
     tree: OnceCell<Option<Node>>,
 }
 
@@ -41,7 +43,8 @@ impl<'a> Ctx<'a> {
     ) -> Self {
         let (triangles, tree) = (std::cell::Cell::new(0), OnceCell::new());
         let max_triangles = options.max_triangles.min(super::MAX_TRIANGLES);
-        Ctx { text, file, format, max_triangles, triangles, meshes: options.meshes, tree }
+        let (meshes, warnings) = (options.meshes, Default::default());
+        Ctx { text, file, format, max_triangles, triangles, meshes, warnings, tree }
     }
 
     fn tree(&self) -> Option<&Node> {

@@ -95,12 +95,19 @@ impl Format {
 /// Reads and validates the scene file at `path` (TOML or JSON by its extension).
 /// Relative mesh paths resolve against the file's directory.
 pub fn load(path: &Path) -> Result<Scene, SceneError> {
+    load_with_warnings(path).map(|(scene, _)| scene)
+}
+
+/// As [`load`], also returning the warnings of loading, each naming its file (and line):
+/// statements of its mesh and MTL files that are ignored, `usemtl` names no MTL file
+/// defines, MTL files not found, a scene without objects.
+pub fn load_with_warnings(path: &Path) -> Result<(Scene, Vec<String>), SceneError> {
     let format = Format::from_path(path).ok_or_else(|| {
         SceneError::file(path, "unknown scene format: the file name must end in .toml or .json")
     })?;
     let text = crate::input::read_text(path, crate::input::Kind::Scene)
         .map_err(|e| SceneError { file: e.file, line: e.line, key: None, message: e.message })?;
-    parse(&text, path, format)
+    parse_with_warnings(&text, path, format, &Options::default())
 }
 
 /// Parses and validates scene `text` read from `origin` (named in errors; relative mesh
@@ -133,12 +140,23 @@ pub fn parse_with(
     format: Format,
     options: &Options,
 ) -> Result<Scene, SceneError> {
+    parse_with_warnings(text, origin, format, options).map(|(scene, _)| scene)
+}
+
+/// As [`parse_with`], also returning the warnings of [`load_with_warnings`].
+pub fn parse_with_warnings(
+    text: &str,
+    origin: &Path,
+    format: Format,
+    options: &Options,
+) -> Result<(Scene, Vec<String>), SceneError> {
     let ctx = check::Ctx::new(text, origin, format, options);
     let file: file::SceneFile = match format {
         Format::Toml => toml::from_str(text).map_err(|e| ctx.toml_error(&e))?,
         Format::Json => serde_json::from_str(text).map_err(|e| ctx.json_error(&e))?,
     };
-    build::scene(&ctx, file)
+    let scene = build::scene(&ctx, file)?;
+    Ok((scene, ctx.warnings.into_inner()))
 }
 
 /// The text of the embedded default scene, `scenes/default.toml`.

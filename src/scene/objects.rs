@@ -84,23 +84,24 @@ fn object(
         }
         None => None,
     };
+    // Built parts are moved into the objects; only a cache's shared ones are copied.
     let parts = match ctx.meshes {
         Some(cache) => {
             let key = format!("{}\n{}", ctx.file.display(), geometry_key(f));
-            cache.get_or(key, || placed_parts(ctx, path, f))?
+            std::sync::Arc::unwrap_or_clone(cache.get_or(key, || placed_parts(ctx, path, f))?)
         }
-        None => std::sync::Arc::new(placed_parts(ctx, path, f)?),
+        None => placed_parts(ctx, path, f)?,
     };
     let name = f.name.clone().unwrap_or_else(|| default_name(f));
     let several = parts.len() > 1;
     let mut objects = Vec::with_capacity(parts.len());
-    for (part, mesh, mtl) in parts.iter() {
+    for (part, mesh, mtl) in parts {
         let triangles = mesh.triangles.len() as u64;
         within_budget(ctx, path, triangles)?;
         ctx.triangles.set(ctx.triangles.get() + triangles);
         let material = match (material, mtl) {
             (Some(m), _) => m,
-            (None, Some(mtl)) => table.add(mtl.clone()),
+            (None, Some(mtl)) => table.add(mtl),
             (None, None) => table.fallback(),
         };
         let name = if several { format!("{name}/{part}") } else { name.clone() };
@@ -109,7 +110,7 @@ fn object(
             back_faces: f.back_faces,
             cast_shadows: f.cast_shadows.unwrap_or(true),
             receive_shadows: f.receive_shadows.unwrap_or(true),
-            ..Object::new(&name, mesh.clone(), material)
+            ..Object::new(&name, mesh, material)
         });
     }
     Ok(objects)
@@ -167,8 +168,9 @@ fn mesh_file(
     let key = path.key("mesh");
     let resolved = resolve(ctx.file, file);
     let left = ctx.max_triangles.saturating_sub(ctx.triangles.get());
-    let parts =
+    let (parts, warnings) =
         obj::load_within(&resolved, &options, left).map_err(|e| ctx.error(&key, e.to_string()))?;
+    ctx.warnings.borrow_mut().extend(warnings);
     if parts.is_empty() {
         return Err(ctx.error(&key, format!("{}: no faces", resolved.display())));
     }
