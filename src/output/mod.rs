@@ -93,11 +93,9 @@ pub fn write_atomic(path: &Path, body: impl FnOnce(&mut dyn Write) -> Result<()>
         return write_all(file, body).with_context(|| format!("{}: cannot write", path.display()));
     }
     let tmp = temp_path(path);
-    let file = fs::OpenOptions::new().write(true).create_new(true).open(&tmp);
-    let file = file.with_context(|| {
+    let file = create_registered(&tmp).with_context(|| {
         format!("{}: cannot create a temporary file beside it ({})", path.display(), tmp.display())
     })?;
-    register(&tmp, true);
     let result = write_all(file, body)
         .with_context(|| format!("{}: cannot write", path.display()))
         .and_then(|()| {
@@ -106,7 +104,7 @@ pub fn write_atomic(path: &Path, body: impl FnOnce(&mut dyn Write) -> Result<()>
     if result.is_err() {
         let _ = fs::remove_file(&tmp);
     }
-    register(&tmp, false);
+    unregister(&tmp);
     result
 }
 
@@ -122,13 +120,19 @@ fn write_all(file: fs::File, body: impl FnOnce(&mut dyn Write) -> Result<()>) ->
 /// The temporary files [`write_atomic`] has open.
 static TEMP_FILES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
-/// Adds `tmp` to (or removes it from) the registry of temporary files.
-fn register(tmp: &Path, add: bool) {
+/// Creates `tmp` and registers it, under the registry's lock: a signal taken meanwhile
+/// ([`remove_temp_files`]) waits, then finds it.
+fn create_registered(tmp: &Path) -> std::io::Result<fs::File> {
+    let mut files = TEMP_FILES.lock().unwrap_or_else(|e| e.into_inner());
+    let file = fs::OpenOptions::new().write(true).create_new(true).open(tmp)?;
+    files.push(tmp.to_path_buf());
+    Ok(file)
+}
+
+/// Removes `tmp` from the registry of temporary files.
+fn unregister(tmp: &Path) {
     let mut files = TEMP_FILES.lock().unwrap_or_else(|e| e.into_inner());
     files.retain(|f| f != tmp);
-    if add {
-        files.push(tmp.to_path_buf());
-    }
 }
 
 /// Removes every temporary file [`write_atomic`] is writing, for a program about to end

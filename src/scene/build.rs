@@ -68,11 +68,12 @@ fn camera(ctx: &Ctx, path: &KeyPath, f: &CameraFile) -> Checked<Camera> {
     let eye = point("eye", f.eye, d.eye)?;
     let target = point("target", f.target, d.target)?;
     let up = point("up", f.up, d.up)?;
-    let view = target - eye;
-    if view.length() <= 1e-6 * eye.length().max(1.0) {
+    // In f64: a squared length of f32 coordinates near 1e20 overflows f32.
+    let view = target.as_dvec3() - eye.as_dvec3();
+    if view.length() <= 1e-6 * eye.as_dvec3().length().max(1.0) {
         return Err(ctx.error(&path.key("target"), "must differ from eye"));
     }
-    if view.normalize().cross(up.normalize_or_zero()).length() < 1e-4 {
+    if view.normalize().cross(up.as_dvec3().normalize_or_zero()).length() < 1e-4 {
         let message = "must not be zero or parallel to the view direction (target - eye)";
         return Err(ctx.error(&path.key("up"), message));
     }

@@ -23,8 +23,10 @@ pub struct Camera {
 impl Camera {
     /// gluLookAt: world → eye space, the eye at the origin looking down −z.
     pub fn view(&self) -> Mat4 {
-        let f = (self.target - self.eye).normalize();
-        let s = f.cross(self.up).normalize();
+        // The directions in f64: |target − eye|² overflows f32 for coordinates past ~1e19.
+        let f = (self.target.as_dvec3() - self.eye.as_dvec3()).normalize();
+        let s = f.cross(self.up.as_dvec3()).normalize();
+        let (f, s) = (f.as_vec3(), s.as_vec3());
         let u = s.cross(f);
         Mat4::from_cols(
             Vec4::new(s.x, u.x, -f.x, 0.0),

@@ -86,6 +86,7 @@ impl<'a> Ctx<'a> {
     }
 
     fn serde_error(&self, offset: Option<usize>, message: &str) -> SceneError {
+        let message = &plain_words(message, self.format);
         let file = self.file.to_path_buf();
         let Some(offset) = offset else {
             return SceneError { file, line: None, key: None, message: message.to_string() };
@@ -181,6 +182,42 @@ impl<'a> Ctx<'a> {
         }
         Ok(Rgb::from_array(v))
     }
+}
+
+/// A serde message in the scene format's words: no Rust type names (`struct ImageFile`,
+/// `f32`, `i128`, `sequence`), but tables or objects, arrays and numbers.
+fn plain_words(message: &str, format: Format) -> String {
+    let table = match format {
+        Format::Toml => "a table",
+        Format::Json => "an object",
+    };
+    let mut out = message.to_string();
+    // `expected struct XFile` (with N elements): a section or entry, a table of keys.
+    while let Some(at) = out.find("struct ") {
+        let name_end =
+            out[at + 7..].find(|c: char| !c.is_alphanumeric()).map_or(out.len(), |e| at + 7 + e);
+        let end = match out[name_end..].strip_prefix(" with ") {
+            Some(rest) => rest.find("elements").map_or(name_end, |e| name_end + 6 + e + 8),
+            None => name_end,
+        };
+        out.replace_range(at..end, &format!("{table} of keys"));
+    }
+    for (from, to) in [
+        (" as i128", ""),
+        (" as u128", ""),
+        ("expected u32", "expected a whole number from 0 to 4294967295"),
+        ("expected u8", "expected a whole number from 0 to 255"),
+        ("expected f32", "expected a number"),
+        ("expected f64", "expected a number"),
+        ("invalid type: sequence", "invalid type: array"),
+        ("expected a sequence", "expected an array"),
+    ] {
+        out = out.replace(from, to);
+    }
+    out.replace(
+        "invalid type: map",
+        &format!("invalid type: {}", &table[table.find(' ').unwrap_or(0) + 1..]),
+    )
 }
 
 /// The name in backquotes right after `prefix` at the start of `message`.

@@ -9,6 +9,7 @@ mod display_units;
 mod fast_surface;
 mod gallery_scenes;
 mod golden;
+mod hostile;
 mod inspect;
 mod jet;
 mod layering;

@@ -85,7 +85,7 @@ fn toml_tables_implied_by_dotted_keys_are_located() {
     // A dotted key where a value, not a table, belongs.
     let (line, key, message) = toml("[camera]\neye.x = 1\n");
     assert_eq!((line, key), at(2, "camera.eye"));
-    assert!(message.starts_with("invalid type: map"), "{message}");
+    assert!(message.starts_with("invalid type: table"), "{message}");
 }
 
 #[test]
@@ -202,5 +202,5 @@ fn json_nested_too_deep_is_not_located() {
     let deep = "[".repeat(100_000) + &"]".repeat(100_000);
     let (line, key, message) = json(&deep);
     assert_eq!((line, key), (Some(1), None));
-    assert!(message.starts_with("invalid type: sequence"), "{message}");
+    assert!(message.starts_with("invalid type: array"), "{message}");
 }
