@@ -5,8 +5,8 @@
 //! unparsed strings, and keeps no line numbers for error messages. `tobj` still resolves
 //! `usemtl` names (see [`super::obj`]).
 //!
-//! Keys read (others, such as texture maps, are ignored with a warning, once per key), with the defaults of
-//! tinyobjloader where a key is absent:
+//! Keys read (others, such as texture maps, are ignored with a warning, once per key),
+//! with the defaults of tinyobjloader where a key is absent:
 //!
 //! | key | meaning | maps to | default | valid |
 //! |---|---|---|---|---|

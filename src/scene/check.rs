@@ -80,9 +80,35 @@ impl<'a> Ctx<'a> {
         // serde_json's (1-based) column is that of the last character read: inside the
         // offending value, or at the `}` of an object missing a key.
         let offset = (e.line() > 0).then(|| locate::offset_of(self.text, e.line(), e.column()));
+        // A value refused by its first character (`[` where a number belongs) is reported
+        // before it, at the `:` or a blank: the key is that of the value that follows.
+        let offset = offset.map(|o| {
+            let rest = &self.text[o..];
+            o + rest.len() - rest.trim_start_matches(|c: char| c == ':' || c.is_whitespace()).len()
+        });
         let text = e.to_string();
         let message = text.rfind(" at line ").map_or(text.as_str(), |i| &text[..i]);
         self.serde_error(offset, message)
+    }
+
+    /// A JSON scene whose top level is not an object, in words (serde would read an
+    /// array's elements as the sections and report the first one).
+    pub fn json_top_level(&self) -> Checked<()> {
+        let rest = self.text.trim_start_matches(|c: char| c.is_whitespace() || c == '\u{feff}');
+        let what = match rest.chars().next() {
+            Some('{') => return Ok(()),
+            None => "nothing",
+            Some('[') => "an array",
+            Some('"') => "a string",
+            Some(_) => "a value",
+        };
+        let offset = self.text.len() - rest.len();
+        let line = Some(locate::line_at(self.text, offset));
+        let message = format!(
+            "invalid type: {what}, expected an object of sections, as {{\"image\": {{…}}, \
+             \"objects\": […]}}"
+        );
+        Err(SceneError { file: self.file.to_path_buf(), line, key: None, message })
     }
 
     fn serde_error(&self, offset: Option<usize>, message: &str) -> SceneError {
@@ -191,16 +217,12 @@ fn plain_words(message: &str, format: Format) -> String {
         Format::Toml => "a table",
         Format::Json => "an object",
     };
-    let mut out = message.to_string();
-    // `expected struct XFile` (with N elements): a section or entry, a table of keys.
-    while let Some(at) = out.find("struct ") {
-        let name_end =
-            out[at + 7..].find(|c: char| !c.is_alphanumeric()).map_or(out.len(), |e| at + 7 + e);
-        let end = match out[name_end..].strip_prefix(" with ") {
-            Some(rest) => rest.find("elements").map_or(name_end, |e| name_end + 6 + e + 8),
-            None => name_end,
-        };
-        out.replace_range(at..end, &format!("{table} of keys"));
+    let mut out = drop_struct_names(message, table);
+    // serde reads a struct from an array too, and then complains of its length.
+    if out.starts_with("invalid length") && out.ends_with("of keys") {
+        if let Some(at) = out.find(", expected") {
+            out.replace_range(..at, "invalid type: array");
+        }
     }
     for (from, to) in [
         (" as i128", ""),
@@ -218,6 +240,24 @@ fn plain_words(message: &str, format: Format) -> String {
         "invalid type: map",
         &format!("invalid type: {}", &table[table.find(' ').unwrap_or(0) + 1..]),
     )
+}
+
+/// `expected struct XFile` (or `… with N elements`) as `expected a table of keys`.
+fn drop_struct_names(message: &str, table: &str) -> String {
+    let mut out = message.to_string();
+    let mut from = 0;
+    while let Some(found) = out[from..].find("expected struct ") {
+        let at = from + found + "expected ".len();
+        let name = &out[at + "struct ".len()..];
+        let mut end =
+            at + "struct ".len() + name.find(|c: char| !c.is_alphanumeric()).unwrap_or(name.len());
+        if let Some(rest) = out[end..].strip_prefix(" with ") {
+            end += rest.find("elements").map_or(0, |e| " with ".len() + e + "elements".len());
+        }
+        out.replace_range(at..end, &format!("{table} of keys"));
+        from = at;
+    }
+    out
 }
 
 /// The name in backquotes right after `prefix` at the start of `message`.

@@ -153,7 +153,10 @@ pub fn parse_with_warnings(
     let ctx = check::Ctx::new(text, origin, format, options);
     let file: file::SceneFile = match format {
         Format::Toml => toml::from_str(text).map_err(|e| ctx.toml_error(&e))?,
-        Format::Json => serde_json::from_str(text).map_err(|e| ctx.json_error(&e))?,
+        Format::Json => {
+            ctx.json_top_level()?;
+            serde_json::from_str(text).map_err(|e| ctx.json_error(&e))?
+        }
     };
     let scene = build::scene(&ctx, file)?;
     Ok((scene, ctx.warnings.into_inner()))

@@ -62,7 +62,8 @@ pub enum InvalidScene {
 
 impl Scene {
     /// Checks the image size, the `[render]` and `[trace]` settings, every light's shadow
-    /// settings and all their maps' texels, the display stage's output size, every material's values, every object's references and the spectra.
+    /// settings and all their maps' texels together, the display stage's output size,
+    /// every material's values, every object's references and the spectra.
     pub fn validate(&self) -> Result<(), InvalidScene> {
         check_size(self.image.width, self.image.height).map_err(InvalidScene::Image)?;
         let setting = |section| move |error| InvalidScene::Setting { section, error };

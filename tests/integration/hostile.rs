@@ -101,9 +101,11 @@ fn unreadable_mesh_and_mtl_files_are_refused_naming_them() {
 #[test]
 fn totals_over_the_limits_are_refused_before_any_work() {
     let dir = test_dir("totals");
-    let lights: String = (0..3)
-        .map(|i| format!("[[lights]]\ntype = \"point\"\nposition = [{i}, 3, 0]\nshadows = true\nshadow_map_size = 8192\n"))
-        .collect();
+    let light = |i| {
+        format!("[[lights]]\ntype = \"point\"\nposition = [{i}, 3, 0]\nshadows = true\n")
+            + "shadow_map_size = 8192\n"
+    };
+    let lights: String = (0..3).map(light).collect();
     write(&dir, "lights.toml", &format!("{SMALL}{lights}{CUBE}"));
     let halftone =
         "[image]\nwidth = 4000\nheight = 3000\n[display]\nmethod = \"halftone\"\n\npattern = 4\n";
@@ -175,12 +177,14 @@ fn messages_name_the_key_in_the_formats_words() {
     write(&dir, "array.json", "[1, 2]\n");
     write(&dir, "image.json", "{\"image\": [1]}\n");
     write(&dir, "far.toml", &format!("{SMALL}[camera]\neye = [0, 0, 1e20]\n{CUBE}"));
-    let keep = ["wide.toml", "array.json", "image.json", "far.toml"];
+    write(&dir, "fov.json", "{\"camera\": {\"fov_y\": [1]}}\n");
+    let keep = ["wide.toml", "array.json", "image.json", "far.toml", "fov.json"];
     let rust = ["i128", "u32", "f32", "struct", "File"];
-    let cases: [(&str, &str); 3] = [
+    let cases: [(&str, &str); 4] = [
         ("wide.toml", "wide.toml:2: image.width: "),
-        ("array.json", "array.json:1: "),
-        ("image.json", "image.json:1: image: "),
+        ("array.json", "array.json:1: invalid type: an array, expected an object of sections"),
+        ("image.json", "image.json:1: image: invalid type: array"),
+        ("fov.json", "fov.json:1: camera.fov_y: invalid type: array, expected a number"),
     ];
     for (scene, named) in cases {
         let stderr = refused(&dir, &["render", scene, "-o", "o.png"], 2, &[named], &keep);

@@ -202,5 +202,5 @@ fn json_nested_too_deep_is_not_located() {
     let deep = "[".repeat(100_000) + &"]".repeat(100_000);
     let (line, key, message) = json(&deep);
     assert_eq!((line, key), (Some(1), None));
-    assert!(message.starts_with("invalid type: array"), "{message}");
+    assert!(message.starts_with("invalid type: an array"), "{message}");
 }
