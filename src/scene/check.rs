@@ -27,6 +27,8 @@ pub(crate) struct Ctx<'a> {
     pub meshes: Option<&'a super::MeshCache>,
     /// What loading noticed without refusing (ignored mesh-file statements, no objects).
     pub warnings: std::cell::RefCell<Vec<String>>,
+    /// Small primitives' meshes built so far, before their objects' transforms.
+    pub shapes: std::cell::RefCell<Vec<(super::objects::Shape, crate::mesh::Mesh)>>,
     tree: OnceCell<Option<Node>>,
 }
 
@@ -44,7 +46,8 @@ impl<'a> Ctx<'a> {
         let (triangles, tree) = (std::cell::Cell::new(0), OnceCell::new());
         let max_triangles = options.max_triangles.min(super::MAX_TRIANGLES);
         let (meshes, warnings) = (options.meshes, Default::default());
-        Ctx { text, file, format, max_triangles, triangles, meshes, warnings, tree }
+        let shapes = Default::default();
+        Ctx { text, file, format, max_triangles, triangles, meshes, warnings, shapes, tree }
     }
 
     fn tree(&self) -> Option<&Node> {

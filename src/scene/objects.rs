@@ -262,8 +262,64 @@ fn kind_name(kind: PrimitiveKind) -> &'static str {
 /// The most triangles a primitive may have (about 1 GB of mesh).
 pub(super) const MAX_PRIMITIVE_TRIANGLES: u64 = 20_000_000;
 
-/// A primitive's mesh from its parameters, each checked against its range.
+/// A primitive's mesh from its parameters, each checked against its range. Meshes of
+/// small primitives are kept for the rest of the parse ([`Ctx::shapes`]): a scene of many
+/// equal shapes builds each once.
 fn primitive(ctx: &Ctx, path: &KeyPath, f: &ObjectFile, kind: PrimitiveKind) -> Checked<Mesh> {
+    let shape = shape(ctx, path, f, kind)?;
+    let mut kept = ctx.shapes.borrow_mut();
+    if let Some((_, mesh)) = kept.iter().find(|(s, _)| *s == shape) {
+        return Ok(mesh.clone());
+    }
+    let mesh = shape.build();
+    if kept.len() < MAX_KEPT_SHAPES && mesh.triangles.len() <= MAX_KEPT_TRIANGLES {
+        kept.push((shape, mesh.clone()));
+    }
+    Ok(mesh)
+}
+
+/// The most primitive meshes one parse keeps, and the most triangles each may have.
+const MAX_KEPT_SHAPES: usize = 16;
+const MAX_KEPT_TRIANGLES: usize = 100_000;
+
+/// A primitive with its parameters checked.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Shape {
+    /// `"sphere"` and its parameters.
+    Sphere { segments: u32, rings: u32 },
+    /// `"icosphere"` and its parameters.
+    Icosphere { subdivisions: u32 },
+    /// `"cube"`, which has none.
+    Cube,
+    /// `"plane"` and its parameters.
+    Plane { subdivisions: u32 },
+    /// `"cylinder"` and its parameters.
+    Cylinder { segments: u32, capped: bool },
+    /// `"torus"` and its parameters.
+    Torus { major: f32, minor: f32, segments: u32, sides: u32 },
+    /// `"teapot"` and its parameters.
+    Teapot { level: u32 },
+}
+
+impl Shape {
+    /// Its mesh, before the object's transform.
+    fn build(self) -> Mesh {
+        match self {
+            Shape::Sphere { segments, rings } => primitives::uv_sphere(segments, rings),
+            Shape::Icosphere { subdivisions } => primitives::icosphere(subdivisions),
+            Shape::Cube => primitives::cube(),
+            Shape::Plane { subdivisions } => primitives::plane(subdivisions),
+            Shape::Cylinder { segments, capped } => primitives::cylinder(segments, capped),
+            Shape::Torus { major, minor, segments, sides } => {
+                primitives::torus(major, minor, segments, sides)
+            }
+            Shape::Teapot { level } => teapot::teapot(level),
+        }
+    }
+}
+
+/// The primitive's parameters, each checked against its range.
+fn shape(ctx: &Ctx, path: &KeyPath, f: &ObjectFile, kind: PrimitiveKind) -> Checked<Shape> {
     reject_parameters(ctx, path, f, Some(kind))?;
     let int = |key: &str, v: Option<u32>, default: u32, range| {
         ctx.int_within(&path.key(key), v.unwrap_or(default), range)
@@ -273,21 +329,21 @@ fn primitive(ctx: &Ctx, path: &KeyPath, f: &ObjectFile, kind: PrimitiveKind) -> 
             let segments = int("segments", f.segments, 64, 3..=MAX_SEGMENTS)?;
             let rings = int("rings", f.rings, 32, 2..=MAX_SEGMENTS)?;
             check_triangles(ctx, path, 2 * segments as u64 * rings as u64)?;
-            primitives::uv_sphere(segments, rings)
+            Shape::Sphere { segments, rings }
         }
         PrimitiveKind::Icosphere => {
             let subdivisions = int("subdivisions", f.subdivisions, 3, 0..=MAX_ICO_SUBDIVISIONS)?;
-            primitives::icosphere(subdivisions)
+            Shape::Icosphere { subdivisions }
         }
-        PrimitiveKind::Cube => primitives::cube(),
+        PrimitiveKind::Cube => Shape::Cube,
         PrimitiveKind::Plane => {
             let subdivisions = int("subdivisions", f.subdivisions, 1, 1..=MAX_SEGMENTS)?;
             check_triangles(ctx, path, 2 * subdivisions as u64 * subdivisions as u64)?;
-            primitives::plane(subdivisions)
+            Shape::Plane { subdivisions }
         }
         PrimitiveKind::Cylinder => {
             let segments = int("segments", f.segments, 64, 3..=MAX_SEGMENTS)?;
-            primitives::cylinder(segments, f.capped.unwrap_or(true))
+            Shape::Cylinder { segments, capped: f.capped.unwrap_or(true) }
         }
         PrimitiveKind::Torus => {
             let positive = |key: &str, v: Option<f32>, default: f32| {
@@ -298,9 +354,11 @@ fn primitive(ctx: &Ctx, path: &KeyPath, f: &ObjectFile, kind: PrimitiveKind) -> 
             let segments = int("segments", f.segments, 64, 3..=MAX_SEGMENTS)?;
             let sides = int("sides", f.sides, 32, 3..=MAX_SEGMENTS)?;
             check_triangles(ctx, path, 2 * segments as u64 * sides as u64)?;
-            primitives::torus(major, minor, segments, sides)
+            Shape::Torus { major, minor, segments, sides }
         }
-        PrimitiveKind::Teapot => teapot::teapot(int("level", f.level, 8, 1..=teapot::MAX_LEVEL)?),
+        PrimitiveKind::Teapot => {
+            Shape::Teapot { level: int("level", f.level, 8, 1..=teapot::MAX_LEVEL)? }
+        }
     })
 }
 
