@@ -230,6 +230,10 @@ struct Counts {
     vn: usize,
 }
 
+/// The most corners one face may have (and values one line may hold): ear clipping a
+/// large concave polygon takes time quadratic in its corners.
+pub const MAX_FACE_CORNERS: usize = 65_536;
+
 /// Checks an OBJ text line by line; the error is `(1-based line, message)`.
 pub fn check(text: &str) -> Result<Checked, (usize, String)> {
     let mut counts = Counts::default();
@@ -243,7 +247,13 @@ pub fn check(text: &str) -> Result<Checked, (usize, String)> {
     };
     for (index, raw) in text.lines().enumerate() {
         let content = raw.split('#').next().unwrap_or_default();
-        let words: Vec<&str> = content.split_whitespace().collect();
+        let words: Vec<&str> = content.split_whitespace().take(MAX_FACE_CORNERS + 2).collect();
+        if words.len() > MAX_FACE_CORNERS + 1 {
+            let message = format!(
+                "more than {MAX_FACE_CORNERS} values on one line (the limit of a face's corners)"
+            );
+            return Err((index + 1, message));
+        }
         let keep = check_line(&words, &mut counts, &mut out).map_err(|m| (index + 1, m))?;
         note(&words, index + 1, &mut out);
         match (keep, words.first()) {

@@ -135,6 +135,16 @@ fn an_obj_beyond_the_triangle_budget_is_refused_before_its_meshes() {
 }
 
 #[test]
+fn a_face_of_too_many_corners_is_refused_naming_its_line() {
+    let dir = test_dir("long_face");
+    let corners: String = (0..70_000).map(|i| format!(" {}", i % 3 + 1)).collect();
+    write(&dir, "long.obj", &format!("v 0 0 0\nv 1 0 0\nv 0 1 0\nf{corners}\n"));
+    write(&dir, "s.toml", &format!("{SMALL}[[objects]]\nmesh = \"long.obj\"\n"));
+    let named = ["s.toml:5: objects[0].mesh: ", "long.obj:4: more than 65536 values"];
+    refused(&dir, &["render", "s.toml", "-o", "o.png"], 2, &named, &["long.obj", "s.toml"]);
+}
+
+#[test]
 fn plot_and_level_counts_and_sizes_are_bad_input() {
     let dir = test_dir("plots");
     let many: Vec<String> = (0..33).map(|i| i.to_string()).collect();
