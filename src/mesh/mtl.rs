@@ -101,13 +101,7 @@ pub fn parse_with_warnings(
         set(entry, key, &values).map_err(|m| error(format!("{key}: {m}")))?;
     }
     materials.extend(current.take().map(|e| to_material(&e)));
-    let warnings = ignored.iter().map(|(line, key)| {
-        format!(
-            "{}:{line}: MTL statement `{key}` is not read and is ignored (first use)",
-            file.display()
-        )
-    });
-    Ok((materials, warnings.collect()))
+    Ok((materials, super::error::ignored_statements(file, "MTL", &ignored)))
 }
 
 /// Whether `key` is one this module reads.

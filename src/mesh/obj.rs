@@ -131,9 +131,9 @@ pub fn load_within(
 /// The warnings of the OBJ text itself: ignored statements and undefined `usemtl` names.
 fn obj_warnings(path: &Path, checked: &Checked, materials: &[Material]) -> Vec<String> {
     let at = |line: &usize| format!("{}:{line}", path.display());
-    let ignored = checked.ignored.iter().map(|(line, key)| {
-        format!("{}: OBJ statement `{key}` is not read and is ignored (first use)", at(line))
-    });
+    let ignored: Vec<(usize, &str)> =
+        checked.ignored.iter().map(|(line, key)| (*line, key.as_str())).collect();
+    let ignored = super::error::ignored_statements(path, "OBJ", &ignored);
     let undefined =
         checked.usemtl.iter().filter(|(_, name)| !materials.iter().any(|m| m.name == *name));
     let undefined = undefined.map(|(line, name)| {
@@ -142,7 +142,7 @@ fn obj_warnings(path: &Path, checked: &Checked, materials: &[Material]) -> Vec<S
             at(line)
         )
     });
-    ignored.chain(undefined).collect()
+    ignored.into_iter().chain(undefined).collect()
 }
 
 /// tobj's material loader: parses the MTL file at `path` into `materials` and hands tobj

@@ -231,6 +231,17 @@ fn an_empty_scene_and_ignored_mesh_statements_warn_once_with_file_and_line() {
         assert_eq!(stderr.matches(warning).count(), 1, "{warning}: {stderr}");
     }
     assert!(!stderr.contains("`red`"), "red is defined: {stderr}");
+    // A file that is no MTL at all: a few warnings, not one per line.
+    let passwd: String = (0..20).map(|i| format!("user{i}:x:{i}:{i}::/home:/bin/sh\n")).collect();
+    write(&dir, "passwd", &passwd);
+    write(&dir, "p.obj", "mtllib passwd\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    write(&dir, "p.toml", &format!("{SMALL}[[objects]]\nmesh = \"p.obj\"\n"));
+    let output = illum(&dir, &["render", "p.toml", "-o", "p.png"]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "{stderr}");
+    assert_eq!(stderr.matches("warning: ").count(), 9, "{stderr}");
+    assert!(stderr.contains("passwd:1: MTL statement `user0:x:0:0::/home:/bin/sh`"), "{stderr}");
+    assert!(stderr.contains("passwd: 12 more kinds of MTL statement"), "{stderr}");
 }
 
 #[test]
