@@ -90,13 +90,14 @@ pub fn write_atomic(path: &Path, body: impl FnOnce(&mut dyn Write) -> Result<()>
     if fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
         let file = fs::OpenOptions::new().write(true).open(path);
         let file = file.with_context(|| format!("{}: cannot open", path.display()))?;
-        return write_all(file, body).with_context(|| format!("{}: cannot write", path.display()));
+        let result = write_all(file, body, false);
+        return result.with_context(|| format!("{}: cannot write", path.display()));
     }
     let tmp = temp_path(path);
     let file = create_registered(&tmp).with_context(|| {
         format!("{}: cannot create a temporary file beside it ({})", path.display(), tmp.display())
     })?;
-    let result = write_all(file, body)
+    let result = write_all(file, body, true)
         .with_context(|| format!("{}: cannot write", path.display()))
         .and_then(|()| {
             fs::rename(&tmp, path).with_context(|| format!("{}: cannot write", path.display()))
@@ -108,12 +109,20 @@ pub fn write_atomic(path: &Path, body: impl FnOnce(&mut dyn Write) -> Result<()>
     result
 }
 
-/// Runs `body` on a buffered `file`, then flushes and syncs it.
-fn write_all(file: fs::File, body: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()> {
+/// Runs `body` on a buffered `file`, then flushes it, and with `sync` syncs it to disk
+/// (a device or a FIFO cannot be synced).
+fn write_all(
+    file: fs::File,
+    body: impl FnOnce(&mut dyn Write) -> Result<()>,
+    sync: bool,
+) -> Result<()> {
     let mut w = BufWriter::new(file);
     body(&mut w)?;
     w.flush()?;
-    w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
+    let file = w.into_inner().map_err(|e| e.into_error())?;
+    if sync {
+        file.sync_all()?;
+    }
     Ok(())
 }
 

@@ -251,6 +251,12 @@ fn write_failures_exit_1_naming_the_file_and_leave_nothing() {
     let named = ["full.png: cannot write: No space left on device"];
     refused(&dir, &["render", "--size", "16x12", "-o", "full.png"], 1, &named, &["full.png"]);
     assert!(std::fs::symlink_metadata(dir.join("full.png")).unwrap().is_symlink());
+    // A device is written, not replaced: /dev/null takes the image and stays a device.
+    std::os::unix::fs::symlink("/dev/null", dir.join("null.png")).unwrap();
+    let output = illum(&dir, &["render", "--size", "16x12", "-o", "null.png"]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert!(std::fs::symlink_metadata(dir.join("null.png")).unwrap().is_symlink());
+    std::fs::remove_file(dir.join("null.png")).unwrap();
     // A file-size limit (SIGXFSZ is ignored: the write fails instead of killing illum).
     let illum = env!("CARGO_BIN_EXE_illum");
     let script = format!("ulimit -f 1; exec {illum} render --size 256x256 -o big.png");
