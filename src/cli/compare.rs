@@ -87,10 +87,13 @@ fn grid_size(args: &CompareArgs, (w, h): (u32, u32), cols: u32) -> Result<(u32, 
         Some((sw, sh)) => format!("--size {sw}x{sh}"),
         None => "the scene's [image] size".to_string(),
     };
-    let layout = if cols == 4 { "four cells in a row" } else { "a 2x2 grid of cells" };
+    let (layout, or) = match cols {
+        4 => ("four cells in a row", " (or use --layout grid)"),
+        _ => ("a 2x2 grid of cells", ""),
+    };
     Err(super::BadInput(format!(
         "{given}: {layout} with their labels make a {gw}x{gh} image, more than the limit of \
-         {} pixels a side and {} in all; lower the size (or use --layout grid)",
+         {} pixels a side and {} in all; lower the size{or}",
         illum::scene::MAX_DIMENSION,
         illum::scene::MAX_PIXELS
     ))
