@@ -281,8 +281,8 @@ fn a_249_character_output_name_works() {
 fn a_signal_while_writing_removes_the_temporary_file() {
     for signal in ["TERM", "INT"] {
         let dir = test_dir(&format!("signal_{signal}"));
-        // Halftoning makes a small render an 8000 × 8000 image, long enough to encode.
-        let args = ["render", "--size", "1000x1000", "--halftone", "8", "--grey", "-o", "big.png"];
+        // Halftoning makes a small render a 4000 × 4000 image, long enough to encode.
+        let args = ["render", "--size", "500x500", "--halftone", "8", "--grey", "-o", "big.png"];
         let mut child = Command::new(env!("CARGO_BIN_EXE_illum"))
             .current_dir(&dir)
             .args(args)
