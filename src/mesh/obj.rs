@@ -17,10 +17,14 @@
 //! every face corner names one; otherwise the normals are averaged.
 //!
 //! A missing MTL file (or an undefined `usemtl` name) gives parts with `material: None`,
-//! without a warning. MTL syntax: see [`super::mtl`].
+//! with a warning ([`load_within`]), as does each statement not read (`vp`, `cstype`, …),
+//! once per kind. `mtllib` paths are relative to the OBJ file's directory; where they
+//! may lead is the caller's policy (see `docs/scene-format.md`). MTL syntax: see
+//! [`super::mtl`].
 
 use super::error::MeshError;
 use super::{mtl, Mesh, NormalMode};
+use crate::input::{self, Kind};
 use crate::lighting::Material;
 use std::cell::RefCell;
 use std::path::Path;
@@ -52,23 +56,50 @@ pub struct Checked {
     pub text: String,
     /// Number of faces.
     pub faces: usize,
+    /// Number of triangles the faces split into (a face of `k` corners makes `k − 2`).
+    pub triangles: u64,
     /// Whether every face corner names a normal (`v//vn` or `v/vt/vn`).
     pub all_normals: bool,
+    /// Each statement this reader ignores, once, with the line of its first use.
+    pub ignored: Vec<(usize, String)>,
+    /// Each `usemtl` name, once, with the line of its first use.
+    pub usemtl: Vec<(usize, String)>,
 }
 
 /// Loads an OBJ file and its MTL materials: one [`ObjPart`] per object/group/material.
 pub fn load(path: &Path, options: &ObjOptions) -> Result<Vec<ObjPart>, MeshError> {
+    load_within(path, options, u64::MAX).map(|(parts, _)| parts)
+}
+
+/// As [`load`], refusing a file whose faces make more than `max_triangles` triangles
+/// once it is checked, before its meshes are built; also returns the warnings, each
+/// `FILE:LINE: message`: statements ignored (once per kind), `usemtl` names no MTL file
+/// defines, MTL files not found and statements the MTL reader ignores.
+pub fn load_within(
+    path: &Path,
+    options: &ObjOptions,
+    max_triangles: u64,
+) -> Result<(Vec<ObjPart>, Vec<String>), MeshError> {
     let error = |line, message| MeshError { file: path.to_path_buf(), line, message };
-    let bytes = std::fs::read(path).map_err(|e| error(None, format!("cannot read: {e}")))?;
+    let bytes = input::read(path, Kind::Obj).map_err(|e| error(None, e.message))?;
     let text = String::from_utf8_lossy(&bytes);
     let text = text.strip_prefix('\u{feff}').unwrap_or(&text); // a UTF-8 byte-order mark
     let checked = check(text).map_err(|(l, m)| error(Some(l), m))?;
     if checked.faces == 0 {
         return Err(error(None, "the file has no faces".into()));
     }
+    if checked.triangles > max_triangles {
+        let message = format!(
+            "its faces make {} triangles, more than the {max_triangles} left within the \
+             scene's limit; use a smaller mesh or fewer objects",
+            checked.triangles
+        );
+        return Err(error(None, message));
+    }
     let directory = path.parent().unwrap_or(Path::new("")).to_path_buf();
     let materials = RefCell::new(Vec::new());
     let mtl_error = RefCell::new(None);
+    let warnings = RefCell::new(Vec::new());
     let load_options = tobj::LoadOptions {
         single_index: false,
         triangulate: false,
@@ -76,13 +107,15 @@ pub fn load(path: &Path, options: &ObjOptions) -> Result<Vec<ObjPart>, MeshError
         ignore_lines: true,
     };
     let loaded = tobj::load_obj_buf(&mut checked.text.as_bytes(), &load_options, |name| {
-        load_mtl(&directory.join(name), &materials, &mtl_error)
+        load_mtl(&directory.join(name), &materials, &mtl_error, &warnings)
     });
     if let Some(e) = mtl_error.into_inner() {
         return Err(e);
     }
     let (models, _) = loaded.map_err(|e| error(None, format!("OBJ parse error: {e}")))?;
     let materials = materials.into_inner();
+    let mut warnings = warnings.into_inner();
+    warnings.extend(obj_warnings(path, &checked, &materials));
     let use_given = options.normals == NormalMode::Auto && checked.all_normals;
     let mut parts = Vec::with_capacity(models.len());
     for model in models {
@@ -92,7 +125,24 @@ pub fn load(path: &Path, options: &ObjOptions) -> Result<Vec<ObjPart>, MeshError
             parts.push(ObjPart { name: model.name, mesh, material });
         }
     }
-    Ok(parts)
+    Ok((parts, warnings))
+}
+
+/// The warnings of the OBJ text itself: ignored statements and undefined `usemtl` names.
+fn obj_warnings(path: &Path, checked: &Checked, materials: &[Material]) -> Vec<String> {
+    let at = |line: &usize| format!("{}:{line}", path.display());
+    let ignored: Vec<(usize, &str)> =
+        checked.ignored.iter().map(|(line, key)| (*line, key.as_str())).collect();
+    let ignored = super::error::ignored_statements(path, "OBJ", &ignored);
+    let undefined =
+        checked.usemtl.iter().filter(|(_, name)| !materials.iter().any(|m| m.name == *name));
+    let undefined = undefined.map(|(line, name)| {
+        format!(
+            "{}: usemtl `{name}`: no MTL file defines it; its faces get the default material",
+            at(line)
+        )
+    });
+    ignored.into_iter().chain(undefined).collect()
 }
 
 /// tobj's material loader: parses the MTL file at `path` into `materials` and hands tobj
@@ -102,18 +152,23 @@ fn load_mtl(
     path: &Path,
     materials: &RefCell<Vec<Material>>,
     error: &RefCell<Option<MeshError>>,
+    warnings: &RefCell<Vec<String>>,
 ) -> tobj::MTLLoadResult {
-    let parsed = match std::fs::read(path) {
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-            return Err(tobj::LoadError::OpenFileFailed)
+    let parsed = match input::read(path, Kind::Mtl) {
+        Err(e) if e.not_found => {
+            let message = format!(
+                "{}: mtllib: MTL file not found; its materials are not used",
+                path.display()
+            );
+            warnings.borrow_mut().push(message);
+            return Err(tobj::LoadError::OpenFileFailed);
         }
-        Err(e) => {
-            Err(MeshError { file: path.into(), line: None, message: format!("cannot read: {e}") })
-        }
-        Ok(bytes) => mtl::parse(path, &String::from_utf8_lossy(&bytes)),
+        Err(e) => Err(MeshError { file: e.file, line: None, message: e.message }),
+        Ok(bytes) => mtl::parse_with_warnings(path, &String::from_utf8_lossy(&bytes)),
     };
     match parsed {
-        Ok(parsed) => {
+        Ok((parsed, ignored)) => {
+            warnings.borrow_mut().extend(ignored);
             let names: String = parsed.iter().map(|m| format!("newmtl {}\n", m.name)).collect();
             materials.borrow_mut().extend(parsed);
             tobj::load_mtl_buf(&mut names.as_bytes())
@@ -175,14 +230,32 @@ struct Counts {
     vn: usize,
 }
 
+/// The most corners one face may have (and values one line may hold): ear clipping a
+/// large concave polygon takes time quadratic in its corners.
+pub const MAX_FACE_CORNERS: usize = 65_536;
+
 /// Checks an OBJ text line by line; the error is `(1-based line, message)`.
 pub fn check(text: &str) -> Result<Checked, (usize, String)> {
     let mut counts = Counts::default();
-    let mut out = Checked { text: String::with_capacity(text.len()), faces: 0, all_normals: true };
+    let mut out = Checked {
+        text: String::with_capacity(text.len()),
+        faces: 0,
+        triangles: 0,
+        all_normals: true,
+        ignored: Vec::new(),
+        usemtl: Vec::new(),
+    };
     for (index, raw) in text.lines().enumerate() {
         let content = raw.split('#').next().unwrap_or_default();
-        let words: Vec<&str> = content.split_whitespace().collect();
+        let words: Vec<&str> = content.split_whitespace().take(MAX_FACE_CORNERS + 2).collect();
+        if words.len() > MAX_FACE_CORNERS + 1 {
+            let message = format!(
+                "more than {MAX_FACE_CORNERS} values on one line (the limit of a face's corners)"
+            );
+            return Err((index + 1, message));
+        }
         let keep = check_line(&words, &mut counts, &mut out).map_err(|m| (index + 1, m))?;
+        note(&words, index + 1, &mut out);
         match (keep, words.first()) {
             (false, _) => {}
             // Vertex colours are not used, and tobj rejects a file where only some `v` have them.
@@ -196,6 +269,22 @@ pub fn check(text: &str) -> Result<Checked, (usize, String)> {
         out.text.push('\n');
     }
     Ok(out)
+}
+
+/// The statements read (or, for `l` and `p`, dropped on purpose): any other is noted.
+const READ: [&str; 11] = ["v", "vt", "vn", "f", "l", "p", "o", "g", "s", "usemtl", "mtllib"];
+
+/// Notes the first use of an ignored statement and of each `usemtl` name.
+fn note(words: &[&str], line: usize, out: &mut Checked) {
+    let Some((&key, values)) = words.split_first() else { return };
+    let (list, name) = match key {
+        "usemtl" => (&mut out.usemtl, values.join(" ")),
+        _ if READ.contains(&key) => return,
+        _ => (&mut out.ignored, key.to_string()),
+    };
+    if !list.iter().any(|(_, n)| *n == name) {
+        list.push((line, name));
+    }
 }
 
 /// Checks one line's words; returns whether tobj should see the line (lines and points
@@ -257,6 +346,7 @@ fn check_face(values: &[&str], counts: &Counts, out: &mut Checked) -> Result<(),
         }
     }
     out.faces += 1;
+    out.triangles += values.len() as u64 - 2;
     Ok(())
 }
 

@@ -5,8 +5,8 @@ use super::check::{Checked, Ctx};
 use super::error::KeyPath;
 use super::file::{CameraFile, ImageFile, RenderFile, SceneFile};
 use super::{
-    check_size, lights, materials, objects, spectral, Camera, ImageSettings, RenderSettings, Scene,
-    MAX_DIMENSION,
+    budget, check_size, lights, materials, objects, spectral, Camera, ImageSettings,
+    RenderSettings, Scene, MAX_DIMENSION,
 };
 use crate::lighting::Illumination;
 
@@ -22,8 +22,13 @@ pub(crate) fn scene(ctx: &Ctx, file: SceneFile) -> Checked<Scene> {
         None => glam::Vec3::ZERO,
     };
     let lights = lights::lights(ctx, &root.key("lights"), &file.lights)?;
+    budget::check_shadow_budget(&lights).map_err(|m| ctx.error(&root.key("lights"), m))?;
     let mut materials = materials::materials(ctx, &root.key("materials"), &file.materials)?;
     let objects = objects::objects(ctx, &root.key("objects"), &file.objects, &mut materials)?;
+    if objects.is_empty() {
+        let message = "the scene has no objects: the image shows only the background";
+        ctx.warnings.borrow_mut().push(format!("{}: {message}", ctx.file.display()));
+    }
     let form = file.render.specular.unwrap_or_default();
     let mut illumination = Illumination { i_a, lights, form };
     let mut spectral = spectral::spectral(ctx, &file, &mut illumination, &mut materials)?;
@@ -33,7 +38,7 @@ pub(crate) fn scene(ctx: &Ctx, file: SceneFile) -> Checked<Scene> {
     let trace = file.trace;
     trace.check().map_err(|e| ctx.error(&root.key("trace").key(e.key), e.message))?;
     let display = file.display;
-    display.validate().map_err(|e| {
+    display.output_size(image.width, image.height).map_err(|e| {
         let table = root.key("display");
         ctx.error(&e.key().map_or(table.clone(), |k| table.key(k)), e.detail())
     })?;
@@ -63,11 +68,12 @@ fn camera(ctx: &Ctx, path: &KeyPath, f: &CameraFile) -> Checked<Camera> {
     let eye = point("eye", f.eye, d.eye)?;
     let target = point("target", f.target, d.target)?;
     let up = point("up", f.up, d.up)?;
-    let view = target - eye;
-    if view.length() <= 1e-6 * eye.length().max(1.0) {
+    // In f64: a squared length of f32 coordinates near 1e20 overflows f32.
+    let view = target.as_dvec3() - eye.as_dvec3();
+    if view.length() <= 1e-6 * eye.as_dvec3().length().max(1.0) {
         return Err(ctx.error(&path.key("target"), "must differ from eye"));
     }
-    if view.normalize().cross(up.normalize_or_zero()).length() < 1e-4 {
+    if view.normalize().cross(up.as_dvec3().normalize_or_zero()).length() < 1e-4 {
         let message = "must not be zero or parallel to the view direction (target - eye)";
         return Err(ctx.error(&path.key("up"), message));
     }

@@ -25,6 +25,10 @@ pub(crate) struct Ctx<'a> {
     pub triangles: std::cell::Cell<u64>,
     /// Objects' meshes kept from earlier parses, if the caller keeps them.
     pub meshes: Option<&'a super::MeshCache>,
+    /// What loading noticed without refusing (ignored mesh-file statements, no objects).
+    pub warnings: std::cell::RefCell<Vec<String>>,
+    /// Small primitives' meshes built so far, before their objects' transforms.
+    pub shapes: std::cell::RefCell<Vec<(super::objects::Shape, crate::mesh::Mesh)>>,
     tree: OnceCell<Option<Node>>,
 }
 
@@ -41,7 +45,9 @@ impl<'a> Ctx<'a> {
     ) -> Self {
         let (triangles, tree) = (std::cell::Cell::new(0), OnceCell::new());
         let max_triangles = options.max_triangles.min(super::MAX_TRIANGLES);
-        Ctx { text, file, format, max_triangles, triangles, meshes: options.meshes, tree }
+        let (meshes, warnings) = (options.meshes, Default::default());
+        let shapes = Default::default();
+        Ctx { text, file, format, max_triangles, triangles, meshes, warnings, shapes, tree }
     }
 
     fn tree(&self) -> Option<&Node> {
@@ -77,12 +83,39 @@ impl<'a> Ctx<'a> {
         // serde_json's (1-based) column is that of the last character read: inside the
         // offending value, or at the `}` of an object missing a key.
         let offset = (e.line() > 0).then(|| locate::offset_of(self.text, e.line(), e.column()));
+        // A value refused by its first character (`[` where a number belongs) is reported
+        // before it, at the `:` or a blank: the key is that of the value that follows.
+        let offset = offset.map(|o| {
+            let rest = &self.text[o..];
+            o + rest.len() - rest.trim_start_matches(|c: char| c == ':' || c.is_whitespace()).len()
+        });
         let text = e.to_string();
         let message = text.rfind(" at line ").map_or(text.as_str(), |i| &text[..i]);
         self.serde_error(offset, message)
     }
 
+    /// A JSON scene whose top level is not an object, in words (serde would read an
+    /// array's elements as the sections and report the first one).
+    pub fn json_top_level(&self) -> Checked<()> {
+        let rest = self.text.trim_start_matches(|c: char| c.is_whitespace() || c == '\u{feff}');
+        let what = match rest.chars().next() {
+            Some('{') => return Ok(()),
+            None => "nothing",
+            Some('[') => "an array",
+            Some('"') => "a string",
+            Some(_) => "a value",
+        };
+        let offset = self.text.len() - rest.len();
+        let line = Some(locate::line_at(self.text, offset));
+        let message = format!(
+            "invalid type: {what}, expected an object of sections, as {{\"image\": {{…}}, \
+             \"objects\": […]}}"
+        );
+        Err(SceneError { file: self.file.to_path_buf(), line, key: None, message })
+    }
+
     fn serde_error(&self, offset: Option<usize>, message: &str) -> SceneError {
+        let message = &plain_words(message, self.format);
         let file = self.file.to_path_buf();
         let Some(offset) = offset else {
             return SceneError { file, line: None, key: None, message: message.to_string() };
@@ -178,6 +211,56 @@ impl<'a> Ctx<'a> {
         }
         Ok(Rgb::from_array(v))
     }
+}
+
+/// A serde message in the scene format's words: no Rust type names (`struct ImageFile`,
+/// `f32`, `i128`, `sequence`), but tables or objects, arrays and numbers.
+fn plain_words(message: &str, format: Format) -> String {
+    let table = match format {
+        Format::Toml => "a table",
+        Format::Json => "an object",
+    };
+    let mut out = drop_struct_names(message, table);
+    // serde reads a struct from an array too, and then complains of its length.
+    if out.starts_with("invalid length") && out.ends_with("of keys") {
+        if let Some(at) = out.find(", expected") {
+            out.replace_range(..at, "invalid type: array");
+        }
+    }
+    for (from, to) in [
+        (" as i128", ""),
+        (" as u128", ""),
+        ("expected u32", "expected a whole number from 0 to 4294967295"),
+        ("expected u8", "expected a whole number from 0 to 255"),
+        ("expected f32", "expected a number"),
+        ("expected f64", "expected a number"),
+        ("invalid type: sequence", "invalid type: array"),
+        ("expected a sequence", "expected an array"),
+    ] {
+        out = out.replace(from, to);
+    }
+    out.replace(
+        "invalid type: map",
+        &format!("invalid type: {}", &table[table.find(' ').unwrap_or(0) + 1..]),
+    )
+}
+
+/// `expected struct XFile` (or `… with N elements`) as `expected a table of keys`.
+fn drop_struct_names(message: &str, table: &str) -> String {
+    let mut out = message.to_string();
+    let mut from = 0;
+    while let Some(found) = out[from..].find("expected struct ") {
+        let at = from + found + "expected ".len();
+        let name = &out[at + "struct ".len()..];
+        let mut end =
+            at + "struct ".len() + name.find(|c: char| !c.is_alphanumeric()).unwrap_or(name.len());
+        if let Some(rest) = out[end..].strip_prefix(" with ") {
+            end += rest.find("elements").map_or(0, |e| " with ".len() + e + "elements".len());
+        }
+        out.replace_range(at..end, &format!("{table} of keys"));
+        from = at;
+    }
+    out
 }
 
 /// The name in backquotes right after `prefix` at the start of `message`.

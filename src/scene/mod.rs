@@ -20,6 +20,7 @@
 //! file per section), `spectral` (the third colour form), `check` and `locate` (turning a
 //! key path into a line).
 
+pub mod budget;
 mod build;
 pub mod camera;
 mod check;
@@ -52,7 +53,7 @@ pub const MAX_TRIANGLES: u64 = 50_000_000;
 /// The largest image width or height accepted, in pixels.
 pub const MAX_DIMENSION: u32 = 16384;
 /// The largest image accepted, in pixels (width × height).
-pub const MAX_PIXELS: u64 = 100_000_000;
+pub const MAX_PIXELS: u64 = crate::display::MAX_OUTPUT_PIXELS;
 
 /// Checks an image size against [`MAX_DIMENSION`] and [`MAX_PIXELS`].
 pub fn check_size(width: u32, height: u32) -> Result<(), String> {
@@ -94,12 +95,19 @@ impl Format {
 /// Reads and validates the scene file at `path` (TOML or JSON by its extension).
 /// Relative mesh paths resolve against the file's directory.
 pub fn load(path: &Path) -> Result<Scene, SceneError> {
+    load_with_warnings(path).map(|(scene, _)| scene)
+}
+
+/// As [`load`], also returning the warnings of loading, each naming its file (and line):
+/// statements of its mesh and MTL files that are ignored, `usemtl` names no MTL file
+/// defines, MTL files not found, a scene without objects.
+pub fn load_with_warnings(path: &Path) -> Result<(Scene, Vec<String>), SceneError> {
     let format = Format::from_path(path).ok_or_else(|| {
         SceneError::file(path, "unknown scene format: the file name must end in .toml or .json")
     })?;
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| SceneError::file(path, format!("cannot read the scene file: {e}")))?;
-    parse(&text, path, format)
+    let text = crate::input::read_text(path, crate::input::Kind::Scene)
+        .map_err(|e| SceneError { file: e.file, line: e.line, key: None, message: e.message })?;
+    parse_with_warnings(&text, path, format, &Options::default())
 }
 
 /// Parses and validates scene `text` read from `origin` (named in errors; relative mesh
@@ -132,12 +140,26 @@ pub fn parse_with(
     format: Format,
     options: &Options,
 ) -> Result<Scene, SceneError> {
+    parse_with_warnings(text, origin, format, options).map(|(scene, _)| scene)
+}
+
+/// As [`parse_with`], also returning the warnings of [`load_with_warnings`].
+pub fn parse_with_warnings(
+    text: &str,
+    origin: &Path,
+    format: Format,
+    options: &Options,
+) -> Result<(Scene, Vec<String>), SceneError> {
     let ctx = check::Ctx::new(text, origin, format, options);
     let file: file::SceneFile = match format {
         Format::Toml => toml::from_str(text).map_err(|e| ctx.toml_error(&e))?,
-        Format::Json => serde_json::from_str(text).map_err(|e| ctx.json_error(&e))?,
+        Format::Json => {
+            ctx.json_top_level()?;
+            serde_json::from_str(text).map_err(|e| ctx.json_error(&e))?
+        }
     };
-    build::scene(&ctx, file)
+    let scene = build::scene(&ctx, file)?;
+    Ok((scene, ctx.warnings.into_inner()))
 }
 
 /// The text of the embedded default scene, `scenes/default.toml`.
