@@ -6,7 +6,8 @@
 //! the shading itself. The pipeline is monomorphised over the shader: no dynamic dispatch
 //! per pixel.
 //!
-//! A shader with a SIMD path ([`TriangleShader::WIDE`]: Phong, fast Phong) is handed
+//! A shader with a SIMD path ([`TriangleShader::WIDE`]: Phong, fast Phong,
+//! Gouraud with per-pixel shadows) is handed
 //! [`LANES`] pixels of a row at a time ([`TriangleShader::shade_wide`]): the row's covered
 //! pixels are found exactly from the edge functions, depth-tested a group at a time, and
 //! the interpolants of lane `k` are the cursor's plus `k` steps, the cursor advancing by

@@ -20,6 +20,7 @@ use super::shadowing::{PositionCursor, PositionPlanes, Shadowed, Shadowing};
 use super::ObjectView;
 use crate::lighting::Rgb;
 use crate::raster::{Gradients, Plane, ScreenTriangle, TriangleShader};
+use crate::simd::{F32s, Mask, Vec3s};
 use glam::Vec3;
 use rayon::prelude::*;
 
@@ -143,6 +144,30 @@ impl<const PERSPECTIVE: bool, const S: usize> TriangleShader
         }
         if PERSPECTIVE {
             i * (1.0 / c.position.inv_w())
+        } else {
+            i
+        }
+    }
+
+    const WIDE: bool = true;
+
+    /// [`GouraudShadowed::shade`] for [`crate::simd::LANES`] pixels, one per lane: the
+    /// interpolants of pixel `k` the cursor's plus `k` steps (a multiply, so a few ulps
+    /// from the scalar path's additions), each light's visibility by the wide lookup.
+    #[inline]
+    fn shade_wide(&self, s: &Setup<S>, c: &Cursor<S>, mask: Mask) -> Vec3s {
+        let p = self.shadow.points_wide(&s.position, &c.position);
+        let face = self.shadow.face_of(&s.position);
+        let mut i = Vec3s::ramp(c.base, s.base.a);
+        for ((t, plane), &k) in c.terms.iter().zip(&s.terms).zip(&self.lights) {
+            if *t == Rgb::ZERO && plane.a == Rgb::ZERO {
+                continue; // light k adds nothing across these lanes
+            }
+            let v = self.shadow.visibility_wide(face, k, p, mask);
+            i += Vec3s::ramp(*t, plane.a).scale(v);
+        }
+        if PERSPECTIVE {
+            i.scale(F32s::splat(1.0) / c.position.inv_w_wide(&s.position))
         } else {
             i
         }

@@ -117,6 +117,12 @@ impl PositionCursor {
     pub fn inv_w(&self) -> f32 {
         self.inv_w
     }
+
+    /// `1/w` at the pixel and the next `LANES − 1` to its right, one per lane.
+    #[inline]
+    pub fn inv_w_wide(&self, planes: &PositionPlanes) -> F32s {
+        F32s::splat(self.inv_w) + F32s::lane_index() * F32s::splat(planes.inv_w.a)
+    }
 }
 
 impl Shadowing for Shadowed<'_> {
@@ -159,9 +165,8 @@ impl Shadowing for Shadowed<'_> {
 
     #[inline]
     fn points_wide(&self, s: &PositionPlanes, c: &PositionCursor) -> Vec3s {
-        let k = F32s::lane_index();
-        let inv_w = F32s::splat(c.inv_w) + k * F32s::splat(s.inv_w.a);
-        Vec3s::ramp(c.position, s.position.a).scale(F32s::splat(1.0) / inv_w)
+        let w = F32s::splat(1.0) / c.inv_w_wide(s);
+        Vec3s::ramp(c.position, s.position.a).scale(w)
     }
 
     #[inline]
