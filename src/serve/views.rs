@@ -87,14 +87,19 @@ thread_local! {
 }
 
 /// `f` with this thread's frame, which is dropped afterwards if larger than
-/// [`KEPT_FRAME_PIXELS`].
+/// [`KEPT_FRAME_PIXELS`]. A render that waits in one of rayon's joins may have another
+/// request's render run on the same thread: that one, finding the frame in use, gets a
+/// new frame of its own.
 fn with_frame<T>(f: impl FnOnce(&mut Frame) -> T) -> T {
-    FRAME.with_borrow_mut(|frame| {
-        let out = f(frame);
-        if frame.width.saturating_mul(frame.height) > KEPT_FRAME_PIXELS {
-            *frame = Frame::new(0, 0, Rgb::ZERO);
+    FRAME.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut frame) => {
+            let out = f(&mut frame);
+            if frame.width.saturating_mul(frame.height) > KEPT_FRAME_PIXELS {
+                *frame = Frame::new(0, 0, Rgb::ZERO);
+            }
+            out
         }
-        out
+        Err(_) => f(&mut Frame::new(0, 0, Rgb::ZERO)),
     })
 }
 
