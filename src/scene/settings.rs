@@ -3,7 +3,7 @@
 //! type, read from scene files (serde), from the command line (clap) and by the renderers,
 //! with its default and its range written once, here.
 
-use crate::range::{int_within, SettingError};
+use crate::range::{int_within, within, SettingError};
 use serde::Deserialize;
 use std::ops::RangeInclusive;
 
@@ -105,7 +105,7 @@ impl Default for RenderSettings {
 }
 
 /// The ray tracer's settings (`[trace]`, and `--samples`, `--max-depth`, `--schlick`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TraceSettings {
     /// Recursion depth limit: reflections and refractions along a path (0: the local
@@ -118,6 +118,11 @@ pub struct TraceSettings {
     pub frosted_samples: u32,
     /// Schlick's approximation instead of the exact Fresnel reflectance.
     pub schlick: bool,
+    /// Adaptive depth control: a reflected or transmitted ray whose weight along its path
+    /// (the product of the `k_r w(θ)`, `k_t t_f` factors it is scaled by) falls below
+    /// this is not traced, as POV-Ray's `adc_bailout`; in [`TraceSettings::ADC_BAILOUT`],
+    /// 0 traces every ray to `max_depth`.
+    pub adc_bailout: f32,
 }
 
 impl TraceSettings {
@@ -127,6 +132,8 @@ impl TraceSettings {
     pub const SAMPLES: RangeInclusive<u32> = 1..=16;
     /// The range of `frosted_samples`.
     pub const FROSTED_SAMPLES: RangeInclusive<u32> = 1..=1024;
+    /// The range of `adc_bailout`.
+    pub const ADC_BAILOUT: RangeInclusive<f32> = 0.0..=1.0;
 
     /// Checks every value against its range; the error names the key.
     pub fn check(&self) -> Result<(), SettingError> {
@@ -138,14 +145,21 @@ impl TraceSettings {
         for (key, value, range) in keys {
             int_within(key, value, range)?;
         }
+        let bailout = Self::ADC_BAILOUT;
+        within("adc_bailout", self.adc_bailout, "[0, 1]", |v| bailout.contains(&v))?;
         Ok(())
     }
 }
 
 impl TraceSettings {
     /// What a scene file's absent `[trace]` keys take.
-    pub const DEFAULT: TraceSettings =
-        TraceSettings { max_depth: 8, samples: 1, frosted_samples: 16, schlick: false };
+    pub const DEFAULT: TraceSettings = TraceSettings {
+        max_depth: 8,
+        samples: 1,
+        frosted_samples: 16,
+        schlick: false,
+        adc_bailout: 1.0 / 255.0,
+    };
 }
 
 impl Default for TraceSettings {

@@ -24,6 +24,18 @@
 //!   `(η, 1)` leaving (the outside is always `η = 1`; nested media are not tracked).
 //! - Depth: a ray at depth `max_depth` is shaded with `I = (1 − k_t) I_local`; no
 //!   reflected or transmitted rays leave it.
+//! - Adaptive depth control (`[trace] adc_bailout`, after POV-Ray's): gathered, the terms
+//!   are `I = (1 − k_t) I_local + W_R I(R) + W_T I(T)` ([`branch_weights`]); a ray's
+//!   weight is the product of the largest channel of each `W` along its path, and a ray
+//!   whose weight times `B` falls below `adc_bailout` is a leaf: shaded with the local
+//!   model only, as at `max_depth` (POV-Ray leaves it black; its local term keeps the
+//!   error an order smaller).
+//!   `B` ([`local_bound`]) bounds what one surface can show, so that in a scene brighter
+//!   than 1 (a highlight of `k_s = 4`, a lamp with `a0 < 1`) the cut's error stays near
+//!   `adc_bailout`. The ray tree,
+//!   which doubles at every interface a ray both reflects and refracts at, is then cut
+//!   where its branches no longer show: at the default 1/255, beyond about two Fresnel
+//!   reflections off glass (`F ≈ 0.04`).
 //!
 //! Shadow rays go straight to the light (no refraction, so no caustics), from the hit
 //! point lifted onto the smooth surface of the vertex normals ([`Interface::p_shadow`]). An occluder with
@@ -59,14 +71,30 @@ pub struct Ctx {
     pub shadow: Cell<u64>,
     /// Reflected and transmitted rays traced.
     pub secondary: u64,
+    /// Reflected and transmitted rays made leaves by adaptive depth control.
+    pub bailed: u64,
+    /// Whether the ray being traced is such a leaf (it spawns no rays).
+    leaf: bool,
     /// Whether a frosted surface already branched on this path.
     branched: bool,
+    /// The product of the weights along the path so far (1 for a primary ray).
+    weight: f32,
 }
 
 impl Ctx {
     /// Fresh state with the given random stream.
     pub fn new(rng: Pcg32) -> Self {
-        Ctx { rng, primary: 0, shadow: Cell::new(0), secondary: 0, branched: false }
+        let shadow = Cell::new(0);
+        Ctx {
+            rng,
+            primary: 0,
+            shadow,
+            secondary: 0,
+            bailed: 0,
+            leaf: false,
+            branched: false,
+            weight: 1.0,
+        }
     }
 }
 
@@ -81,6 +109,9 @@ pub struct Tracer<'s> {
     /// (0 opaque, `k_t · mean(t_f)` transparent, 1 if its object casts no shadow).
     shadow_pass: Vec<f32>,
     settings: TraceSettings,
+    /// `B`, what one surface can show at most ([`local_bound`]): adaptive depth control
+    /// weighs a ray by it.
+    bound: f32,
 }
 
 impl<'s> Tracer<'s> {
@@ -103,7 +134,8 @@ impl<'s> Tracer<'s> {
             .collect();
         let surfaces =
             (0..scene.materials.len()).map(|m| scene.surface(m)).collect::<Result<_, _>>()?;
-        Ok(Tracer { scene, world, surfaces, shadow_pass, settings: scene.trace })
+        let bound = local_bound(scene);
+        Ok(Tracer { scene, world, surfaces, shadow_pass, settings: scene.trace, bound })
     }
 
     /// `n` of the `n × n` samples per pixel.
@@ -129,36 +161,25 @@ impl<'s> Tracer<'s> {
         let s = Interface::at(self.scene, &self.world, ray, hit);
         let m = &self.scene.materials[s.material];
         let v = -ray.dir;
-        let local = self.local(&s, v, ctx);
-        if depth >= self.settings.max_depth {
-            return (1.0 - m.k_t) * local;
+        let local = (1.0 - m.k_t) * self.local(&s, v, ctx);
+        if depth >= self.settings.max_depth || ctx.leaf {
+            return local;
         }
         // Silhouettes: an interpolated normal facing away cannot reflect or refract V.
         let n = if s.n.dot(v) > 0.0 { s.n } else { s.n_g };
         let cos_i = n.dot(v).min(1.0);
         let (eta_i, eta_t) = s.etas(m.eta);
         let f = self.fresnel(cos_i, eta_i, eta_t);
-        let mut reflected = None;
-        let mirror = mirror_weight(m, cos_i, f);
-        let mut i_refl = local;
-        if mirror != Rgb::ZERO {
-            i_refl += mirror * self.reflected(&s, n, v, depth, ctx, &mut reflected);
+        let t = (m.k_t > 0.0).then(|| refract::transmit(n, v, eta_i, eta_t));
+        let (w_r, w_t) = branch_weights(m, mirror_weight(m, cos_i, f), f, t.map(|t| t.is_some()));
+        let mut i = local;
+        if w_r != Rgb::ZERO {
+            i += w_r * self.reflected(&s, n, v, depth, ctx, w_r.max_element());
         }
-        if m.k_t <= 0.0 {
-            return i_refl;
+        if let (Some(Some(t)), true) = (t, w_t != Rgb::ZERO) {
+            i += w_t * self.transmitted(&s, t, m.roughness, depth, ctx, w_t.max_element());
         }
-        let i_trans = match refract::transmit(n, v, eta_i, eta_t) {
-            None => self.reflected(&s, n, v, depth, ctx, &mut reflected),
-            Some(t) => {
-                let through = m.t_f * self.transmitted(&s, t, m.roughness, depth, ctx);
-                if m.fresnel && f > 0.0 {
-                    f * self.reflected(&s, n, v, depth, ctx, &mut reflected) + (1.0 - f) * through
-                } else {
-                    through
-                }
-            }
-        };
-        (1.0 - m.k_t) * i_refl + m.k_t * i_trans
+        i
     }
 
     /// `w(θ_i)` of the interface: exact Fresnel, or Schlick's approximation if asked.
@@ -209,7 +230,8 @@ impl<'s> Tracer<'s> {
         pass
     }
 
-    /// `I(R)`, traced once per hit and shared by the mirror, Fresnel and TIR terms.
+    /// `I(R)`, traced once per hit for the mirror, Fresnel and TIR terms together (their
+    /// summed weight `weight`).
     fn reflected(
         &self,
         s: &Interface,
@@ -217,23 +239,49 @@ impl<'s> Tracer<'s> {
         v: Vec3,
         depth: u32,
         ctx: &mut Ctx,
-        cache: &mut Option<Rgb>,
+        weight: f32,
     ) -> Rgb {
-        if let Some(c) = *cache {
-            return c;
-        }
         let mut r = specular::reflect(n, v);
         if r.dot(s.n_g) <= 0.0 {
             r = specular::reflect(s.n_g, v); // a shading normal must not send R into the surface
         }
-        ctx.secondary += 1;
-        let i = self.radiance(&s.spawn(r), 0.0, f32::INFINITY, depth + 1, ctx);
-        *cache = Some(i);
+        self.weighted(ctx, weight, |ctx| {
+            ctx.secondary += 1;
+            self.radiance(&s.spawn(r), 0.0, f32::INFINITY, depth + 1, ctx)
+        })
+    }
+
+    /// `trace(ctx)` with the path's weight multiplied by `weight`; where that weight
+    /// times `B` falls below `adc_bailout` (adaptive depth control), the ray is a leaf:
+    /// shaded with the local model only, as at `max_depth`.
+    fn weighted(&self, ctx: &mut Ctx, weight: f32, trace: impl FnOnce(&mut Ctx) -> Rgb) -> Rgb {
+        let path = ctx.weight * weight;
+        if path * self.bound < self.settings.adc_bailout {
+            ctx.bailed += 1;
+            ctx.leaf = true;
+        }
+        let outer = std::mem::replace(&mut ctx.weight, path);
+        let i = trace(ctx);
+        (ctx.weight, ctx.leaf) = (outer, false);
         i
     }
 
-    /// `I(T)`, or its mean over a cone of half-angle `roughness` around `T` (frosted glass).
+    /// `I(T)`, or its mean over a cone of half-angle `roughness` around `T` (frosted glass),
+    /// with weight `weight` (the cone's directions are taken or left together).
     fn transmitted(
+        &self,
+        s: &Interface,
+        t: Vec3,
+        roughness: f32,
+        depth: u32,
+        ctx: &mut Ctx,
+        weight: f32,
+    ) -> Rgb {
+        self.weighted(ctx, weight, |ctx| self.transmitted_at(s, t, roughness, depth, ctx))
+    }
+
+    /// [`Tracer::transmitted`] once its weight is taken.
+    fn transmitted_at(
         &self,
         s: &Interface,
         t: Vec3,
@@ -279,6 +327,49 @@ impl<'s> Tracer<'s> {
             path.push(ray);
         }
         path
+    }
+}
+
+/// `B`, an upper bound of the local model's intensity at any surface of `scene`, at least
+/// 1: the largest channel, over the materials, of `e + k_a I_a + Σ_l f_l I_l (k_d + k_s)`
+/// with `f_l` the most light `l`'s attenuation gives (`1/a0`; 1 with the `min(1, ·)` form
+/// or for a directional light; at most 1000).
+pub fn local_bound(scene: &Scene) -> f32 {
+    let lights = &scene.illumination.lights;
+    let arriving: f32 = lights.iter().map(|l| l.intensity.max_element() * f_max(l)).sum();
+    let i_a = scene.illumination.i_a;
+    let surface = |m: &Material| {
+        let direct = arriving * (m.k_d + m.k_s).max_element();
+        (m.emission + m.k_a * i_a).max_element() + direct
+    };
+    let brightest = scene.materials.iter().map(surface).fold(0.0, f32::max);
+    let background = scene.image.background.max_element();
+    brightest.max(background).clamp(1.0, 1000.0)
+}
+
+/// The largest `f(d)` light `light` has over `d ≥ 0`.
+fn f_max(light: &crate::lighting::Light) -> f32 {
+    match light.attenuation() {
+        None => 1.0, // directional
+        Some(a) if a.clamp => 1.0,
+        Some(a) if a.a0 > 0.0 => (1.0 / a.a0).min(1000.0),
+        Some(_) => 1000.0,
+    }
+}
+
+/// The weights `(W_R, W_T)` of `I(R)` and `I(T)` in
+/// `I = (1 − k_t) I_local + W_R I(R) + W_T I(T)` (the module notes' terms gathered):
+/// `W_R = (1 − k_t) m_w + k_t F'` and `W_T = k_t t_f (1 − F')`, `m_w` the mirror weight
+/// and `F' = F` for a Fresnel material with `F > 0`, else 0; under total internal
+/// reflection (`refracts = Some(false)`) `W_R = (1 − k_t) m_w + k_t` and `W_T = 0`; an
+/// opaque material (`refracts = None`) has `W_R = m_w`, `W_T = 0`.
+pub fn branch_weights(m: &Material, mirror: Rgb, f: f32, refracts: Option<bool>) -> (Rgb, Rgb) {
+    let split = if m.fresnel && f > 0.0 { f } else { 0.0 };
+    let kept = (1.0 - m.k_t) * mirror;
+    match refracts {
+        None => (mirror, Rgb::ZERO),
+        Some(false) => (kept + Rgb::splat(m.k_t), Rgb::ZERO),
+        Some(true) => (kept + Rgb::splat(m.k_t * split), m.k_t * (1.0 - split) * m.t_f),
     }
 }
 

@@ -30,5 +30,6 @@ mod shadow_lookup;
 mod simd;
 mod spectral;
 mod trace;
+mod trace_adc;
 mod transparency;
 mod wide;

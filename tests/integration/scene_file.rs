@@ -53,7 +53,13 @@ fn every_trace_key_is_read() {
     let dir = test_dir("every_trace_key_is_read");
     let text = "[trace]\nmax_depth = 3\nsamples = 4\nfrosted_samples = 40\nschlick = true\n";
     let scene = load_ok(&dir, "trace.toml", text);
-    let want = TraceSettings { max_depth: 3, samples: 4, frosted_samples: 40, schlick: true };
+    let want = TraceSettings {
+        max_depth: 3,
+        samples: 4,
+        frosted_samples: 40,
+        schlick: true,
+        ..TraceSettings::DEFAULT
+    };
     assert_eq!(scene.trace, want);
 }
 
@@ -61,7 +67,13 @@ fn every_trace_key_is_read() {
 fn each_absent_trace_key_takes_its_documented_default() {
     // docs/scene-format.md: max_depth 8, samples 1, frosted_samples 16, schlick false.
     let dir = test_dir("each_absent_trace_key_takes_its_documented_default");
-    let default = TraceSettings { max_depth: 8, samples: 1, frosted_samples: 16, schlick: false };
+    let default = TraceSettings {
+        max_depth: 8,
+        samples: 1,
+        frosted_samples: 16,
+        schlick: false,
+        ..TraceSettings::DEFAULT
+    };
     assert_eq!(load_ok(&dir, "none.toml", "").trace, default, "no [trace] table");
     assert_eq!(load_ok(&dir, "empty.toml", "[trace]\n").trace, default, "an empty [trace]");
     let one_key = [
@@ -80,10 +92,22 @@ fn each_absent_trace_key_takes_its_documented_default() {
 fn trace_values_at_the_ends_of_their_ranges_are_accepted() {
     let dir = test_dir("trace_values_at_the_ends_of_their_ranges_are_accepted");
     let low = "[trace]\nmax_depth = 0\nsamples = 1\nfrosted_samples = 1\nschlick = false\n";
-    let want = TraceSettings { max_depth: 0, samples: 1, frosted_samples: 1, schlick: false };
+    let want = TraceSettings {
+        max_depth: 0,
+        samples: 1,
+        frosted_samples: 1,
+        schlick: false,
+        ..TraceSettings::DEFAULT
+    };
     assert_eq!(load_ok(&dir, "low.toml", low).trace, want);
     let high = "[trace]\nmax_depth = 64\nsamples = 16\nfrosted_samples = 1024\n";
-    let want = TraceSettings { max_depth: 64, samples: 16, frosted_samples: 1024, schlick: false };
+    let want = TraceSettings {
+        max_depth: 64,
+        samples: 16,
+        frosted_samples: 1024,
+        schlick: false,
+        ..TraceSettings::DEFAULT
+    };
     assert_eq!(load_ok(&dir, "high.toml", high).trace, want);
 }
 
@@ -223,7 +247,13 @@ fn trace_and_display_read_the_same_from_json() {
   }
 }"#;
     let (from_toml, from_json) = (load_ok(&dir, "s.toml", toml), load_ok(&dir, "s.json", json));
-    let want = TraceSettings { max_depth: 2, samples: 3, frosted_samples: 5, schlick: true };
+    let want = TraceSettings {
+        max_depth: 2,
+        samples: 3,
+        frosted_samples: 5,
+        schlick: true,
+        ..TraceSettings::DEFAULT
+    };
     assert_eq!((from_toml.trace, from_json.trace), (want, want));
     assert_eq!(from_toml.display, from_json.display);
     assert_eq!(from_json.display.method, MethodKind::Stucki);

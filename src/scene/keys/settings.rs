@@ -189,6 +189,13 @@ pub(super) const TRACE: &[Key] = &[
     ),
     Key::new(
         "trace",
+        "adc_bailout",
+        real(Some((0.0, false)), Some((1.0, false))),
+        Value::Number(TRACING.adc_bailout),
+        "adaptive depth control: a reflected or transmitted ray whose weight falls below this is not traced",
+    ),
+    Key::new(
+        "trace",
         "schlick",
         Kind::Bool,
         Value::Bool(TRACING.schlick),
