@@ -12,7 +12,7 @@
 //! [`MAX_LEAF`] triangles.
 
 use super::ray::Ray;
-use super::triangle::{TriHit, Triangle, EDGE_EPS};
+use super::triangle::{RayShear, TriHit, Triangle};
 use glam::{Vec3, Vec3A};
 
 /// SAH bins per axis.
@@ -21,6 +21,11 @@ const BINS: usize = 12;
 pub const MAX_LEAF: usize = 8;
 /// Below this depth SAH splits; deeper, median splits bound the depth of the tree.
 const SAH_DEPTH: u32 = 48;
+/// `1 + 2γ₃`, `γ₃ = 3ε/(1 − 3ε)`, ε = 2⁻²⁴ (half an ULP of 1): the widening of a slab's
+/// exit parameter in [`RayA::enter`].
+const SLAB_WIDEN: f32 = 1.0 + 2.0 * GAMMA_3;
+/// `γ₃` for `f32`.
+const GAMMA_3: f32 = 3.0 * (f32::EPSILON / 2.0) / (1.0 - 3.0 * (f32::EPSILON / 2.0));
 /// Traversal stack size: at most SAH_DEPTH + log2(2³²) levels.
 const STACK: usize = 96;
 
@@ -80,11 +85,12 @@ pub struct Bvh {
     order: Vec<u32>,
 }
 
-/// A ray prepared for box tests.
+/// A ray prepared for box tests and, by its [`RayShear`] (built once per ray, not per
+/// triangle), for the watertight triangle test.
 struct RayA {
     o: Vec3A,
-    d: Vec3A,
     inv: Vec3A,
+    shear: RayShear,
 }
 
 impl RayA {
@@ -92,16 +98,22 @@ impl RayA {
         let d = Vec3A::from(ray.dir);
         // Zero components become ±1e-30 so that `(min − o) · inv` is never 0 · ∞ = NaN.
         let safe = d.abs().max(Vec3A::splat(1e-30)) * d.signum();
-        RayA { o: ray.origin.into(), d, inv: Vec3A::ONE / safe }
+        let o = Vec3A::from(ray.origin);
+        RayA { o, inv: Vec3A::ONE / safe, shear: RayShear::new(o, d) }
     }
 
     /// Entry parameter into the node's box within `[t_min, t_max]`, if the ray meets it.
+    ///
+    /// Conservative: each slab's exit parameter is scaled by `1 + 2γ₃`
+    /// (`γₙ = n ε/(1 − n ε)`, ε = 2⁻²⁴), which covers the rounding of `(x − o) · inv`
+    /// (Pharr, Jakob & Humphreys, *Physically Based Rendering*, 4th ed., §6.1.2), so a ray
+    /// that meets the box in exact arithmetic is never culled.
     #[inline]
     fn enter(&self, n: &Node, t_min: f32, t_max: f32) -> Option<f32> {
         let t0 = (Vec3A::from(n.min) - self.o) * self.inv;
         let t1 = (Vec3A::from(n.max) - self.o) * self.inv;
         let near = t0.min(t1).max_element().max(t_min);
-        let far = t0.max(t1).min_element().min(t_max);
+        let far = (t0.max(t1) * SLAB_WIDEN).min_element().min(t_max);
         (near <= far).then_some(near)
     }
 }
@@ -159,7 +171,9 @@ impl Bvh {
             let n = &self.nodes[node];
             if n.count > 0 {
                 for slot in n.first..n.first + n.count {
-                    if let Some(h) = self.tris[slot as usize].intersect(r.o, r.d, t_min, t_best) {
+                    if let Some(h) =
+                        self.tris[slot as usize].intersect_sheared(&r.shear, t_min, t_best)
+                    {
                         t_best = h.t;
                         best = Some(Hit { tri: h, prim: self.order[slot as usize], slot });
                     }
@@ -231,7 +245,7 @@ impl Bvh {
             }
             for slot in n.first..n.first + n.count {
                 let tri = &self.tris[slot as usize];
-                if let Some(h) = tri.intersect(r.o, r.d, t_min, t_max) {
+                if let Some(h) = tri.intersect_sheared(&r.shear, t_min, t_max) {
                     if f(self.order[slot as usize], h.t) {
                         return true;
                     }
@@ -389,11 +403,15 @@ fn bin_of(c: f32, lo: f32, scale: f32) -> usize {
     (((c - lo) * scale) as usize).min(BINS - 1)
 }
 
-/// Pads a box so that it covers its triangles widened by [`EDGE_EPS`] and the rounding of
-/// box-entry parameters (a few ULPs of the coordinates).
+/// Pads a box by 8 ULPs-ish (`1e-6` relative) of its extent and coordinates, plus `1e-6`
+/// near the origin: the watertight test rounds each vertex's sheared coordinates, so it may
+/// report a hit a few ULPs outside the exact triangle, which the box must still cover.
 fn pad(b: Aabb) -> Aabb {
     let extent = (b.max - b.min).max_element();
     let magnitude = b.min.abs().max(b.max.abs()).max_element();
-    let eps = 4.0 * EDGE_EPS * extent + 1e-6 * (1.0 + magnitude);
+    let eps = BOX_PAD * (1.0 + extent + magnitude);
     Aabb { min: b.min - Vec3A::splat(eps), max: b.max + Vec3A::splat(eps) }
 }
+
+/// The relative padding of [`pad`].
+const BOX_PAD: f32 = 1e-6;

@@ -1,30 +1,33 @@
-//! The ray–triangle test (Möller & Trumbore, 1997) on triangles stored as a vertex and two
-//! edges.
+//! The watertight ray–triangle test of Woop, Benthin & Wald, "Watertight Ray/Triangle
+//! Intersection", Journal of Computer Graphics Techniques 2(1), 2013.
 //!
-//! Edges: the barycentric tests are inclusive and widened by [`EDGE_EPS`] (in barycentric
-//! units), so a ray through an edge or vertex shared by two triangles hits at least one of
-//! them despite rounding — no cracks between the triangles of a mesh. (Möller–Trumbore is
-//! not watertight in exact terms; this slack closes the float-rounding gaps at the cost of
-//! sometimes reporting both triangles at a shared edge, which is harmless for the nearest
-//! hit.) The BVH pads its boxes to cover the widened triangles.
+//! The ray is turned into a shear ([`RayShear`], once per ray) that maps it onto the +z
+//! axis from the origin; each vertex is translated by the ray origin and sheared, and the
+//! three 2D edge functions `U, V, W` of the sheared triangle decide the hit by their signs.
+//! A vertex shared by two triangles is sheared to the same floats in both, and an edge
+//! function depends only on its edge's two vertices, so the two triangles at a shared edge
+//! see the same edge function with opposite signs: a ray through the edge hits at least
+//! one of them — no cracks in a mesh, with no epsilon. (When an edge function rounds to
+//! exactly 0 it is recomputed in `f64`, where the products of `f32`s are exact and the
+//! difference rounds with the right sign.)
 
 use glam::{Vec3, Vec3A};
 
-/// The slack on the barycentric coordinates `u ≥ 0`, `v ≥ 0`, `u + v ≤ 1`.
-pub const EDGE_EPS: f32 = 1e-6;
-
-/// A triangle `v0, v0 + e1, v0 + e2`, counter-clockwise seen from its front.
+/// A triangle `v0, v1, v2`, counter-clockwise seen from its front.
+///
+/// The vertices are stored as given (not as a vertex and two edges): the watertight test
+/// needs a shared vertex to be the same floats in every triangle that uses it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Triangle {
     /// The first vertex.
     pub v0: Vec3A,
-    /// `v1 − v0`.
-    pub e1: Vec3A,
-    /// `v2 − v0`.
-    pub e2: Vec3A,
+    /// The second vertex.
+    pub v1: Vec3A,
+    /// The third vertex.
+    pub v2: Vec3A,
 }
 
-/// Where a ray meets a triangle: `P = v0 + u e1 + v e2 = origin + t dir`.
+/// Where a ray meets a triangle: `P = v0 + u (v1 − v0) + v (v2 − v0) = origin + t dir`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TriHit {
     /// The ray parameter.
@@ -35,53 +38,169 @@ pub struct TriHit {
     pub v: f32,
 }
 
+/// The per-ray part of the watertight test: the ray origin, the permutation of axes
+/// `(kx, ky, kz)` with `kz` the dominant axis of the direction `d` (`kx`, `ky` swapped when
+/// `d[kz] < 0` to keep the winding), and the shear `S_x = −d[kx]/d[kz]`,
+/// `S_y = −d[ky]/d[kz]`, `S_z = 1/d[kz]` that maps `d` onto `(0, 0, 1)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RayShear {
+    /// The ray origin.
+    pub origin: Vec3A,
+    /// The axes: `k[0] = kx`, `k[1] = ky`, `k[2] = kz`.
+    pub k: [usize; 3],
+    /// `(S_x, S_y, S_z)`.
+    pub s: Vec3A,
+}
+
+impl RayShear {
+    /// The shear of the ray `origin + t dir` (`dir` non-zero).
+    #[inline]
+    pub fn new(origin: Vec3A, dir: Vec3A) -> Self {
+        let a = dir.abs();
+        let kz = if a.x >= a.y && a.x >= a.z {
+            0
+        } else if a.y >= a.z {
+            1
+        } else {
+            2
+        };
+        let (mut kx, mut ky) = ((kz + 1) % 3, (kz + 2) % 3);
+        if dir[kz] < 0.0 {
+            std::mem::swap(&mut kx, &mut ky);
+        }
+        let s = Vec3A::new(-dir[kx] / dir[kz], -dir[ky] / dir[kz], 1.0 / dir[kz]);
+        RayShear { origin, k: [kx, ky, kz], s }
+    }
+}
+
 impl Triangle {
     /// The triangle with vertices `a, b, c`.
     pub fn new(a: Vec3, b: Vec3, c: Vec3) -> Self {
-        Triangle { v0: a.into(), e1: (b - a).into(), e2: (c - a).into() }
+        Triangle { v0: a.into(), v1: b.into(), v2: c.into() }
     }
 
-    /// The nearest intersection with `t_min < t < t_max`, if any.
-    ///
-    /// `t = (e2·q)/det`, `u = (s·p)/det`, `v = (d·q)/det`, with `p = d × e2`,
-    /// `det = e1·p`, `s = origin − v0`, `q = s × e1`. Rays parallel to the plane miss.
+    /// The edge `v1 − v0`.
+    #[inline]
+    pub fn e1(&self) -> Vec3A {
+        self.v1 - self.v0
+    }
+
+    /// The edge `v2 − v0`.
+    #[inline]
+    pub fn e2(&self) -> Vec3A {
+        self.v2 - self.v0
+    }
+
+    /// The nearest intersection of `origin + t dir` with `t_min < t < t_max`, if any
+    /// (builds the ray's [`RayShear`]; loops over many triangles should build it once and
+    /// call [`Triangle::intersect_sheared`]).
     #[inline]
     pub fn intersect(&self, origin: Vec3A, dir: Vec3A, t_min: f32, t_max: f32) -> Option<TriHit> {
-        let p = dir.cross(self.e2);
-        let det = self.e1.dot(p);
-        if det == 0.0 {
-            return None;
+        self.intersect_sheared(&RayShear::new(origin, dir), t_min, t_max)
+    }
+
+    /// The watertight test (Woop, Benthin & Wald, JCGT 2013) of the sheared ray `r`: the
+    /// intersection with `t_min < t < t_max`, if any.
+    ///
+    /// With `A, B, C = v0, v1, v2 − origin` and, per vertex,
+    /// `P_x = P[kx] + S_x P[kz]`, `P_y = P[ky] + S_y P[kz]`, `P_z = S_z P[kz]`, the edge
+    /// functions are `U = C_x B_y − C_y B_x`, `V = A_x C_y − A_y C_x`,
+    /// `W = B_x A_y − B_y A_x` (recomputed in `f64` when any is exactly 0). The ray misses
+    /// when their signs are mixed or `det = U + V + W = 0`; otherwise
+    /// `T = U A_z + V B_z + W C_z`, `t = T/det`, and the barycentric weights of `v1`, `v2`
+    /// are `V/det`, `W/det`. The range of `t` is checked on `T` against `det` by
+    /// sign-aware comparisons before the division. Edges and vertices are inclusive, both
+    /// triangles at a shared edge may report it, which is harmless for the nearest hit.
+    /// Rays in the triangle's plane miss.
+    #[inline]
+    pub fn intersect_sheared(&self, r: &RayShear, t_min: f32, t_max: f32) -> Option<TriHit> {
+        let [kx, ky, kz] = r.k;
+        let (a, b, c) = (self.v0 - r.origin, self.v1 - r.origin, self.v2 - r.origin);
+        let (a_x, a_y) = (a[kx] + r.s.x * a[kz], a[ky] + r.s.y * a[kz]);
+        let (b_x, b_y) = (b[kx] + r.s.x * b[kz], b[ky] + r.s.y * b[kz]);
+        let (c_x, c_y) = (c[kx] + r.s.x * c[kz], c[ky] + r.s.y * c[kz]);
+        let (u, v, w) = (c_x * b_y - c_y * b_x, a_x * c_y - a_y * c_x, b_x * a_y - b_y * a_x);
+        let z = |p: Vec3A| r.s.z * p[kz];
+        if u == 0.0 || v == 0.0 || w == 0.0 {
+            // On an edge or vertex to f32 precision: the products of f32s are exact in f64
+            // and their difference rounds with the exact sign.
+            let edge = |p: f32, q: f32, r: f32, s: f32| p as f64 * q as f64 - r as f64 * s as f64;
+            let u = edge(c_x, b_y, c_y, b_x);
+            let v = edge(a_x, c_y, a_y, c_x);
+            let w = edge(b_x, a_y, b_y, a_x);
+            let (a_z, b_z, c_z) = (z(a) as f64, z(b) as f64, z(c) as f64);
+            return solve(u, v, w, [a_z, b_z, c_z], t_min as f64, t_max as f64)
+                .map(|(t, u, v)| (t as f32, u as f32, v as f32))
+                .filter(|&(t, _, _)| t > t_min && t < t_max)
+                .map(|(t, u, v)| TriHit { t, u, v });
         }
-        let inv_det = 1.0 / det;
-        let s = origin - self.v0;
-        let u = s.dot(p) * inv_det;
-        if !(-EDGE_EPS..=1.0 + EDGE_EPS).contains(&u) {
-            return None;
-        }
-        let q = s.cross(self.e1);
-        let v = dir.dot(q) * inv_det;
-        if !(v >= -EDGE_EPS && u + v <= 1.0 + EDGE_EPS) {
-            return None;
-        }
-        let t = self.e2.dot(q) * inv_det;
-        (t > t_min && t < t_max).then_some(TriHit { t, u, v })
+        solve(u, v, w, [z(a), z(b), z(c)], t_min, t_max).map(|(t, u, v)| TriHit { t, u, v })
     }
 
     /// The point with barycentric weights `u` (of `v1`) and `v` (of `v2`).
     #[inline]
     pub fn point(&self, u: f32, v: f32) -> Vec3 {
-        (self.v0 + u * self.e1 + v * self.e2).into()
+        (self.v0 + u * self.e1() + v * self.e2()).into()
     }
 
     /// The unit geometric normal `e1 × e2 / |e1 × e2|` (front side; zero if degenerate).
     #[inline]
     pub fn normal(&self) -> Vec3 {
-        Vec3::from(self.e1.cross(self.e2)).normalize_or_zero()
+        Vec3::from(self.e1().cross(self.e2())).normalize_or_zero()
     }
 
     /// Corner-wise minimum and maximum.
     pub fn bounds(&self) -> (Vec3A, Vec3A) {
-        let (a, b, c) = (self.v0, self.v0 + self.e1, self.v0 + self.e2);
+        let (a, b, c) = (self.v0, self.v1, self.v2);
         (a.min(b).min(c), a.max(b).max(c))
     }
+}
+
+/// The float types the final steps of the watertight test run in (`f32`, and `f64` on
+/// edges).
+trait Real:
+    Copy
+    + PartialOrd
+    + std::ops::Add<Output = Self>
+    + std::ops::Mul<Output = Self>
+    + std::ops::Div<Output = Self>
+    + std::ops::Neg<Output = Self>
+{
+    const ZERO: Self;
+    const ONE: Self;
+}
+
+impl Real for f32 {
+    const ZERO: f32 = 0.0;
+    const ONE: f32 = 1.0;
+}
+
+impl Real for f64 {
+    const ZERO: f64 = 0.0;
+    const ONE: f64 = 1.0;
+}
+
+/// From the edge functions `U, V, W` and the sheared depths `A_z, B_z, C_z`:
+/// `(t, V/det, W/det)` if the signs of `U, V, W` agree, `det = U + V + W ≠ 0` and
+/// `t_min < t = T/det < t_max` with `T = U A_z + V B_z + W C_z`.
+#[inline(always)]
+fn solve<F: Real>(u: F, v: F, w: F, z: [F; 3], t_min: F, t_max: F) -> Option<(F, F, F)> {
+    let zero = F::ZERO;
+    if (u < zero || v < zero || w < zero) && (u > zero || v > zero || w > zero) {
+        return None;
+    }
+    let det = u + v + w;
+    if det == zero {
+        return None;
+    }
+    let t_scaled = u * z[0] + v * z[1] + w * z[2];
+    // t = T/det within (t_min, t_max), compared as T·sign(det) against t·|det| before
+    // dividing; the quotient is checked again so that the range holds exactly.
+    let (t_signed, det_abs) = if det < zero { (-t_scaled, -det) } else { (t_scaled, det) };
+    if !(t_signed > t_min * det_abs && t_signed < t_max * det_abs) {
+        return None;
+    }
+    let inv_det = F::ONE / det;
+    let t = t_scaled * inv_det;
+    (t > t_min && t < t_max).then_some((t, v * inv_det, w * inv_det))
 }

@@ -88,7 +88,7 @@ impl Interface {
         let p_shadow = if smooth == Vec3::ZERO {
             p
         } else {
-            let corners = [tri.v0, tri.v0 + tri.e1, tri.v0 + tri.e2].map(Vec3::from);
+            let corners = [tri.v0, tri.v1, tri.v2].map(Vec3::from);
             let normals = object.mesh.triangles[r.triangle as usize]
                 .map(|i| flip * object.mesh.normals[i as usize]);
             lift_to_smooth(p, corners, normals, [1.0 - u - v, u, v])

@@ -728,3 +728,102 @@ fn shadow_origin_is_lifted_onto_the_smooth_sphere() {
     let p = Vec3::new(0.2, 0.0, 0.3);
     assert_eq!(lift_to_smooth(p, flat, [Vec3::Y; 3], [0.5, 0.2, 0.3]), p);
 }
+
+// ---------------------------------------------------------------- watertight triangles
+
+/// The triangles of a mesh, as the tracer stores them.
+fn triangles_of(m: &illum::mesh::Mesh) -> Vec<Triangle> {
+    m.triangles
+        .iter()
+        .map(|t| t.map(|i| m.positions[i as usize]))
+        .map(|[a, b, c]| Triangle::new(a, b, c))
+        .collect()
+}
+
+/// How deep the ray's line passes inside the origin-centred sphere of radius `r` (closed
+/// form: `r` minus the distance from the centre to the line); negative if it misses.
+fn sphere_margin(ray: &Ray, r: f32) -> f32 {
+    let b = ray.origin.dot(ray.dir);
+    let nearest = (ray.origin.length_squared() - b * b).max(0.0).sqrt();
+    r - nearest
+}
+
+/// The new user's scene (issue 10 §3): a UV sphere of 1024 × 512 segments, eye at
+/// (0, 0, 5), fov 30°. The centre row and column of an odd-sized image pass exactly
+/// through the meridians' shared edges and the poles' shared vertex; with
+/// Möller–Trumbore and a 1e-6 barycentric slack 64 of those pixels fell through the
+/// cracks. Every camera ray that hits the analytic sphere by more than the tessellation's
+/// sagitta must hit the mesh.
+#[test]
+fn uv_sphere_has_no_cracks_along_shared_edges() {
+    let (segments, rings) = (1024, 512);
+    let mesh = illum::mesh::primitives::uv_sphere(segments, rings);
+    let bvh = Bvh::build(&triangles_of(&mesh));
+    let s = scene((201, 201), look(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, 30.0), vec![], vec![]);
+    let camera = trace::camera::PrimaryRays::new(&s.camera, 201, 201);
+    // The mesh lies inside the sphere by at most 1 − cos(π/rings) (the rings' chord) plus
+    // as much between meridians: 1e-4 is far above both (≈ 2e-5 each).
+    let margin = 1e-4;
+    let (mut inside, mut misses) = (0, Vec::new());
+    for row in 0..201 {
+        for col in 0..201 {
+            let (ray, t_min, t_max) = camera.ray(col as f32 + 0.5, row as f32 + 0.5);
+            if sphere_margin(&ray, 1.0) <= margin {
+                continue;
+            }
+            inside += 1;
+            if bvh.nearest(&ray, t_min, t_max).is_none() {
+                misses.push((col, row));
+            }
+        }
+    }
+    assert!(inside > 5000, "{inside}");
+    assert!(misses.is_empty(), "{} of {inside} rays missed: {misses:?}", misses.len());
+}
+
+/// Rays exactly through a shared vertex or a point of a shared edge of a closed mesh.
+fn edge_and_vertex_points(m: &illum::mesh::Mesh) -> Vec<(Vec3, Vec3)> {
+    let mut out = Vec::new();
+    for t in &m.triangles {
+        let [a, b, c] = t.map(|i| m.positions[i as usize]);
+        out.extend([(a, b), (b, c), (c, a)]);
+    }
+    out
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+    /// Rays from a random point inside a closed mesh (an icosphere, a cube, a UV sphere) in
+    /// a random direction always hit it, also when aimed exactly at a shared vertex or at
+    /// a point of a shared edge.
+    #[test]
+    fn rays_from_inside_a_closed_mesh_never_miss(
+        which in 0usize..3,
+        inside in arb_vec(0.5),
+        dir in arb_vec(1.0),
+        edge in any::<prop::sample::Index>(),
+        along in 0.0f32..=1.0,
+        aim in 0usize..3,
+    ) {
+        let mesh = match which {
+            0 => illum::mesh::primitives::icosphere(3),
+            1 => illum::mesh::primitives::cube(),
+            _ => illum::mesh::primitives::uv_sphere(64, 32),
+        };
+        let tris = triangles_of(&mesh);
+        let bvh = Bvh::build(&tris);
+        let edges = edge_and_vertex_points(&mesh);
+        let (p, q) = edges[edge.index(edges.len())];
+        // Inside: within 0.45 of the centre on each axis (the cube is [-1, 1]³, the spheres
+        // have radius 1).
+        let origin = inside * 0.9; // |x| < 0.78
+        let targets = [dir, p - origin, p + along * (q - p) - origin];
+        let d = targets[aim];
+        prop_assume!(d.length() > 1e-3);
+        let ray = Ray::new(origin, d);
+        let hit = bvh.nearest(&ray, 0.0, f32::INFINITY);
+        prop_assert!(hit.is_some(), "mesh {} ray {:?} missed", which, ray);
+        let brute = tris.iter().filter_map(|t| t.intersect(origin.into(), ray.dir.into(), 0.0, f32::INFINITY)).count();
+        prop_assert!(brute > 0);
+    }
+}
