@@ -791,39 +791,56 @@ fn edge_and_vertex_points(m: &illum::mesh::Mesh) -> Vec<(Vec3, Vec3)> {
     out
 }
 
+/// A mesh's triangles, BVH and [`edge_and_vertex_points`].
+type ClosedMesh = (Vec<Triangle>, Bvh, Vec<(Vec3, Vec3)>);
+
+/// The closed meshes of the property test, built once: an icosphere, a cube, and a fine UV
+/// sphere whose triangles are small enough (≈ 0.006) that a barycentric slack of 1e-6 is
+/// below the rounding of coordinates near 1.
+fn closed_meshes() -> &'static [ClosedMesh] {
+    static MESHES: std::sync::OnceLock<Vec<ClosedMesh>> = std::sync::OnceLock::new();
+    MESHES.get_or_init(|| {
+        use illum::mesh::primitives::{cube, icosphere, uv_sphere};
+        [icosphere(3), cube(), uv_sphere(512, 256)]
+            .into_iter()
+            .map(|m| {
+                let tris = triangles_of(&m);
+                let bvh = Bvh::build(&tris);
+                (tris, bvh, edge_and_vertex_points(&m))
+            })
+            .collect()
+    })
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    #![proptest_config(ProptestConfig::with_cases(96))]
     /// Rays from a random point inside a closed mesh (an icosphere, a cube, a UV sphere) in
     /// a random direction always hit it, also when aimed exactly at a shared vertex or at
     /// a point of a shared edge.
     #[test]
     fn rays_from_inside_a_closed_mesh_never_miss(
         which in 0usize..3,
-        inside in arb_vec(0.5),
-        dir in arb_vec(1.0),
-        edge in any::<prop::sample::Index>(),
-        along in 0.0f32..=1.0,
-        aim in 0usize..3,
+        rays in prop::collection::vec(
+            (arb_vec(0.5), arb_vec(1.0), any::<prop::sample::Index>(), 0.0f32..=1.0, 0usize..3),
+            32,
+        ),
     ) {
-        let mesh = match which {
-            0 => illum::mesh::primitives::icosphere(3),
-            1 => illum::mesh::primitives::cube(),
-            _ => illum::mesh::primitives::uv_sphere(64, 32),
-        };
-        let tris = triangles_of(&mesh);
-        let bvh = Bvh::build(&tris);
-        let edges = edge_and_vertex_points(&mesh);
-        let (p, q) = edges[edge.index(edges.len())];
-        // Inside: within 0.45 of the centre on each axis (the cube is [-1, 1]³, the spheres
-        // have radius 1).
-        let origin = inside * 0.9; // |x| < 0.78
-        let targets = [dir, p - origin, p + along * (q - p) - origin];
-        let d = targets[aim];
-        prop_assume!(d.length() > 1e-3);
-        let ray = Ray::new(origin, d);
-        let hit = bvh.nearest(&ray, 0.0, f32::INFINITY);
-        prop_assert!(hit.is_some(), "mesh {} ray {:?} missed", which, ray);
-        let brute = tris.iter().filter_map(|t| t.intersect(origin.into(), ray.dir.into(), 0.0, f32::INFINITY)).count();
-        prop_assert!(brute > 0);
+        let (tris, bvh, edges) = &closed_meshes()[which];
+        for (inside, dir, edge, along, aim) in rays {
+            let (p, q) = edges[edge.index(edges.len())];
+            // Inside: |x| < 0.45 on each axis, so |x| < 0.78 (the cube is [-1, 1]³, the
+            // spheres have radius 1).
+            let origin = inside * 0.9;
+            let targets = [dir, p - origin, p + along * (q - p) - origin];
+            let d = targets[aim];
+            if d.length() < 1e-3 { continue; }
+            let ray = Ray::new(origin, d);
+            prop_assert!(bvh.nearest(&ray, 0.0, f32::INFINITY).is_some(), "mesh {} ray {:?} missed", which, ray);
+            // The triangle test alone, without the BVH (too slow on the fine sphere).
+            if tris.len() < 10_000 {
+                let (o, d) = (origin.into(), ray.dir.into());
+                prop_assert!(tris.iter().any(|t| t.intersect(o, d, 0.0, f32::INFINITY).is_some()));
+            }
+        }
     }
 }
