@@ -8,7 +8,7 @@
 //! |---|---|
 //! | [`camera`] | primary rays of the gluLookAt/gluPerspective camera |
 //! | [`ray`] | rays; offsetting secondary-ray origins off the surface |
-//! | [`triangle`] | Möller–Trumbore ray–triangle test |
+//! | [`triangle`] | watertight ray–triangle test (Woop, Benthin & Wald 2013) |
 //! | [`bvh`] | binned-SAH bounding-volume hierarchy |
 //! | [`world`] | the scene's triangles; the surface at a hit (normals, entering/leaving) |
 //! | [`refract`] | Snell's law, `T = ((η_i/η_r) cos θ_i − cos θ_r) N − (η_i/η_r) L` |
