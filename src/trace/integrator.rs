@@ -177,7 +177,9 @@ impl<'s> Tracer<'s> {
             i += w_r * self.reflected(&s, n, v, depth, ctx, w_r.max_element());
         }
         if let (Some(Some(t)), true) = (t, w_t != Rgb::ZERO) {
-            i += w_t * self.transmitted(&s, t, m.roughness, depth, ctx, w_t.max_element());
+            // A frosted surface's directions are taken or left together.
+            let through = |ctx: &mut Ctx| self.transmitted(&s, t, m.roughness, depth, ctx);
+            i += w_t * self.weighted(ctx, w_t.max_element(), through);
         }
         i
     }
@@ -266,22 +268,8 @@ impl<'s> Tracer<'s> {
         i
     }
 
-    /// `I(T)`, or its mean over a cone of half-angle `roughness` around `T` (frosted glass),
-    /// with weight `weight` (the cone's directions are taken or left together).
+    /// `I(T)`, or its mean over a cone of half-angle `roughness` around `T` (frosted glass).
     fn transmitted(
-        &self,
-        s: &Interface,
-        t: Vec3,
-        roughness: f32,
-        depth: u32,
-        ctx: &mut Ctx,
-        weight: f32,
-    ) -> Rgb {
-        self.weighted(ctx, weight, |ctx| self.transmitted_at(s, t, roughness, depth, ctx))
-    }
-
-    /// [`Tracer::transmitted`] once its weight is taken.
-    fn transmitted_at(
         &self,
         s: &Interface,
         t: Vec3,
