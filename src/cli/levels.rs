@@ -57,18 +57,3 @@ fn flag_message(e: &DisplayError) -> String {
         other => other.to_string(),
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn bad_flags_are_bad_input_naming_the_flag() {
-        let args = LevelsArgs { i0: 1.5, n: 8, plot: None };
-        let err = run(&args).unwrap_err();
-        assert!(err.is::<BadInput>());
-        assert!(err.to_string().starts_with("--i0 1.5"), "{err}");
-        let err = run(&LevelsArgs { i0: 0.01, n: 0, plot: None }).unwrap_err();
-        assert!(err.to_string().starts_with("-n 0"), "{err}");
-    }
-}

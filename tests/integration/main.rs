@@ -3,6 +3,7 @@
 //! `cargo test --test integration shading::`.
 
 mod cli;
+mod cli_plot;
 mod common;
 mod display;
 mod display_units;
