@@ -30,19 +30,27 @@ struct Prepared<S> {
 /// The triangles of one chunk of the input and, per tile, which of them touch it.
 struct Chunk<S> {
     tris: Vec<Prepared<S>>,
+    /// The rows of tiles its triangles touch, `rows.0..rows.1`: the bins cover only these,
+    /// so a small object costs its own tiles, not the whole frame's.
+    rows: (usize, usize),
     bin_start: Vec<u32>,
     bin: Vec<u32>,
 }
 
 impl<S> Default for Chunk<S> {
     fn default() -> Self {
-        Chunk { tris: Vec::new(), bin_start: Vec::new(), bin: Vec::new() }
+        Chunk { tris: Vec::new(), rows: (0, 0), bin_start: Vec::new(), bin: Vec::new() }
     }
 }
 
 impl<S> Chunk<S> {
-    fn in_tile(&self, tile: usize) -> &[u32] {
-        &self.bin[self.bin_start[tile] as usize..self.bin_start[tile + 1] as usize]
+    /// The triangles touching tile `tile`, whose row is `row` (of `tiles_x` tiles).
+    fn in_tile(&self, tile: usize, row: usize, tiles_x: usize) -> &[u32] {
+        if row < self.rows.0 || row >= self.rows.1 {
+            return &[];
+        }
+        let local = tile - self.rows.0 * tiles_x;
+        &self.bin[self.bin_start[local] as usize..self.bin_start[local + 1] as usize]
     }
 }
 
@@ -52,7 +60,6 @@ struct Viewport {
     width: u32,
     height: u32,
     tiles_x: u32,
-    tiles: usize,
 }
 
 /// Rasterizes `triangles` (indices into `clip`, clip-space vertex positions) into `frame`
@@ -117,7 +124,6 @@ fn draw_into<S: TriangleShader>(
         width: frame.width,
         height: frame.height,
         tiles_x: frame.tiles_x,
-        tiles: frame.tiles.len(),
     };
     // The buffers of the last draw call with this shader type, refilled in place.
     let mut scratch = std::mem::take(&mut frame.scratch);
@@ -132,13 +138,20 @@ fn draw_into<S: TriangleShader>(
         prepare_chunk(chunk, shader, clip, &projected, (tris, first), cull, vp);
     });
     let wide = S::WIDE && !frame.pixel_by_pixel;
-    for_each_in_parallel(&mut frame.tiles, &|t, tile| {
-        for chunk in &chunks {
-            for &k in chunk.in_tile(t) {
-                raster_triangle(tile, &chunk.tris[k as usize], shader, (sink, wide));
+    let tiles_x = frame.tiles_x as usize;
+    let (first_row, end_row) = (chunks.iter().filter(|c| c.rows.0 < c.rows.1))
+        .fold((usize::MAX, 0), |(lo, hi), c| (lo.min(c.rows.0), hi.max(c.rows.1)));
+    if first_row < end_row {
+        let band = &mut frame.tiles[first_row * tiles_x..end_row * tiles_x];
+        for_each_in_parallel(band, &|i, tile| {
+            let (t, row) = (first_row * tiles_x + i, first_row + i / tiles_x);
+            for chunk in &chunks {
+                for &k in chunk.in_tile(t, row, tiles_x) {
+                    raster_triangle(tile, &chunk.tris[k as usize], shader, (sink, wide));
+                }
             }
-        }
-    });
+        });
+    }
     scratch.give(chunks);
     scratch.give(projected);
     frame.scratch = scratch;
@@ -289,24 +302,32 @@ fn bin<S>(chunk: &mut Chunk<S>, vp: Viewport) {
         let (tx0, tx1, ty0, ty1) = (b[0] / TILE, b[2] / TILE, b[1] / TILE, b[3] / TILE);
         (ty0..=ty1).flat_map(move |ty| (tx0..=tx1).map(move |tx| (ty * vp.tiles_x + tx) as usize))
     };
-    let Chunk { tris, bin_start, bin } = chunk;
+    let Chunk { tris, rows, bin_start, bin } = chunk;
+    let row_of = |b: &[u32; 4]| ((b[1] / TILE) as usize, (b[3] / TILE) as usize + 1);
+    *rows = (tris.iter().map(|t| row_of(&t.bounds)))
+        .fold((usize::MAX, 0), |(lo, hi), (r0, r1)| (lo.min(r0), hi.max(r1)));
+    if tris.is_empty() {
+        *rows = (0, 0);
+    }
+    // Bins for the tiles of rows `rows` only, indexed from the first of them.
+    let (offset, tiles) = (rows.0 * vp.tiles_x as usize, (rows.1 - rows.0) * vp.tiles_x as usize);
     bin_start.clear();
-    bin_start.resize(vp.tiles + 1, 0);
+    bin_start.resize(tiles + 1, 0);
     for t in tris.iter() {
         for tile in tiles_of(&t.bounds) {
-            bin_start[tile + 1] += 1;
+            bin_start[tile - offset + 1] += 1;
         }
     }
-    for i in 0..vp.tiles {
+    for i in 0..tiles {
         bin_start[i + 1] += bin_start[i];
     }
     let mut fill = bin_start.clone(); // one entry per tile: small
     bin.clear();
-    bin.resize(bin_start[vp.tiles] as usize, 0);
+    bin.resize(bin_start[tiles] as usize, 0);
     for (k, t) in tris.iter().enumerate() {
         for tile in tiles_of(&t.bounds) {
-            bin[fill[tile] as usize] = k as u32;
-            fill[tile] += 1;
+            bin[fill[tile - offset] as usize] = k as u32;
+            fill[tile - offset] += 1;
         }
     }
 }

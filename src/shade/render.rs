@@ -109,6 +109,18 @@ pub fn render_into(
     request: &Request,
 ) -> Result<RenderStats, InvalidScene> {
     scene.validate()?;
+    // On one of rayon's workers: each object's (and each shadow map's) parallel loops
+    // then split their work from inside the pool, rather than each waking a worker from
+    // this thread and sleeping on a latch (which cost ~45 µs an object).
+    rayon::scope(|_| render_in_pool(frame, scene, request))
+}
+
+/// [`render_into`]'s work, on a worker thread.
+fn render_in_pool(
+    frame: &mut Frame,
+    scene: &Scene,
+    request: &Request,
+) -> Result<RenderStats, InvalidScene> {
     let image = &scene.image;
     if (frame.width, frame.height) == (image.width, image.height) {
         frame.clear(image.background);

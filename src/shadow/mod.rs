@@ -64,17 +64,22 @@ impl ShadowMaps {
     /// As [`ShadowMaps::build`], for only the lights `i` with `wanted(i)`.
     pub fn build_for(scene: &Scene, wanted: impl Fn(usize) -> bool) -> Self {
         let lights = &scene.illumination.lights;
-        let enabled = |i: usize| Some(&lights[i].shadow).filter(|s| s.enabled && wanted(i));
-        if !(0..lights.len()).any(|i| enabled(i).is_some()) {
+        let enabled: Vec<bool> =
+            (0..lights.len()).map(|i| lights[i].shadow.enabled && wanted(i)).collect();
+        if !enabled.contains(&true) {
             return ShadowMaps::none();
         }
-        let mut scratch = map::Scratch::default();
-        let lights = (lights.iter().enumerate())
-            .map(|(i, light)| {
-                enabled(i).and_then(|_| LightMap::build_with(scene, light, &mut scratch))
-            })
-            .collect();
-        ShadowMaps { lights }
+        // On one of rayon's workers, as `shade::render_into`: each object's parallel loops
+        // then split from inside the pool instead of waking it from this thread.
+        rayon::scope(|_| {
+            let mut scratch = map::Scratch::default();
+            let lights = (lights.iter().zip(enabled))
+                .map(|(light, on)| {
+                    on.then(|| LightMap::build_with(scene, light, &mut scratch)).flatten()
+                })
+                .collect();
+            ShadowMaps { lights }
+        })
     }
 
     /// Whether no light has a map (nothing is ever in shadow).
