@@ -118,7 +118,7 @@ pub struct Arrival<T: Real> {
     /// `f(d)`, times `cos^p γ` for a spot; 1 for a directional light.
     pub factor: T,
     /// Where the light arrives: not at the light itself, and within a spot's cone, flaps
-    /// and (with `p > 0`) front half-space.
+    /// and front half-space.
     pub reach: T::Mask,
 }
 

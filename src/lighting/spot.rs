@@ -67,13 +67,14 @@ impl LightFrame {
 
 /// Warn's model: the intensity toward a point is `I_l cos^p γ`, `γ` the angle between the
 /// spot axis and the direction from the light to the point; zero where `γ > δ` (the cone's
-/// half-angle) and outside the flaps. With `p > 0` it is also zero where `γ ≥ 90°`; with
-/// `p = 0` the light is uniform within the cone and flaps.
+/// half-angle), outside the flaps, and behind the light (`γ ≥ 90°`, where the lecture's
+/// `cos^p γ` is not defined), whatever `p`; with `p = 0` the light is uniform in front of
+/// it within the cone and flaps.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WarnSpot {
     /// The light's frame; `frame.z` is the spot axis.
     pub frame: LightFrame,
-    /// The direction exponent `p` (0 gives a uniform point light).
+    /// The direction exponent `p` (0 gives a light uniform over its front half-space).
     pub exponent: f32,
     /// `cos δ` for the cone half-angle `δ`, if a cone is given.
     pub cos_cone: Option<f32>,
@@ -82,8 +83,8 @@ pub struct WarnSpot {
 }
 
 impl WarnSpot {
-    /// The spot factor `cos^p γ` (0 outside the cone and flaps, and, with `p > 0`, behind
-    /// the light) for `offset = P − P_light`, with `powf`: the reference for plots and
+    /// The spot factor `cos^p γ` (0 outside the cone and flaps, and behind the light) for
+    /// `offset = P − P_light`, with `powf`: the reference for plots and
     /// tests. Renderers evaluate the same law through [`WarnSpot::shine`].
     pub fn eval(&self, offset: Vec3) -> f32 {
         let (l, d) = (-offset).unit_and_length();
@@ -99,9 +100,9 @@ impl WarnSpot {
     /// unit vector from `P` toward the light, `z` the spot axis), `pow(cos γ)` giving the
     /// power (by `powf`, a table, or a jet's chain rule), and where the light reaches:
     /// within the cone (`cos γ ≥ cos δ`), the flaps (`min ≤ (P − P_light)·axis ≤ max`),
-    /// and, when `p > 0`, in front of the light (`cos γ > 0`: `cos^p γ` is undefined for
-    /// `γ ≥ 90°` and non-integer `p`); with `p = 0` the light is uniform within the cone
-    /// and flaps, behind the light too. `offset = P − P_light`. Over a triangle the same
+    /// and in front of the light (`cos γ > 0`), whatever `p`: the lecture's `cos^p γ` is
+    /// defined for `γ < 90°` only (and `0^0` would light `γ = 90°`); with `p = 0` the
+    /// light is uniform there. `offset = P − P_light`. Over a triangle the same
     /// conditions are decided by [`WarnSpot::limits`] and the cone's angle range
     /// (`crate::shade::light_region`).
     #[inline(always)]
@@ -113,11 +114,12 @@ impl WarnSpot {
     ) -> (V::S, <V::S as Real>::Mask) {
         let splat = <V::S as Real>::splat;
         let cos_gamma = self.cos_gamma(l);
-        let reach = self.in_flaps(offset) & self.in_cone(cos_gamma);
+        let in_front = !cos_gamma.le(splat(0.0));
+        let reach = self.in_flaps(offset) & self.in_cone(cos_gamma) & in_front;
         if self.exponent == 0.0 {
             return (splat(1.0), reach);
         }
-        (pow(cos_gamma), reach & !cos_gamma.le(splat(0.0)))
+        (pow(cos_gamma), reach)
     }
 
     /// `cos γ = −L·z` for `L` the unit vector from the point toward the light.
@@ -151,12 +153,13 @@ impl WarnSpot {
     }
 
     /// The half-spaces the light passes, as `min ≤ (P − P_light)·axis ≤ max`: each flap's
-    /// range, and when `p > 0` the front half-space `(P − P_light)·z > 0` — [`WarnSpot::shine`]'s
-    /// `cos γ > 0`, as `cos γ = (P − P_light)·z / |P − P_light|`. Linear in `P`, so over a
-    /// triangle each is decided at its corners (`crate::shade::light_region`).
+    /// range, and (at any `p`) the front half-space `(P − P_light)·z > 0` —
+    /// [`WarnSpot::shine`]'s `cos γ > 0`, as `cos γ = (P − P_light)·z / |P − P_light|`.
+    /// Linear in `P`, so over a triangle each is decided at its corners
+    /// (`crate::shade::light_region`).
     pub fn limits(&self) -> [Option<(Vec3, f32, f32)>; 4] {
         let f = &self.frame;
-        let front = (self.exponent != 0.0).then_some((f.z, f32::MIN_POSITIVE, f32::INFINITY));
+        let front = Some((f.z, f32::MIN_POSITIVE, f32::INFINITY));
         let [x, y, z] = self.flaps.map_or([None; 3], |flaps| flaps.limits(f));
         [front, x, y, z]
     }

@@ -62,7 +62,8 @@ pub struct LightProbe {
     pub f_d: f32,
     /// Warn's factor, for a spot.
     pub spot: Option<SpotProbe>,
-    /// Whether the light arrives at all (not cut by a cone or flaps, not at the light).
+    /// Whether the light arrives at all (not cut by a cone or flaps, not behind a spot,
+    /// not at the light).
     pub reaches: bool,
     /// The fraction of the light the shadow map lets through (1 without a map).
     pub visibility: f32,
@@ -91,7 +92,7 @@ pub struct SpotProbe {
     pub cos_gamma: f32,
     /// `p`.
     pub exponent: f32,
-    /// `cos^p γ` as the frame reads it (by table).
+    /// `cos^p γ` as the frame reads it (by table); 0 behind the light (`γ ≥ 90°`).
     pub factor: f32,
     /// Whether the point is within the cone (`γ ≤ δ`; true without a cone).
     pub in_cone: bool,
@@ -225,8 +226,8 @@ fn spot_probe(tabled: &TabledSurface, k: usize, light: &Light, p: Vec3) -> Optio
     let cos_gamma = warn.cos_gamma((-offset).normalize_or_zero());
     let (in_cone, in_flaps) = (warn.in_cone(cos_gamma), warn.in_flaps(offset));
     let factor = match warn.exponent {
+        _ if cos_gamma <= 0.0 => 0.0, // behind the light, whatever p
         0.0 => 1.0,
-        _ if cos_gamma <= 0.0 => 0.0,
         _ => crate::lighting::Powers::spot(tabled, k, cos_gamma),
     };
     Some(SpotProbe { cos_gamma, exponent: warn.exponent, factor, in_cone, in_flaps })

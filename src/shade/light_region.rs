@@ -5,7 +5,7 @@
 //! boundary passes between them (a spot's whole pool inside two floor triangles).
 //!
 //! - A half-space (flaps: `x ∈ [min, max]` in the light's frame; `γ < 90°` for a spot
-//!   with `p > 0`) is linear in `P`: its extremes over a triangle are at the corners.
+//!   at any `p`) is linear in `P`: its extremes over a triangle are at the corners.
 //! - The cone `γ ≤ δ`: the angle from the axis ranges over the triangle seen from the
 //!   light between `γ_min` (0 if the axis ray pierces it, else the nearest edge arc) and
 //!   `γ_max` (π if the backward ray pierces it, else the farthest edge arc).
@@ -50,7 +50,7 @@ impl Region {
 }
 
 /// Where the spot `warn` at `position` sends light over the triangle `corners`: inside
-/// its cone, its flaps and (with `p > 0`) its front half-space.
+/// its cone, its flaps and its front half-space.
 pub fn spot_reach(position: Vec3, warn: &WarnSpot, corners: &[Vec3; 3]) -> Region {
     let q = corners.map(|c| c - position);
     let half_space = |axis: Vec3, min: f32, max: f32| {

@@ -99,3 +99,41 @@ fn inspector_factors_are_the_lecture_formulas() {
         assert!((probe.r - (2.0 * p.n.dot(probe.l) * p.n - probe.l)).length() < 1e-5);
     }
 }
+
+/// The probe's spot factor follows the light law behind the light: a spot aimed straight
+/// up over a floor reports `cos^p γ = 0` there (not `0^0 = 1` for `p = 0`), does not reach
+/// it, and adds nothing; the same spot aimed down reports `cos^p γ` and lights it.
+#[test]
+fn inspector_spot_factor_is_zero_behind_the_light_whatever_p() {
+    use glam::Vec3;
+    use illum::lighting::attenuation::Attenuation;
+    use illum::lighting::spot::{LightFrame, WarnSpot};
+    use illum::lighting::{Light, Material};
+    use illum::scene::{Camera, Object};
+    for p in [0.0f32, 1.0] {
+        for (axis, lit) in [(Vec3::Y, false), (-Vec3::Y, true)] {
+            let warn =
+                WarnSpot { frame: LightFrame::new(axis), exponent: p, cos_cone: None, flaps: None };
+            let spot = Light::spot(Vec3::new(0.0, 1.0, 0.0), Rgb::ONE, Attenuation::NONE, warn);
+            let mut floor = illum::mesh::primitives::plane(4);
+            floor.transform(glam::Mat4::from_scale(Vec3::splat(3.0)));
+            let mut scene = scene(Shading::Phong);
+            scene.camera =
+                Camera { eye: Vec3::new(0.0, 5.0, 2.0), target: Vec3::ZERO, ..Camera::default() };
+            scene.illumination.lights = vec![spot];
+            scene.materials = vec![Material::default()];
+            scene.objects = vec![Object::new("floor", floor, 0)];
+            let maps = ShadowMaps::none();
+            let inspector = Inspector::new(&scene, &maps).unwrap();
+            let probe = inspector.probe(100, 75).unwrap().expect("the floor is at the centre");
+            let light = &probe.lights[0];
+            let s = light.spot.expect("a spot");
+            let what = format!("p = {p}, axis {axis}");
+            assert_eq!(s.cos_gamma > 0.0, lit, "{what}: cos γ = {}", s.cos_gamma);
+            let want = if lit { s.cos_gamma.powf(p) } else { 0.0 };
+            assert!((s.factor - want).abs() < 1e-3, "{what}: factor {}", s.factor);
+            assert_eq!(light.reaches, lit, "{what}");
+            assert_eq!(light.term != Rgb::ZERO, lit, "{what}: term {}", light.term);
+        }
+    }
+}

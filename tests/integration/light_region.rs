@@ -66,6 +66,50 @@ fn flaps_and_the_back_half_space_are_linear() {
     assert_eq!(spot_reach(Vec3::ZERO, &warn, &above), Region::Nowhere);
 }
 
+/// The front half-space `γ < 90°` bounds a spot at any exponent, `p = 0` too: over a
+/// triangle above, across and below the plane through a spot shining down, the region
+/// agrees with the per-pixel law (`Light::incident`) at the corners and at points inside
+/// — all lit where it says everywhere, none where it says nowhere, both where it says cut
+/// — including corners exactly on the plane (`γ = 90°`, not lit).
+#[test]
+fn the_front_half_space_bounds_every_spot_and_agrees_with_the_pixels() {
+    use illum::lighting::{Light, Rgb};
+    let at = |x: f32, y: f32, z: f32| Vec3::new(x, y, z);
+    let triangles = [
+        ([at(0.0, 1.0, 0.0), at(1.0, 1.0, 0.0), at(0.0, 1.0, 1.0)], Region::Nowhere),
+        ([at(0.0, 0.0, 0.0), at(1.0, 0.5, 0.0), at(0.0, 0.5, 1.0)], Region::Nowhere),
+        ([at(1.0, 0.0, 0.0), at(2.0, 0.5, 0.0), at(1.0, 0.5, 1.0)], Region::Nowhere),
+        ([at(1.0, 0.0, 0.0), at(2.0, -0.5, 0.0), at(1.0, -0.5, 1.0)], Region::Cut),
+        ([at(1.0, -1.0, 0.0), at(2.0, 1.0, 0.0), at(1.0, 1.0, 1.0)], Region::Cut),
+        ([at(1.0, -0.1, 0.0), at(2.0, -1.0, 0.0), at(1.0, -1.0, 1.0)], Region::Everywhere),
+    ];
+    for p in [0.0, 0.5, 1.0, 2.0] {
+        for cone in [None, Some(120f32.to_radians().cos())] {
+            let warn = WarnSpot { cos_cone: cone, ..spot(90.0, p, None) };
+            let light = Light::spot(Vec3::ZERO, Rgb::ONE, Attenuation::NONE, warn);
+            for (k, (t, want)) in triangles.iter().enumerate() {
+                let what = format!("p = {p}, cone {cone:?}, triangle {k}");
+                assert_eq!(spot_reach(Vec3::ZERO, &warn, t), *want, "{what}");
+                let mut lit = Vec::new();
+                for (i, j) in (0..=8).flat_map(|i| (0..=8 - i).map(move |j| (i, j))) {
+                    let (u, v) = (i as f32 / 8.0, j as f32 / 8.0);
+                    let q = t[0] + (t[1] - t[0]) * u + (t[2] - t[0]) * v;
+                    if q != Vec3::ZERO {
+                        lit.push(light.incident(q).is_some());
+                    }
+                }
+                let (any, all) = (lit.iter().any(|&l| l), lit.iter().all(|&l| l));
+                let seen = match (any, all) {
+                    (false, _) => Region::Nowhere,
+                    (true, true) => Region::Everywhere,
+                    (true, false) => Region::Cut,
+                };
+                assert_eq!(seen, *want, "{what}: the pixels");
+            }
+        }
+    }
+}
+
 #[test]
 fn the_clamp_sphere_inside_a_large_triangle_is_a_cut() {
     // f(d) = min(1, 1/(0.5 + 0.5 d²)) clamps for d < 1; a triangle 0.5 below the

@@ -381,11 +381,37 @@ fn spot_absent_cone_and_flaps_mean_no_limit() {
 
 #[test]
 fn spot_exponent_zero_is_uniform_in_front_of_the_light() {
-    // cos^0 γ = 1. Only the front hemisphere is checked: eval returns 0 for γ ≥ 90°
-    // whatever p is (see the report on src/lighting/spot.rs).
+    // cos^0 γ = 1 in front of the light; behind it see the next test.
     let spot = spot_down_z(0.0, None, None);
     for gamma in [0.0, 30.0, 60.0, 85.0, 89.0] {
         assert_eq!(spot.eval(off_axis(gamma, 3.0)), 1.0, "γ = {gamma}°");
+    }
+}
+
+/// The lecture's `cos^p γ` is defined for `γ < 90°`: a spot never lights points behind it,
+/// whatever `p` (with `p = 0` it used to light them fully, with `p = 0.5` or 1 not at all).
+#[test]
+fn spot_never_lights_behind_it_whatever_its_exponent() {
+    for p in [0.0, 0.5, 1.0] {
+        for cone in [None, Some(120.0), Some(180.0)] {
+            let spot = spot_down_z(p as f32, cone, None);
+            let light = Light::spot(Vec3::ZERO, Rgb::ONE, Attenuation::NONE, spot);
+            for gamma in [89.0, 89.9, 89.99] {
+                let want = cos_pow(gamma, p);
+                assert!(want > 0.0, "γ = {gamma}° is in front of the light");
+                let at = off_axis(gamma, 2.0);
+                assert_relative_eq!(spot.eval(at), want, max_relative = 1e-3);
+                let factor = light.incident(at).map(|i| i.factor);
+                assert_relative_eq!(factor.expect("lit in front"), want, max_relative = 1e-3);
+            }
+            for gamma in [90.01, 90.1, 91.0, 135.0, 180.0] {
+                let at = off_axis(gamma, 2.0);
+                assert_eq!(spot.eval(at), 0.0, "p = {p}, cone {cone:?}, γ = {gamma}°");
+                assert!(light.incident(at).is_none(), "p = {p}, cone {cone:?}, γ = {gamma}°");
+            }
+            // γ = 90° exactly (cos γ = 0): not lit either (`0^0` would be 1).
+            assert_eq!(spot.eval(Vec3::X), 0.0, "p = {p}, γ = 90°");
+        }
     }
 }
 

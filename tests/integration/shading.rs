@@ -35,8 +35,10 @@ fn formula(scene: &Scene, m: &Material, p: Vec3, n: Vec3) -> Rgb {
             Source::Spot { position, attenuation: a, warn } => {
                 let d = (*position - p).length();
                 let f: f32 = (1.0 / (a.a0 + a.a1 * d + a.a2 * d * d)).min(1.0);
+                // Warn's cos^p γ, defined in front of the light only (γ < 90°).
                 let cos_gamma = (p - *position).normalize().dot(warn.frame.z);
-                ((*position - p) / d, f * cos_gamma.max(0.0).powf(warn.exponent))
+                let spot = if cos_gamma > 0.0 { cos_gamma.powf(warn.exponent) } else { 0.0 };
+                ((*position - p) / d, f * spot)
             }
         };
         let n_dot_l = n.dot(l);

@@ -179,3 +179,84 @@ fn wide_phong_matches_scalar_on_the_gallery_scenes() {
         }
     }
 }
+
+/// Warn's `cos^p γ` is defined for `γ < 90°`: the light law (`Light::arrival`) in lanes
+/// reaches exactly the points in front of a spot, lane by lane as the scalar law does,
+/// for `p = 0, 0.5, 1`, at angles on both sides of 90°.
+#[test]
+fn wide_spot_arrival_stops_at_90_degrees_as_the_scalar_one() {
+    let gammas = [89.0f32, 89.9, 89.99, 90.0, 90.01, 90.1, 135.0, 180.0];
+    let at = |k: usize| {
+        let g = gammas[k % gammas.len()].to_radians();
+        2.0 * Vec3::new(g.sin(), 0.0, -g.cos()) // from a light at the origin aimed along −Z
+    };
+    for p in [0.0, 0.5, 1.0] {
+        let warn =
+            WarnSpot { frame: LightFrame::new(-Vec3::Z), exponent: p, cos_cone: None, flaps: None };
+        let light = Light::spot(Vec3::ZERO, Rgb::ONE, Attenuation::NONE, warn);
+        for start in (0..gammas.len()).step_by(LANES) {
+            let points: [Vec3; LANES] = std::array::from_fn(|k| at(start + k));
+            let wide = light.arrival(Vec3s::from_lanes(points), |c: F32s| {
+                F32s::from_array(c.to_array().map(|x| x.powf(p)))
+            });
+            for (k, &q) in points.iter().enumerate() {
+                let gamma = gammas[(start + k) % gammas.len()];
+                let scalar = light.arrival(q, |c: f32| c.powf(p));
+                assert_eq!(wide.reach.test(k), scalar.reach, "p = {p}, γ = {gamma}°");
+                assert_eq!(scalar.reach, gamma < 90.0, "p = {p}, γ = {gamma}°");
+                if scalar.reach {
+                    let f = wide.factor.lane(k);
+                    assert!((f - scalar.factor).abs() <= 1e-4, "p = {p}, γ = {gamma}°: {f}");
+                }
+            }
+        }
+    }
+}
+
+/// A spot aimed straight up over a floor lights none of it, whatever its exponent, in
+/// every method on the wide and scalar paths and in the ray tracer: each floor pixel is
+/// `k_a I_a` (to 1e-6: Gouraud interpolates it). The same spot turned down lights the floor (so the test can fail).
+#[test]
+fn a_spot_aimed_up_leaves_the_floor_below_it_dark() {
+    use illum::scene::{Camera, ImageSettings, Object};
+    let ambient = Rgb::splat(0.2 * 0.1);
+    for p in [0.0, 0.5, 1.0] {
+        for (axis, lit) in [(Vec3::Y, false), (-Vec3::Y, true)] {
+            let warn =
+                WarnSpot { frame: LightFrame::new(axis), exponent: p, cos_cone: None, flaps: None };
+            let spot = Light::spot(Vec3::new(0.0, 1.0, 0.0), Rgb::ONE, Attenuation::NONE, warn);
+            let mut floor = illum::mesh::primitives::plane(4);
+            floor.transform(glam::Mat4::from_scale(Vec3::splat(3.0)));
+            let scene = Scene {
+                image: ImageSettings { width: 64, height: 48, background: Rgb::ZERO },
+                camera: Camera {
+                    eye: Vec3::new(0.0, 5.0, 2.0),
+                    target: Vec3::ZERO,
+                    ..Camera::default()
+                },
+                illumination: Illumination {
+                    i_a: Rgb::splat(0.1),
+                    form: Default::default(),
+                    lights: vec![spot],
+                },
+                materials: vec![Material { k_a: Rgb::splat(0.2), ..Material::default() }],
+                objects: vec![Object::new("floor", floor, 0)],
+                ..Scene::default()
+            };
+            let mut images = vec![("traced".to_string(), common::traced(&scene))];
+            for method in [Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::FastPhong] {
+                for path in [PixelPath::Wide, PixelPath::Scalar] {
+                    let frame =
+                        common::frame_with(&scene.with_shading(method), &ShadowMaps::none(), path);
+                    images.push((format!("{method:?} {path:?}"), frame.pixels().to_vec()));
+                }
+            }
+            for (what, pixels) in images {
+                let floor_pixels: Vec<&Rgb> = pixels.iter().filter(|c| **c != Rgb::ZERO).collect();
+                assert!(floor_pixels.len() > pixels.len() / 2, "{what}: the floor fills the frame");
+                let dark = floor_pixels.iter().all(|c| (**c - ambient).abs().max_element() < 1e-6);
+                assert_eq!(dark, !lit, "p = {p}, axis {axis}, {what}: floor dark = {dark}");
+            }
+        }
+    }
+}

@@ -55,7 +55,7 @@ pub(super) const LIGHTS: &[Key] = &[
         "exponent",
         NON_NEGATIVE,
         Value::Number(0.0),
-        "Warn's exponent: the intensity toward a point is I_l cos^p γ",
+        "Warn's exponent: the intensity toward a point is I_l cos^p γ (none behind the light, γ ≥ 90°, whatever p)",
     )
     .symbol("p")
     .applies(SPOT),

@@ -102,6 +102,7 @@ function spotEq(path) {
   const I = eff(path, 'intensity');
   let s = M.math(M.row(sym.Il, M.sup(M.row(M.mi('cos')), mval(p)), M.mi('γ'), M.mo('='), mval(I), M.mo('·'), M.sup(M.mi('cos'), mval(p)), M.mi('γ')));
   const lim = [];
+  lim.push('no light behind it (γ ≥ 90°)');
   lim.push(cone !== undefined ? `no light where γ &gt; δ = ${fmt(cone)}°` : 'no cone');
   if (t.flaps) lim.push('flaps: ' + Object.entries(t.flaps).map(([k, v]) => `${k} ∈ [${v.map((x) => fmt(x)).join(', ')}]`).join(', '));
   else lim.push('no flaps');
