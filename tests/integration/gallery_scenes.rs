@@ -110,3 +110,76 @@ fn mach_bands_gouraud_and_phong_differ_on_the_coarse_cylinder() {
     let n = gouraud.len();
     assert!(differ > n / 10, "Gouraud and Phong differ on only {differ} of {n} pixels");
 }
+
+/// `scenes/attenuation.toml` shows the lecture's `min(1, ·)`: its left light's unclamped
+/// `1/(a0 + a1 d + a2 d²)` exceeds 1 on the floor below it and on the nearest sphere, so
+/// `attenuation_clamp = false` brightens exactly the pixels whose surface point lies
+/// within `d*` of that light (where `a0 + a1 d* + a2 d*² = 1`), facing it, and no others.
+/// Pixels are classified from the analytic spheres and floor (not the tessellated ones),
+/// with a margin of 15% of `d*` and of the sphere radius for the tessellation and
+/// Gouraud's interpolation; pixels inside the margins are not judged.
+#[test]
+fn attenuation_scene_clamp_acts_on_the_surfaces_near_the_left_light() {
+    use glam::Vec3;
+    use illum::lighting::Source;
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes/attenuation.toml");
+    let mut clamped = scene::load(&path).unwrap();
+    (clamped.image.width, clamped.image.height) = (240, 100);
+    let Source::Point { position: light, attenuation: a } = clamped.illumination.lights[0].source
+    else {
+        panic!("the left light is a point light");
+    };
+    assert!(a.clamp, "the shipped scene clamps");
+    let d_star = (-a.a1 + (a.a1 * a.a1 + 4.0 * a.a2 * (1.0 - a.a0)).sqrt()) / (2.0 * a.a2);
+    let spheres: Vec<Vec3> = (-2..=2).map(|k| Vec3::new(2.0 * k as f32, 0.4, 0.0)).collect();
+    let r = 0.4;
+
+    let mut unclamped = clamped.clone();
+    if let Source::Point { attenuation, .. } = &mut unclamped.illumination.lights[0].source {
+        attenuation.clamp = false;
+    }
+    let (on, off) = (draw(&clamped, Renderer::Raster), draw(&unclamped, Renderer::Raster));
+    let w = clamped.image.width;
+    let (mut brighter, mut same) = (0, 0);
+    for (k, (c, u)) in on.iter().zip(&off).enumerate() {
+        let (col, row) = (k as u32 % w, k as u32 / w);
+        assert!((*u - *c).min_element() >= -1e-6, "({col}, {row}): unclamped {u} < {c}");
+        let (o, dir) = common::ray(&clamped, col, row);
+        // The analytic surface under the pixel, unless it is near a sphere's outline.
+        let mut hit: Option<(Vec3, Vec3)> = None; // (point, normal)
+        let mut ambiguous = false;
+        for &c in &spheres {
+            let t = (c - o).dot(dir);
+            let miss = (o + dir * t).distance(c);
+            if (miss - r).abs() < 0.15 * r {
+                ambiguous = true;
+            } else if miss < r {
+                let t = t - (r * r - miss * miss).sqrt();
+                if hit.is_none_or(|(p, _)| t < (p - o).length()) {
+                    hit = Some((o + dir * t, (o + dir * t - c) / r));
+                }
+            }
+        }
+        if hit.is_none() && dir.y < 0.0 {
+            hit = Some((o - dir * (o.y / dir.y), Vec3::Y));
+        }
+        let Some((p, n)) = hit.filter(|_| !ambiguous) else { continue };
+        let d = p.distance(light);
+        let faces = n.dot((light - p) / d) > 0.2;
+        let changed = (*u - *c).max_element() > 1e-3;
+        if d < 0.85 * d_star && faces {
+            assert!(changed, "({col}, {row}) at d = {d:.3} < d* = {d_star:.3}: {c} = {u}");
+            brighter += 1;
+        } else if d > 1.15 * d_star {
+            assert!(!changed, "({col}, {row}) at d = {d:.3} > d* = {d_star:.3}: {c} ≠ {u}");
+            same += 1;
+        }
+    }
+    assert!(brighter > 200 && same > 10_000, "{brighter} brighter, {same} unchanged pixels");
+    // The numbers in the scene's comment: the unclamped f(d) is 2.0 on the nearest
+    // sphere's near side and 1.64 on the floor straight below the light.
+    let f = |d: f32| 1.0 / (a.a0 + a.a1 * d + a.a2 * d * d);
+    assert!((f(light.distance(spheres[0]) - r) - 2.0).abs() < 0.02, "nearest sphere");
+    assert!((f(light.y) - 1.64).abs() < 0.005, "floor below the light");
+    assert!((d_star - 3f32.sqrt()).abs() < 1e-4, "d* = {d_star}");
+}
