@@ -77,7 +77,12 @@ impl SceneArgs {
     }
 }
 
-/// A display error in the words of the flag that set the key.
+/// A display error in the words of the flags: the flag that set the key, and for a key
+/// missing or out of place, the flag (not the `[display]` key) that chooses its transfer
+/// or method. The scene file's own `[display]` was checked when it loaded, and a flag
+/// choosing a transfer or method clears the keys of the one it replaces, so these were
+/// made by flags: `--i0` is missing only after `--levels` chose the ladder, and a key out
+/// of place was given by its flag.
 fn display_flag_error(e: &DisplayError) -> String {
     let flag = match e.key() {
         Some("i0") => "--i0",
@@ -89,7 +94,22 @@ fn display_flag_error(e: &DisplayError) -> String {
         Some("serpentine") => "--serpentine",
         _ => return e.to_string(),
     };
-    format!("{flag}: {}", e.detail())
+    let owner_is_a_flag = match e {
+        DisplayError::Missing { .. } => true,
+        DisplayError::Conflict { why, .. } => why.starts_with("applies only with "),
+        _ => false,
+    };
+    let keys_to_flags = [
+        ("transfer = \"levels\"", "--levels"),
+        ("transfer = \"gamma\"", "--gamma"),
+        ("method = \"halftone\"", "--halftone"),
+        ("method = \"ordered\"", "--dither bayerN"),
+    ];
+    let mut detail = e.detail();
+    if owner_is_a_flag {
+        detail = keys_to_flags.iter().fold(detail, |d, (key, flag)| d.replace(key, flag));
+    }
+    format!("{flag}: {detail}")
 }
 
 /// Options of `illum render`.

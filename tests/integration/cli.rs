@@ -601,6 +601,41 @@ fn bad_values_exit_2_name_the_value_and_write_nothing() {
     }
 }
 
+/// A display key the flags left missing or out of place is named as the flag, in the
+/// flags' words (`--levels`, not `transfer = "levels"`); the same fault in a scene file
+/// names the file's key and line.
+#[test]
+fn display_flag_errors_name_the_flags_not_the_keys() {
+    let dir = test_dir("display_flag_errors");
+    let out = dir.join("out.png");
+    let gamma = scene_file(&dir, "gamma.toml", &[("display", "transfer = \"gamma\"\ngamma = 2.2")]);
+    let gamma = gamma.to_str().unwrap();
+    let missing = "illum: error: --i0: is missing: --levels needs the black level I_0\n";
+    let misplaced = "illum: error: --i0: applies only with --levels\n";
+    let cases: [(&[&str], &str); 4] = [
+        (&["--levels", "8"], missing),
+        (&[gamma, "--levels", "8"], missing),
+        (&["--i0", "0.01"], misplaced),
+        (&[gamma, "--i0", "0.01"], misplaced),
+    ];
+    for (args, want) in cases {
+        let mut all = vec!["render", "--size", "32x24", "-o", out.to_str().unwrap()];
+        all.extend_from_slice(args);
+        let output = illum(&all);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {stderr}");
+        assert_eq!(stderr, want, "{args:?}");
+        assert!(!out.exists(), "{args:?} wrote an image");
+    }
+    // The same missing key in the file: the file's key and line.
+    let file = scene_file(&dir, "levels.toml", &[("display", "transfer = \"levels\"\nlevels = 8")]);
+    let output = illum(&["render", file.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("display.i0: is missing: transfer = \"levels\""), "{stderr}");
+    assert!(!stderr.contains("--i0"), "{stderr}");
+}
+
 #[test]
 fn a_bad_scene_or_output_name_exits_2() {
     let dir = test_dir("bad_scene");
