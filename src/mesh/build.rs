@@ -25,6 +25,12 @@ impl Mesh {
     ///   when present (a zero or non-finite given normal is replaced by the average), else
     ///   the lecture's average `N_v = ΣN_k / |ΣN_k|` over the polygons sharing the vertex
     ///   (a quad counts once), optionally area-weighted.
+    /// - Where the average cancels (`ΣN_k ≈ 0`: a triangle and its reversed duplicate, as
+    ///   in the Stanford bunny) a vertex has no normal facing all its polygons: each
+    ///   polygon's corner there takes that polygon's own unit normal, the first polygon
+    ///   on the vertex itself and each other polygon on a copy of it appended to
+    ///   `positions` (same position), so no corner is shaded with a normal pointing away
+    ///   from its polygon.
     /// - `weld`: vertices at identical positions share one normal accumulation (the mesh
     ///   keeps its vertices).
     /// - `closed` compares positions, not indices, so a cube with separate face vertices is
@@ -63,8 +69,9 @@ impl Mesh {
             identity = (0..mesh.positions.len() as u32).collect();
             &identity
         };
-        mesh.normals = mesh.vertex_normals(key, &areas, mode, given_normals);
+        let normals = mesh.vertex_normals(key, &areas, mode, given_normals);
         mesh.closed = mesh.is_closed(&classes);
+        mesh.normals = mesh.own_normals_where_cancelled(normals);
         Ok(mesh)
     }
 
@@ -118,29 +125,71 @@ impl Mesh {
         self.triangle_polygon.reserve(corners.saturating_sub(2 * polygons));
     }
 
-    /// Vertex normals per `mode`; `key` maps each vertex to its accumulation slot.
+    /// Vertex normals per `mode`; `key` maps each vertex to its accumulation slot. `None`
+    /// where the average cancels and no valid normal was given.
     fn vertex_normals(
         &self,
         key: &[u32],
         areas: &[f32],
         mode: NormalMode,
         given: Option<Vec<Vec3>>,
-    ) -> Vec<Vec3> {
+    ) -> Vec<Option<Vec3>> {
         let weighted = mode == NormalMode::AreaWeighted;
         let contributions = (0..self.polygons.len()).map(|p| {
             let n = self.polygon_normals[p];
             (self.polygon(p), if weighted { n * areas[p] } else { n })
         });
         let n = self.positions.len();
-        let averaged = normals::accumulate(n, key, contributions, &self.polygon_normals);
+        let averaged = normals::accumulate(n, key, contributions);
         match (mode, given) {
             (NormalMode::Auto, Some(given)) => given
                 .iter()
                 .zip(averaged)
-                .map(|(g, a)| if g.is_finite() { g.try_normalize().unwrap_or(a) } else { a })
+                .map(|(g, a)| g.is_finite().then(|| g.try_normalize()).flatten().or(a))
                 .collect(),
             _ => averaged,
         }
+    }
+
+    /// The vertex normals, with each vertex that has none (`None`: its average cancels)
+    /// given the unit normal of the first polygon using it, and each further polygon's
+    /// corner there moved to a copy of the vertex with that polygon's own normal; the
+    /// polygon's corners and triangles are renumbered to the copy.
+    fn own_normals_where_cancelled(&mut self, normals: Vec<Option<Vec3>>) -> Vec<Vec3> {
+        let mut out: Vec<Vec3> = normals.iter().map(|n| n.unwrap_or(Vec3::ZERO)).collect();
+        if normals.iter().all(Option::is_some) {
+            return out;
+        }
+        let mut owner = vec![u32::MAX; normals.len()];
+        let mut copies = std::collections::HashMap::new(); // (polygon, vertex) → copy
+        for (p, polygon) in self.polygons.iter().enumerate() {
+            let p = p as u32;
+            let normal = self.polygon_normals[p as usize];
+            let range = polygon.first as usize..(polygon.first + polygon.count) as usize;
+            for corner in &mut self.corners[range] {
+                let v = *corner as usize;
+                if normals[v].is_some() || owner[v] == p {
+                    continue;
+                }
+                if owner[v] == u32::MAX {
+                    (owner[v], out[v]) = (p, normal);
+                    continue;
+                }
+                *corner = *copies.entry((p, *corner)).or_insert_with(|| {
+                    self.positions.push(self.positions[v]);
+                    out.push(normal);
+                    (self.positions.len() - 1) as u32
+                });
+            }
+        }
+        for (t, &p) in self.triangles.iter_mut().zip(&self.triangle_polygon) {
+            for v in t.iter_mut() {
+                if let Some(&copy) = copies.get(&(p, *v)) {
+                    *v = copy;
+                }
+            }
+        }
+        out
     }
 
     /// Whether every edge between distinct positions is used by exactly two polygons.

@@ -54,34 +54,35 @@ pub fn centroid(points: impl Iterator<Item = Vec3>) -> Vec3 {
 /// of its corners (its unit normal for the lecture's average, or its unit normal times its
 /// area for the area-weighted average). `key[v]` is the accumulation slot of vertex `v`
 /// (itself, or the first vertex at the same position when welding). A vertex whose sum
-/// (nearly) cancels, `|ΣN_k| ≤ 10⁻⁴ Σ|N_k|`, gets `fallback[p]` of the first polygon `p`
-/// around it; a vertex no polygon uses gets `+Y`.
+/// (nearly) cancels, `|ΣN_k| ≤ 10⁻⁴ Σ|N_k|` (a triangle and its reversed duplicate), has
+/// no average and gets `None`: no single normal there faces every polygon around it, so
+/// the mesh gives each polygon its own ([`super::Mesh::from_polygons`]); a vertex no
+/// polygon uses gets `+Y`.
 pub fn accumulate<'a>(
     vertex_count: usize,
     key: &[u32],
     polygons: impl Iterator<Item = (&'a [u32], Vec3)>,
-    fallback: &[Vec3],
-) -> Vec<Vec3> {
-    // Per slot: ΣN_k, Σ|N_k| and the first polygon seen.
-    let mut acc = vec![(Vec3::ZERO, 0.0f32, u32::MAX); vertex_count];
-    for (p, (corners, contribution)) in polygons.enumerate() {
+) -> Vec<Option<Vec3>> {
+    // Per slot: ΣN_k, Σ|N_k| and whether any polygon uses it.
+    let mut acc = vec![(Vec3::ZERO, 0.0f32, false); vertex_count];
+    for (corners, contribution) in polygons {
         let weight = contribution.length();
         for &v in corners {
             let slot = &mut acc[key[v as usize] as usize];
             slot.0 += contribution;
             slot.1 += weight;
-            slot.2 = slot.2.min(p as u32);
+            slot.2 = true;
         }
     }
     (0..vertex_count)
         .map(|v| {
-            let (sum, total, first) = acc[key[v] as usize];
-            if first == u32::MAX {
-                Vec3::Y
+            let (sum, total, used) = acc[key[v] as usize];
+            if !used {
+                Some(Vec3::Y)
             } else if sum.length() <= 1e-4 * total {
-                fallback[first as usize]
+                None
             } else {
-                sum.normalize()
+                Some(sum.normalize())
             }
         })
         .collect()

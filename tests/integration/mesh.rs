@@ -276,19 +276,42 @@ fn weld_shares_normal_accumulation_but_keeps_vertices() {
     assert_eq!(weld::position_classes(&positions), vec![0, 1, 2, 0, 4, 1]);
 }
 
+/// The same triangle twice, wound both ways: `ΣN_k = 0` at every vertex. Each polygon's
+/// corners take that polygon's own normal (the second one's on copies of the vertices),
+/// so neither copy is shaded with a normal pointing away from it.
 #[test]
-fn cancelling_normals_fall_back_to_an_adjacent_polygon() {
-    // The same triangle twice, wound both ways: ΣN_k = 0 at every vertex.
+fn cancelling_normals_fall_back_to_each_polygons_own_normal() {
     let positions = vec![Vec3::ZERO, Vec3::X, Vec3::Y];
-    let m = Mesh::from_polygons(
-        positions,
-        &[vec![0, 1, 2], vec![0, 2, 1]],
-        None,
-        NormalMode::Average,
-        false,
-    )
-    .unwrap();
-    assert!(m.normals.iter().all(|n| close(*n, Vec3::Z, 1e-6)));
+    for weld in [false, true] {
+        let m = Mesh::from_polygons(
+            positions.clone(),
+            &[vec![0, 1, 2], vec![0, 2, 1]],
+            None,
+            NormalMode::Average,
+            weld,
+        )
+        .unwrap();
+        assert_eq!(m.polygon_normals, vec![Vec3::Z, -Vec3::Z]);
+        for (t, tri) in m.triangles.iter().enumerate() {
+            let face = m.polygon_normals[m.triangle_polygon[t] as usize];
+            for &v in tri {
+                let n = m.normals[v as usize];
+                assert!(close(n, face, 1e-6), "weld {weld}, triangle {t}, vertex {v}: {n}");
+            }
+        }
+        // The copies sit where the originals do: the second polygon is the same triangle.
+        let corners = |p: usize| m.polygon(p).iter().map(|&v| m.positions[v as usize]);
+        assert_eq!(corners(1).collect::<Vec<_>>(), vec![Vec3::ZERO, Vec3::Y, Vec3::X]);
+        assert_eq!(m.polygon(0), &[0, 1, 2]);
+        assert!(m.closed, "weld {weld}");
+    }
+    // Given vertices apart (weld = false), each polygon's corners are its own already.
+    let apart = vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::ZERO, Vec3::X, Vec3::Y];
+    let polys = [vec![0, 1, 2], vec![3, 5, 4]];
+    let m = Mesh::from_polygons(apart, &polys, None, NormalMode::Average, true).unwrap();
+    assert_eq!(m.positions.len(), 6, "no copies needed");
+    assert!(m.normals[..3].iter().all(|n| close(*n, Vec3::Z, 1e-6)), "{:?}", m.normals);
+    assert!(m.normals[3..].iter().all(|n| close(*n, -Vec3::Z, 1e-6)), "{:?}", m.normals);
 }
 
 #[test]

@@ -407,3 +407,38 @@ fn fast_phong_is_close_to_exact_phong() {
         assert!(mean * 255.0 <= mean_tol, "mean error {:.3}/255 > {mean_tol}", mean * 255.0);
     }
 }
+
+/// A triangle and its reversed duplicate (as the Stanford bunny has): the vertex normals'
+/// sum cancels at every corner. Seen from either side (the copy facing away is culled,
+/// the mesh being closed), each method shows the copy facing the eye exactly as that
+/// triangle alone — lit, not ambient only as when its corners took the other copy's
+/// normal.
+#[test]
+fn a_triangle_and_its_reversed_copy_shade_as_the_one_facing_the_eye() {
+    let positions = vec![Vec3::new(-1.5, -1.0, 0.0), Vec3::new(1.5, -1.0, 0.0), Vec3::Y];
+    let mesh = |polys: &[Vec<u32>]| {
+        Mesh::from_polygons(positions.clone(), polys, None, NormalMode::Average, false).unwrap()
+    };
+    let pair = mesh(&[vec![0, 1, 2], vec![0, 2, 1]]);
+    assert!(pair.closed);
+    for (eye, alone) in [(4.0 * Vec3::Z, vec![0, 1, 2]), (-4.0 * Vec3::Z, vec![0, 2, 1])] {
+        let with = |mesh: Mesh| {
+            let mut scene = scene_with(mesh, 48, 36, eye);
+            let light = Light::point(eye + Vec3::new(1.0, 2.0, 0.0), Rgb::ONE, Attenuation::NONE);
+            scene.illumination.lights = vec![light];
+            scene
+        };
+        let (both, one) = (with(pair.clone()), with(mesh(&[alone])));
+        let ambient = Rgb::splat(0.2) * Material::default().k_a;
+        for method in [Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::FastPhong] {
+            let got = common::frame_as(&both, method).pixels().to_vec();
+            let want = common::frame_as(&one, method).pixels().to_vec();
+            let centre = want[18 * 48 + 24];
+            assert!(centre.min_element() > ambient.max_element() + 0.1, "{method:?}: {centre}");
+            for (k, (g, w)) in got.iter().zip(&want).enumerate() {
+                let what = format!("eye {eye}, {method:?}, pixel ({}, {})", k % 48, k / 48);
+                assert!((*g - *w).abs().max_element() < 1e-6, "{what}: {g}, alone {w}");
+            }
+        }
+    }
+}
