@@ -163,6 +163,7 @@ impl RenderArgs {
         if let Some(renderer) = self.renderer {
             scene.render.renderer = renderer;
         }
+        self.warn_if_interpolation_is_unread(&scene);
         let t = &mut scene.trace;
         t.samples = self.samples.unwrap_or(t.samples);
         t.max_depth = self.max_depth.unwrap_or(t.max_depth);
@@ -189,6 +190,22 @@ impl RenderArgs {
                  renderer; add --renderer {switch} or leave out {flag}"
             ))
             .into()),
+        }
+    }
+
+    /// `--interpolation` is Gouraud's: given while the rasterizer draws no object with
+    /// Gouraud it changes nothing, which a warning says (the same key in a scene file is
+    /// an error; on the command line it may come with a `--shading` trying methods).
+    fn warn_if_interpolation_is_unread(&self, scene: &Scene) {
+        let shading = |o: &scene::Object| o.shading.unwrap_or(scene.render.shading);
+        let gouraud = scene.objects.iter().any(|o| shading(o) == Shading::Gouraud);
+        let raster = scene.render.renderer == Renderer::Raster;
+        if self.scene.interpolation.is_some() && raster && !scene.objects.is_empty() && !gouraud {
+            eprintln!(
+                "illum: warning: --interpolation: only Gouraud shading reads it, and no object \
+                 is drawn with Gouraud (shading {}); it changes nothing",
+                scene.render.shading.name()
+            );
         }
     }
 

@@ -6,7 +6,7 @@ use super::error::KeyPath;
 use super::file::{CameraFile, ImageFile, RenderFile, SceneFile};
 use super::{
     budget, check_size, lights, materials, objects, spectral, Camera, ImageSettings,
-    RenderSettings, Scene, MAX_DIMENSION,
+    RenderSettings, Scene, Shading, MAX_DIMENSION,
 };
 use crate::lighting::Illumination;
 
@@ -28,6 +28,17 @@ pub(crate) fn scene(ctx: &Ctx, file: SceneFile) -> Checked<Scene> {
     if objects.is_empty() {
         let message = "the scene has no objects: the image shows only the background";
         ctx.warnings.borrow_mut().push(format!("{}: {message}", ctx.file.display()));
+    }
+    // Only Gouraud reads `interpolation`: given where no object is drawn with Gouraud it
+    // would be silently ignored.
+    let gouraud = objects.iter().any(|o| o.shading.unwrap_or(render.shading) == Shading::Gouraud);
+    if file.render.interpolation.is_some() && !objects.is_empty() && !gouraud {
+        let message = format!(
+            "applies only to Gouraud shading, and no object is drawn with Gouraud (shading = \"{}\"); \
+             leave it out or choose shading = \"gouraud\"",
+            render.shading.name()
+        );
+        return Err(ctx.error(&root.key("render").key("interpolation"), message));
     }
     let form = file.render.specular.unwrap_or_default();
     let mut illumination = Illumination { i_a, lights, form };

@@ -636,6 +636,32 @@ fn display_flag_errors_name_the_flags_not_the_keys() {
     assert!(!stderr.contains("--i0"), "{stderr}");
 }
 
+/// `--interpolation` with no object drawn with Gouraud changes nothing: the image is
+/// written, and a warning on stderr says so; with Gouraud there is no warning.
+#[test]
+fn interpolation_without_gouraud_warns() {
+    let dir = test_dir("interpolation_warns");
+    let scene = scene_file(&dir, "scene.toml", &[]);
+    let warning = "illum: warning: --interpolation: only Gouraud shading reads it, and no \
+                   object is drawn with Gouraud (shading phong); it changes nothing";
+    let cases: [(&[&str], &[&str]); 3] = [
+        (&["--shading", "phong", "--interpolation", "screen"], &[warning]),
+        (&["--shading", "gouraud", "--interpolation", "screen"], &[]),
+        (&["--shading", "phong"], &[]),
+    ];
+    for (i, (args, want)) in cases.into_iter().enumerate() {
+        let out = dir.join(format!("out{i}.png"));
+        let mut all = vec!["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap()];
+        all.extend_from_slice(args);
+        let output = illum(&all);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(output.status.success(), "{args:?}: {stderr}");
+        let warnings: Vec<&str> = stderr.lines().filter(|l| l.contains("warning")).collect();
+        assert_eq!(warnings, want, "{args:?}");
+        assert!(out.exists(), "{args:?} wrote no image");
+    }
+}
+
 #[test]
 fn a_bad_scene_or_output_name_exits_2() {
     let dir = test_dir("bad_scene");

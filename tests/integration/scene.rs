@@ -199,7 +199,7 @@ minor = 0.5
 segments = 12
 sides = 8
 material = "glass"
-shading = "flat"
+shading = "gouraud"
 back_faces = "cull"
 cast_shadows = false
 receive_shadows = false
@@ -250,7 +250,7 @@ normals = "area"
     let o = &scene.objects[0];
     assert_eq!(
         (o.name.as_str(), o.material, o.shading, o.back_faces),
-        ("ring", 0, Some(Shading::Flat), Some(BackFaces::Cull))
+        ("ring", 0, Some(Shading::Gouraud), Some(BackFaces::Cull))
     );
     assert!(!o.cast_shadows && !o.receive_shadows);
     assert_eq!(o.mesh.triangle_count(), 2 * 12 * 8);
@@ -728,4 +728,28 @@ fn parsing_with_a_mesh_cache_gives_the_same_scene_and_rebuilds_only_what_changed
     assert_eq!(cache.len(), 5, "the moved sphere was built again");
     assert_ne!(moved.objects[2].mesh, again.objects[2].mesh);
     assert_eq!(moved.objects[1].mesh, again.objects[1].mesh);
+}
+
+/// `interpolation` is Gouraud's: where no object is drawn with Gouraud it would be
+/// silently ignored, so it is an error naming the key and its line; an object drawn with
+/// Gouraud (its own `shading`) or leaving the key out is accepted.
+#[test]
+fn interpolation_without_a_gouraud_object_is_an_error() {
+    let sphere = "[[objects]]\nprimitive = \"sphere\"\n";
+    for method in ["flat", "phong", "fast-phong"] {
+        let render = format!("[render]\nshading = \"{method}\"\n");
+        let e = toml_error(&format!("{render}interpolation = \"screen\"\n{sphere}"));
+        let want = format!(
+            "scenes/x.toml:3: render.interpolation: applies only to Gouraud shading, and no \
+             object is drawn with Gouraud (shading = \"{method}\")"
+        );
+        assert!(e.starts_with(&want), "{e}");
+        toml(&format!("{render}{sphere}")).unwrap();
+        let own = format!("{render}interpolation = \"screen\"\n{sphere}shading = \"gouraud\"\n");
+        let scene = toml(&own).unwrap();
+        assert_eq!(scene.render.interpolation, Interpolation::Screen);
+    }
+    let gouraud = "[render]\nshading = \"gouraud\"\ninterpolation = \"screen\"\n";
+    toml(&format!("{gouraud}{sphere}shading = \"phong\"\n")).unwrap_err();
+    toml(&format!("{gouraud}{sphere}")).unwrap();
 }
