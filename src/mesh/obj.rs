@@ -80,9 +80,26 @@ pub fn load_within(
     options: &ObjOptions,
     max_triangles: u64,
 ) -> Result<(Vec<ObjPart>, Vec<String>), MeshError> {
+    let bytes = input::read(path, Kind::Obj).map_err(|e| MeshError {
+        file: path.to_path_buf(),
+        line: None,
+        message: e.message,
+    })?;
+    parse_within(path, &bytes, options, max_triangles)
+}
+
+/// As [`load_within`], for the OBJ file's contents `bytes` already read from `path` (which
+/// errors and warnings name, and against whose directory `mtllib` paths resolve; the MTL
+/// files are read from disk). [`load_within`] reads the file and calls this, so a
+/// fuzzer or a test exercises the same code on text in memory.
+pub fn parse_within(
+    path: &Path,
+    bytes: &[u8],
+    options: &ObjOptions,
+    max_triangles: u64,
+) -> Result<(Vec<ObjPart>, Vec<String>), MeshError> {
     let error = |line, message| MeshError { file: path.to_path_buf(), line, message };
-    let bytes = input::read(path, Kind::Obj).map_err(|e| error(None, e.message))?;
-    let text = String::from_utf8_lossy(&bytes);
+    let text = String::from_utf8_lossy(bytes);
     let text = text.strip_prefix('\u{feff}').unwrap_or(&text); // a UTF-8 byte-order mark
     let checked = check(text).map_err(|(l, m)| error(Some(l), m))?;
     if checked.faces == 0 {

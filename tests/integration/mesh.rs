@@ -765,3 +765,23 @@ fn mcguire_teapot_loads_with_averaged_normals() {
     );
     assert_eq!((material.k_t, material.eta, material.illum), (0.0, 1.5, Some(2)));
 }
+
+/// `parse_within` (what the fuzz target `obj` calls on bytes in memory) is what
+/// `load_within` does once it has read the file: the same parts and warnings for a shipped
+/// model with its MTL file, and the same refusal of a file over the triangle budget.
+#[test]
+fn parse_within_on_the_bytes_is_load_within_on_the_file() {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("models/cornell-box/CornellBox-Original.obj");
+    let bytes = std::fs::read(&path).unwrap();
+    let options = ObjOptions { normals: NormalMode::AreaWeighted, weld: true };
+    let loaded = obj::load_within(&path, &options, u64::MAX).unwrap();
+    let parsed = obj::parse_within(&path, &bytes, &options, u64::MAX).unwrap();
+    assert!(!loaded.0.is_empty());
+    assert!(loaded.0.iter().any(|part| part.material.is_some()), "the MTL file was read");
+    assert_eq!(parsed, loaded);
+    let loaded = obj::load_within(&path, &options, 3).unwrap_err().to_string();
+    let parsed = obj::parse_within(&path, &bytes, &options, 3).unwrap_err().to_string();
+    assert!(loaded.contains("CornellBox-Original.obj"), "{loaded}");
+    assert_eq!(parsed, loaded);
+}
