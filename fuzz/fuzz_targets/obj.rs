@@ -22,6 +22,6 @@ fuzz_target!(|data: &[u8]| {
         1 => NormalMode::Average,
         _ => NormalMode::AreaWeighted,
     };
-    let options = ObjOptions { normals, weld: choice % 2 == 0 };
+    let options = ObjOptions { normals, weld: choice.is_multiple_of(2) };
     let _ = parse_within(&mesh_origin("fuzz.obj"), data, &options, MAX_PARSE_TRIANGLES);
 });
