@@ -120,11 +120,7 @@ fn draw_into<S: TriangleShader>(
     cull: Cull,
     sink: Sink,
 ) {
-    let vp = Viewport {
-        width: frame.width,
-        height: frame.height,
-        tiles_x: frame.tiles_x,
-    };
+    let vp = Viewport { width: frame.width, height: frame.height, tiles_x: frame.tiles_x };
     // The buffers of the last draw call with this shader type, refilled in place.
     let mut scratch = std::mem::take(&mut frame.scratch);
     let mut projected: Vec<Projected> = scratch.take();

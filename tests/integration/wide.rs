@@ -59,6 +59,28 @@ fn visibility(i: usize, p: Vec3) -> f32 {
     0.5 + 0.5 * (7.0 * p.x - 3.0 * p.y + p.z + i as f32).sin()
 }
 
+/// How far the highlight may move between the two paths because their `cos φ` (N·H or
+/// V·R, from differently rounded normalisations) differ by up to `DELTA`: for `n_s < 1`
+/// the slope of `x^n_s` is unbounded as `x → 0`, so the move is at most
+/// `min(n_s x^(n_s−1) δ, δ^n_s)` (the second, `|x^a − y^a| ≤ |x − y|^a` for `a ≤ 1`),
+/// times `k_s I_l f(d)`. For `n_s ≥ 1` the slope is at most `n_s`, in the base tolerance.
+fn specular_slack(illum: &Illumination, m: &Material, p: Vec3, n: Vec3, v: Vec3) -> f32 {
+    const DELTA: f32 = 2e-6;
+    if m.n_s >= 1.0 || n == Vec3::ZERO {
+        return 0.0;
+    }
+    let cos_phi = |l: Vec3| match illum.form {
+        SpecularForm::Blinn => n.dot((l + v).normalize_or_zero()),
+        SpecularForm::Phong => (2.0 * n.dot(l) * n - l).dot(v),
+    };
+    let slope = |x: f32| (m.n_s * x.max(0.0).powf(m.n_s - 1.0) * DELTA).min(DELTA.powf(m.n_s));
+    let lit = illum.lights.iter().filter_map(|light| Some((light, light.incident(p)?)));
+    lit.map(|(light, i)| {
+        m.k_s.max_element() * light.intensity.max_element() * i.factor * slope(cos_phi(i.l))
+    })
+    .sum()
+}
+
 fn lanes(v: [f32; 24]) -> [Vec3; LANES] {
     std::array::from_fn(|k| Vec3::new(v[3 * k], v[3 * k + 1], v[3 * k + 2]))
 }
@@ -102,7 +124,8 @@ proptest! {
                 scalar_asked.set(scalar_asked.get() | 1 << i);
                 visibility(i, q)
             });
-            let tol = 2e-6 * (1.0 + n_s + exponent) * (1.0 + want.abs().max_element());
+            let tol = 2e-6 * (1.0 + n_s + exponent) * (1.0 + want.abs().max_element())
+                + specular_slack(&illum, &m, p[k], n[k], v[k]);
             prop_assert!((want - got[k]).abs().max_element() <= tol, "lane {k}: {want} vs {}", got[k]);
             let wide_asked = (0..3).filter(|i| asked.get() & (1 << (LANES * i + k)) != 0);
             prop_assert_eq!(wide_asked.fold(0, |b, i| b | 1 << i), scalar_asked.get(), "lane {}", k);
