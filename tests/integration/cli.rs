@@ -183,7 +183,9 @@ fn scene_file(dir: &Path, name: &str, added: &[(&str, &str)]) -> PathBuf {
 fn base() -> &'static Png {
     static BASE: OnceLock<Png> = OnceLock::new();
     BASE.get_or_init(|| {
-        let dir = test_dir("base");
+        // One directory per process: a runner with a process per test (cargo nextest)
+        // would otherwise have them remove and rewrite each other's files.
+        let dir = test_dir(&format!("base-{}", std::process::id()));
         render(&dir, "base.png", &scene_file(&dir, "base.toml", &[]), &[])
     })
 }
