@@ -106,23 +106,10 @@ fn inspector_factors_are_the_lecture_formulas() {
 #[test]
 fn inspector_spot_factor_is_zero_behind_the_light_whatever_p() {
     use glam::Vec3;
-    use illum::lighting::attenuation::Attenuation;
-    use illum::lighting::spot::{LightFrame, WarnSpot};
-    use illum::lighting::{Light, Material};
-    use illum::scene::{Camera, Object};
     for p in [0.0f32, 1.0] {
         for (axis, lit) in [(Vec3::Y, false), (-Vec3::Y, true)] {
-            let warn =
-                WarnSpot { frame: LightFrame::new(axis), exponent: p, cos_cone: None, flaps: None };
-            let spot = Light::spot(Vec3::new(0.0, 1.0, 0.0), Rgb::ONE, Attenuation::NONE, warn);
-            let mut floor = illum::mesh::primitives::plane(4);
-            floor.transform(glam::Mat4::from_scale(Vec3::splat(3.0)));
-            let mut scene = scene(Shading::Phong);
-            scene.camera =
-                Camera { eye: Vec3::new(0.0, 5.0, 2.0), target: Vec3::ZERO, ..Camera::default() };
-            scene.illumination.lights = vec![spot];
-            scene.materials = vec![Material::default()];
-            scene.objects = vec![Object::new("floor", floor, 0)];
+            let scene =
+                crate::common::spot_over_floor(axis, p, (200, 150)).with_shading(Shading::Phong);
             let maps = ShadowMaps::none();
             let inspector = Inspector::new(&scene, &maps).unwrap();
             let probe = inspector.probe(100, 75).unwrap().expect("the floor is at the centre");

@@ -241,31 +241,10 @@ fn wide_spot_arrival_stops_at_90_degrees_as_the_scalar_one() {
 /// `k_a I_a` (to 1e-6: Gouraud interpolates it). The same spot turned down lights the floor (so the test can fail).
 #[test]
 fn a_spot_aimed_up_leaves_the_floor_below_it_dark() {
-    use illum::scene::{Camera, ImageSettings, Object};
     let ambient = Rgb::splat(0.2 * 0.1);
     for p in [0.0, 0.5, 1.0] {
         for (axis, lit) in [(Vec3::Y, false), (-Vec3::Y, true)] {
-            let warn =
-                WarnSpot { frame: LightFrame::new(axis), exponent: p, cos_cone: None, flaps: None };
-            let spot = Light::spot(Vec3::new(0.0, 1.0, 0.0), Rgb::ONE, Attenuation::NONE, warn);
-            let mut floor = illum::mesh::primitives::plane(4);
-            floor.transform(glam::Mat4::from_scale(Vec3::splat(3.0)));
-            let scene = Scene {
-                image: ImageSettings { width: 64, height: 48, background: Rgb::ZERO },
-                camera: Camera {
-                    eye: Vec3::new(0.0, 5.0, 2.0),
-                    target: Vec3::ZERO,
-                    ..Camera::default()
-                },
-                illumination: Illumination {
-                    i_a: Rgb::splat(0.1),
-                    form: Default::default(),
-                    lights: vec![spot],
-                },
-                materials: vec![Material { k_a: Rgb::splat(0.2), ..Material::default() }],
-                objects: vec![Object::new("floor", floor, 0)],
-                ..Scene::default()
-            };
+            let scene = common::spot_over_floor(axis, p, (64, 48));
             let mut images = vec![("traced".to_string(), common::traced(&scene))];
             for method in [Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::FastPhong] {
                 for path in [PixelPath::Wide, PixelPath::Scalar] {

@@ -41,3 +41,30 @@ pub fn frame_with(
 pub fn traced(scene: &Scene) -> Vec<illum::lighting::Rgb> {
     illum::trace::render(scene, false).expect("a valid scene")
 }
+
+/// A spot at (0, 1, 0) aimed along `axis` with exponent `p` and neither cone nor flaps,
+/// over a 6 × 6 floor at y = 0 seen from (0, 5, 2), `width × height`, `I_a` = 0.1 and the
+/// floor's `k_a` = 0.2: the scene of the tests that a spot lights only what is in front
+/// of it.
+pub fn spot_over_floor(axis: Vec3, p: f32, (width, height): (u32, u32)) -> Scene {
+    use illum::lighting::attenuation::Attenuation;
+    use illum::lighting::spot::{LightFrame, WarnSpot};
+    use illum::lighting::{Illumination, Light, Material, Rgb};
+    use illum::scene::{Camera, ImageSettings, Object};
+    let warn = WarnSpot { frame: LightFrame::new(axis), exponent: p, cos_cone: None, flaps: None };
+    let spot = Light::spot(Vec3::new(0.0, 1.0, 0.0), Rgb::ONE, Attenuation::NONE, warn);
+    let mut floor = illum::mesh::primitives::plane(4);
+    floor.transform(glam::Mat4::from_scale(Vec3::splat(3.0)));
+    Scene {
+        image: ImageSettings { width, height, background: Rgb::ZERO },
+        camera: Camera { eye: Vec3::new(0.0, 5.0, 2.0), target: Vec3::ZERO, ..Camera::default() },
+        illumination: Illumination {
+            i_a: Rgb::splat(0.1),
+            form: Default::default(),
+            lights: vec![spot],
+        },
+        materials: vec![Material { k_a: Rgb::splat(0.2), ..Material::default() }],
+        objects: vec![Object::new("floor", floor, 0)],
+        ..Scene::default()
+    }
+}
