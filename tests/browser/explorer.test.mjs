@@ -250,6 +250,22 @@ test('switching the shading method changes the image; methods side by side', asy
   const gouraud = await canvasRgb();
   assert.ok(!gouraud.rgb.equals(flat.rgb));
   assert.equal((await page.evaluate(() => window.illum.state)).scene.render.shading, 'gouraud');
+  // interpolation is Gouraud's alone: shown under Gouraud, set aside under Phong (a scene
+  // file with it and no Gouraud object is an error), back when Gouraud returns.
+  await row('render.interpolation').locator('select').selectOption('screen');
+  await settled();
+  await sel.selectOption('phong');
+  await settled();
+  let state = await page.evaluate(() => window.illum);
+  assert.equal(state.error, null, `no error under Phong: ${state.error}`);
+  assert.equal(state.state.scene.render.interpolation, undefined, 'interpolation set aside');
+  assert.equal(await row('render.interpolation').count(), 0, 'no interpolation control under Phong');
+  await sel.selectOption('gouraud');
+  await settled();
+  state = await page.evaluate(() => window.illum);
+  assert.equal(state.state.scene.render.interpolation, 'screen', 'interpolation back with Gouraud');
+  await row('render.interpolation').locator('select').selectOption('perspective');
+  await settled();
   await page.locator('#views button[data-view=methods]').click();
   await settled();
   const m = await canvasRgb();

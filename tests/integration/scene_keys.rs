@@ -542,6 +542,15 @@ fn scene(key: &Key, on: Option<&str>, value: Option<&str>) -> String {
             }
             s + &set
         }
+        "render" => {
+            // With an object, so that a key read by one method alone (`interpolation`:
+            // Gouraud) is judged against the shading `on`.
+            let mut s = String::from("[render]\n");
+            if let Some(on) = on.filter(|_| name != "shading") {
+                s += &format!("shading = \"{on}\"\n");
+            }
+            s + &set + "[materials.m]\n[[objects]]\nprimitive = \"cube\"\nmaterial = \"m\"\n"
+        }
         section => format!("[{section}]\n{set}"),
     }
 }
@@ -662,6 +671,7 @@ fn applies_is_where_the_validator_accepts_a_key() {
                 options("display", "transfer")
             }
             "display" => options("display", "method"),
+            "render" => options("render", "shading"),
             s => panic!("{}: `applies` in section {s}", at(key)),
         };
         // Keys with one entry per group of primitives (`subdivisions`) apply to them all.

@@ -117,7 +117,10 @@ pub(super) const RENDER: &[Key] = &[
         choice(&["perspective", "screen"]),
         Value::Text("perspective"),
         "Gouraud: perspective-correct, or the lecture's screen-space recurrences",
-    ),
+    )
+    // Read by Gouraud alone: the explorer shows it (and keeps it in the document) only
+    // while the shading is Gouraud, as a scene file accepts it only then.
+    .applies(&["gouraud"]),
     Key::new(
         "render",
         "back_faces",
