@@ -29,6 +29,10 @@ pub struct SceneArgs {
     /// Gouraud interpolation (overrides `[render] interpolation`).
     #[arg(long, value_enum)]
     pub interpolation: Option<Interpolation>,
+    /// Fast Phong's angle limit in degrees, [0, 180]: a triangle whose vertex normals
+    /// differ by more is shaded by exact Phong (overrides `[render] fast_phong_max_angle`).
+    #[arg(long, value_name = "DEGREES", allow_negative_numbers = true, value_parser = parse_max_angle)]
+    pub fast_phong_max_angle: Option<f32>,
     /// Image size WxH (overrides `[image]`).
     #[arg(long, value_parser = super::parse_size)]
     pub size: Option<(u32, u32)>,
@@ -53,6 +57,9 @@ impl SceneArgs {
         }
         if let Some(i) = self.interpolation {
             scene.render.interpolation = i;
+        }
+        if let Some(angle) = self.fast_phong_max_angle {
+            scene.render.fast_phong_max_angle = angle;
         }
         if let Some((w, h)) = self.size {
             (scene.image.width, scene.image.height) = (w, h);
@@ -163,7 +170,11 @@ impl RenderArgs {
         if let Some(renderer) = self.renderer {
             scene.render.renderer = renderer;
         }
-        self.warn_if_interpolation_is_unread(&scene);
+        let (interpolation, angle) = (&self.scene.interpolation, &self.scene.fast_phong_max_angle);
+        let gouraud = (Shading::Gouraud, "Gouraud");
+        warn_if_unread(&scene, interpolation.is_some(), "--interpolation", gouraud);
+        let fast_phong = (Shading::FastPhong, "fast Phong");
+        warn_if_unread(&scene, angle.is_some(), "--fast-phong-max-angle", fast_phong);
         let t = &mut scene.trace;
         t.samples = self.samples.unwrap_or(t.samples);
         t.max_depth = self.max_depth.unwrap_or(t.max_depth);
@@ -193,22 +204,6 @@ impl RenderArgs {
         }
     }
 
-    /// `--interpolation` is Gouraud's: given while the rasterizer draws no object with
-    /// Gouraud it changes nothing, which a warning says (the same key in a scene file is
-    /// an error; on the command line it may come with a `--shading` trying methods).
-    fn warn_if_interpolation_is_unread(&self, scene: &Scene) {
-        let shading = |o: &scene::Object| o.shading.unwrap_or(scene.render.shading);
-        let gouraud = scene.objects.iter().any(|o| shading(o) == Shading::Gouraud);
-        let raster = scene.render.renderer == Renderer::Raster;
-        if self.scene.interpolation.is_some() && raster && !scene.objects.is_empty() && !gouraud {
-            eprintln!(
-                "illum: warning: --interpolation: only Gouraud shading reads it, and no object \
-                 is drawn with Gouraud (shading {}); it changes nothing",
-                scene.render.shading.name()
-            );
-        }
-    }
-
     /// The ray tracer's own flags that were given.
     fn tracer_flags(&self) -> Vec<&'static str> {
         let given = [
@@ -224,11 +219,39 @@ impl RenderArgs {
         let given = [
             (self.shading.is_some(), "--shading"),
             (self.scene.interpolation.is_some(), "--interpolation"),
+            (self.scene.fast_phong_max_angle.is_some(), "--fast-phong-max-angle"),
             (self.scalar, "--scalar"),
             (self.reference, "--reference"),
             (self.stats, "--stats"),
         ];
         given.into_iter().filter_map(|(g, flag)| g.then_some(flag)).collect()
+    }
+}
+
+/// A flag read by one shading method alone (`--interpolation`: Gouraud's,
+/// `--fast-phong-max-angle`: fast Phong's), given while the rasterizer draws no object with
+/// that method, changes nothing: a warning says so. (The same key in a scene file is an
+/// error; on the command line it may come with a `--shading` trying methods.)
+fn warn_if_unread(scene: &Scene, given: bool, flag: &str, (method, label): (Shading, &str)) {
+    let shading = |o: &scene::Object| o.shading.unwrap_or(scene.render.shading);
+    let drawn = scene.objects.iter().any(|o| shading(o) == method);
+    let raster = scene.render.renderer == Renderer::Raster;
+    if given && raster && !scene.objects.is_empty() && !drawn {
+        eprintln!(
+            "illum: warning: {flag}: only {label} shading reads it, and no object is drawn \
+             with {label} (shading {}); it changes nothing",
+            scene.render.shading.name()
+        );
+    }
+}
+
+/// `--fast-phong-max-angle`: a number of degrees in [`scene::RenderSettings::MAX_ANGLES`],
+/// the range of the scene key.
+fn parse_max_angle(s: &str) -> Result<f32, String> {
+    let angle: f32 = s.parse().map_err(|e| format!("{e}"))?;
+    match scene::RenderSettings::MAX_ANGLES.contains(&angle) {
+        true => Ok(angle),
+        false => Err(format!("must be in [0, 180] degrees, got {s}")),
     }
 }
 

@@ -638,6 +638,39 @@ fn display_flag_errors_name_the_flags_not_the_keys() {
     assert!(!stderr.contains("--i0"), "{stderr}");
 }
 
+#[test]
+fn the_fast_phong_angle_flag_is_the_render_tables_key() {
+    // Fast Phong, where the angle limit applies; 0° sends every triangle to exact Phong.
+    let dir = test_dir("fast_phong_max_angle");
+    // 320×240: at 64×48 every sphere triangle is too small for the Taylor path anyway.
+    let fast = [("render", "shading = \"fast-phong\""), ("image", "width = 320\nheight = 240")];
+    let plain = scene_file(&dir, "plain.toml", &fast);
+    let by_flag = render(&dir, "flag.png", &plain, &["--fast-phong-max-angle", "0"]);
+    let keyed = [&fast[..], &[("render", "fast_phong_max_angle = 0")]].concat();
+    let keyed = scene_file(&dir, "keyed.toml", &keyed);
+    assert!(by_flag == render(&dir, "key.png", &keyed, &[]));
+    assert!(by_flag != render(&dir, "default.png", &plain, &[]), "0° = the default limit?");
+    for bad in ["-1", "180.5", "nan", "wide"] {
+        let out = dir.join("bad.png");
+        let args = ["render", plain.to_str().unwrap(), "-o", out.to_str().unwrap()];
+        let output = illum(&[&args[..], &["--fast-phong-max-angle", bad]].concat());
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{bad}: {stderr}");
+        assert!(stderr.contains("--fast-phong-max-angle"), "{bad}: {stderr}");
+        assert!(!out.exists(), "{bad}: an image was written");
+    }
+    let out = dir.join("phong.png");
+    let args = ["render", plain.to_str().unwrap(), "-o", out.to_str().unwrap()];
+    let output =
+        illum(&[&args[..], &["--shading", "phong", "--fast-phong-max-angle", "10"]].concat());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("--fast-phong-max-angle: only fast Phong shading reads it"),
+        "{stderr}"
+    );
+}
+
 /// `--interpolation` with no object drawn with Gouraud changes nothing: the image is
 /// written, and a warning on stderr says so; with Gouraud there is no warning.
 #[test]
