@@ -233,8 +233,7 @@ impl RenderArgs {
 /// that method, changes nothing: a warning says so. (The same key in a scene file is an
 /// error; on the command line it may come with a `--shading` trying methods.)
 fn warn_if_unread(scene: &Scene, given: bool, flag: &str, (method, label): (Shading, &str)) {
-    let shading = |o: &scene::Object| o.shading.unwrap_or(scene.render.shading);
-    let drawn = scene.objects.iter().any(|o| shading(o) == method);
+    let drawn = scene.draws_with(method);
     let raster = scene.render.renderer == Renderer::Raster;
     if given && raster && !scene.objects.is_empty() && !drawn {
         eprintln!(

@@ -112,14 +112,26 @@ impl WarnSpot {
         offset: V,
         pow: impl Fn(V::S) -> V::S,
     ) -> (V::S, <V::S as Real>::Mask) {
-        let splat = <V::S as Real>::splat;
         let cos_gamma = self.cos_gamma(l);
-        let in_front = !cos_gamma.le(splat(0.0));
-        let reach = self.in_flaps(offset) & self.in_cone(cos_gamma) & in_front;
-        if self.exponent == 0.0 {
-            return (splat(1.0), reach);
+        let reach = self.in_flaps(offset) & self.in_cone(cos_gamma) & self.in_front(cos_gamma);
+        (self.power(cos_gamma, pow), reach)
+    }
+
+    /// `cos^p γ` by `pow`, meant where [`WarnSpot::in_front`]: 1 with `p = 0` (a uniform
+    /// light, and no `0^0` to evaluate).
+    #[inline(always)]
+    pub fn power<T: Real>(&self, cos_gamma: T, pow: impl Fn(T) -> T) -> T {
+        match self.exponent == 0.0 {
+            true => T::splat(1.0),
+            false => pow(cos_gamma),
         }
-        (pow(cos_gamma), reach)
+    }
+
+    /// Where the point is in front of the light, `cos γ > 0` (`γ < 90°`): the lecture's
+    /// `cos^p γ` is defined there only, so behind the light nothing arrives, whatever `p`.
+    #[inline(always)]
+    pub fn in_front<T: Real>(&self, cos_gamma: T) -> T::Mask {
+        !cos_gamma.le(T::splat(0.0))
     }
 
     /// `cos γ = −L·z` for `L` the unit vector from the point toward the light.

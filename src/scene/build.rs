@@ -31,7 +31,7 @@ pub(crate) fn scene(ctx: &Ctx, file: SceneFile) -> Checked<Scene> {
     }
     // Only Gouraud reads `interpolation`: given where no object is drawn with Gouraud it
     // would be silently ignored.
-    let gouraud = objects.iter().any(|o| o.shading.unwrap_or(render.shading) == Shading::Gouraud);
+    let gouraud = objects.iter().any(|o| o.method(render.shading) == Shading::Gouraud);
     if file.render.interpolation.is_some() && !objects.is_empty() && !gouraud {
         let message = format!(
             "applies only to Gouraud shading, and no object is drawn with Gouraud (shading = \"{}\"); \

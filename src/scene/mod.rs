@@ -228,9 +228,20 @@ impl Object {
             receive_shadows: true,
         }
     }
+
+    /// The method it is drawn with: its own `shading`, else the scene's `default`.
+    pub fn method(&self, default: Shading) -> Shading {
+        self.shading.unwrap_or(default)
+    }
 }
 
 impl Scene {
+    /// Whether the rasterizer draws any object with `method` (what decides whether a
+    /// setting only that method reads, such as Gouraud's `interpolation`, is read at all).
+    pub fn draws_with(&self, method: Shading) -> bool {
+        self.objects.iter().any(|o| o.method(self.render.shading) == method)
+    }
+
     /// Renders every object with `method`, the scene's and the objects' own choices
     /// replaced (what `--shading` does).
     pub fn set_shading(&mut self, method: Shading) {

@@ -140,7 +140,7 @@ impl<'s> Inspector<'s> {
         let material = &scene.materials[at.material];
         Ok(Some(Probe {
             object: at.object,
-            method: object.shading.unwrap_or(scene.render.shading),
+            method: object.method(scene.render.shading),
             p,
             n,
             v,
@@ -225,10 +225,7 @@ fn spot_probe(tabled: &TabledSurface, k: usize, light: &Light, p: Vec3) -> Optio
     let offset = p - *position;
     let cos_gamma = warn.cos_gamma((-offset).normalize_or_zero());
     let (in_cone, in_flaps) = (warn.in_cone(cos_gamma), warn.in_flaps(offset));
-    let factor = match warn.exponent {
-        _ if cos_gamma <= 0.0 => 0.0, // behind the light, whatever p
-        0.0 => 1.0,
-        _ => crate::lighting::Powers::spot(tabled, k, cos_gamma),
-    };
+    let pow = |c| crate::lighting::Powers::spot(tabled, k, c);
+    let factor = if warn.in_front(cos_gamma) { warn.power(cos_gamma, pow) } else { 0.0 };
     Some(SpotProbe { cos_gamma, exponent: warn.exponent, factor, in_cone, in_flaps })
 }

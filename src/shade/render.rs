@@ -191,7 +191,7 @@ impl FrameCtx<'_> {
         pass: Pass,
     ) -> Option<ObjectStats> {
         let scene = self.scene;
-        let method = object.shading.unwrap_or(scene.render.shading);
+        let method = object.method(scene.render.shading);
         let two_sided = match pass {
             Pass::Opaque((_, two_sided)) => two_sided,
             Pass::Transparent { .. } => true,
