@@ -17,7 +17,7 @@
 //! | 4 | [`scene`], [`plot`] | scenes as loaded and validated; the lecture's curves |
 //! | 5 | [`shadow`], [`trace`] | shadow maps; the ray tracer |
 //! | 6 | [`shade`] | the surface-rendering methods on the rasterizer |
-//! | 7 | [`bench`](mod@bench) | benchmark workloads |
+//! | 7 | [`bench`](mod@bench), [`memory`] | benchmark workloads; a render's memory, estimated before it starts |
 //! | 8 | [`serve`] | the explorer: the HTTP server of `illum serve` |
 
 // The only unsafe code is the x86 SIMD intrinsics, in `simd` (allowed there alone).
@@ -27,6 +27,7 @@ pub mod bench;
 pub mod display;
 pub mod input;
 pub mod lighting;
+pub mod memory;
 pub mod mesh;
 pub mod output;
 pub mod plot;

@@ -52,6 +52,7 @@ pub fn caption(method: Shading) -> &'static str {
 pub fn run(args: &CompareArgs) -> Result<()> {
     check_output(&args.output)?;
     let scene = args.scene.load()?;
+    args.scene.check_memory(&scene)?; // the cells are rendered one after another
     let (w, h) = scene.display.output_size(scene.image.width, scene.image.height)?;
     let bar = label_height(h);
     let cols = if args.layout == Layout::Row { 4 } else { 2 };

@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod compare;
 pub mod levels;
+pub mod memory;
 pub mod plot;
 pub mod render;
 pub mod serve;

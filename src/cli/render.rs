@@ -3,10 +3,12 @@
 //! Every flag that mirrors a scene key is applied to the loaded scene, then checked with
 //! the same rule as the key ([`Scene`]'s own checks), so the renderers see one scene.
 
+use super::memory::MemoryLimit;
 use super::BadInput;
 use anyhow::Result;
 use illum::display::{self, DisplayArgs, DisplayError};
 use illum::lighting::SpecularForm;
+use illum::memory::Estimate;
 use illum::output::save;
 use illum::raster::Frame;
 use illum::scene::InvalidScene;
@@ -39,6 +41,10 @@ pub struct SceneArgs {
     /// How intensities are displayed (overrides the scene's `[display]`).
     #[command(flatten)]
     pub display: DisplayArgs,
+    /// The most memory the render may be estimated to need before it is refused (e.g.
+    /// 4G, 512M, or none); by default 3/4 of the memory this process may use.
+    #[arg(long, value_name = "SIZE", allow_negative_numbers = true, value_parser = super::memory::parse_memory_limit)]
+    pub memory_limit: Option<MemoryLimit>,
 }
 
 impl SceneArgs {
@@ -70,6 +76,19 @@ impl SceneArgs {
         let (w, h) = (scene.image.width, scene.image.height);
         scene.display.output_size(w, h).map_err(|e| self.output_size_error(&e))?;
         Ok(scene)
+    }
+
+    /// Refuses `scene` (as it will be rendered) when its memory estimate is over the
+    /// limit, with the estimate's parts and what to lower.
+    pub fn check_memory(&self, scene: &Scene) -> Result<Estimate> {
+        let estimate = Estimate::of(scene);
+        if let Some((limit, source)) = super::memory::resolve(self.memory_limit) {
+            let file = self.scene.as_ref().map(|p| format!("{}: ", p.display()));
+            estimate
+                .check(limit, &source)
+                .map_err(|m| BadInput(format!("{}{m}", file.unwrap_or_default())))?;
+        }
+        Ok(estimate)
     }
 
     /// The display stage's output too large, in the words of the flags that made it so
@@ -151,7 +170,8 @@ pub struct RenderArgs {
     #[arg(long, conflicts_with = "reference")]
     pub scalar: bool,
     /// Print what each object's method did (fast Phong: triangles by Taylor series and
-    /// by exact Phong, and why).
+    /// by exact Phong, and why), or the rays the ray tracer traced, and the memory
+    /// estimated before rendering against the peak measured after.
     #[arg(long)]
     pub stats: bool,
     /// Rasterize through the reference path: one pixel at a time with every power
@@ -222,7 +242,6 @@ impl RenderArgs {
             (self.scene.fast_phong_max_angle.is_some(), "--fast-phong-max-angle"),
             (self.scalar, "--scalar"),
             (self.reference, "--reference"),
-            (self.stats, "--stats"),
         ];
         given.into_iter().filter_map(|(g, flag)| g.then_some(flag)).collect()
     }
@@ -309,10 +328,13 @@ fn print_stats(o: &ObjectStats) {
 pub fn run(args: &RenderArgs) -> Result<()> {
     check_output(&args.output)?;
     let scene = args.load()?;
+    let estimate = args.scene.check_memory(&scene)?;
     let renderer = scene.render.renderer;
     // Shadow maps are built once: the rasterizer uses them, and they are dumped if asked.
     let maps = match (renderer, &args.dump_shadow_maps) {
-        (Renderer::Raster, _) | (_, Some(_)) => ShadowMaps::build(&scene),
+        (Renderer::Raster, _) | (_, Some(_)) => {
+            with_spinner("building shadow maps", || ShadowMaps::build(&scene))
+        }
         (Renderer::Raytrace, None) => ShadowMaps::none(),
     };
     if let Some(dir) = &args.dump_shadow_maps {
@@ -333,12 +355,64 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             frame.pixels()
         }
         Renderer::Raytrace => {
-            trace::render(&scene, std::io::IsTerminal::is_terminal(&std::io::stderr()))?
+            let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
+            let (pixels, rays) = trace::render_piloted(&scene, terminal, tell_estimate)?;
+            if args.stats {
+                eprintln!(
+                    "rays: {} primary, {} shadow, {} reflected or transmitted",
+                    rays.primary, rays.shadow, rays.secondary
+                );
+            }
+            pixels
         }
     };
     let (w, h) = (scene.image.width, scene.image.height);
     let image = display::apply(&scene.display, w, h, &pixels)?;
     save(&args.output, &image)?;
+    if args.stats {
+        print_memory(&estimate);
+    }
     eprintln!("wrote {} ({}x{})", args.output.display(), image.width, image.height);
     Ok(())
+}
+
+/// A ray-traced image estimated to take at least this long is announced before it
+/// starts.
+const ANNOUNCE_SECONDS: f64 = 10.0;
+
+/// Says on stderr how long the image will take, when that is long.
+fn tell_estimate(pilot: trace::Pilot) {
+    let seconds = pilot.estimate_seconds();
+    if seconds >= ANNOUNCE_SECONDS {
+        eprintln!(
+            "illum: ray tracing will take about {} (estimated from {} of its {} pixels)",
+            duration(seconds),
+            pilot.pixels,
+            pilot.of
+        );
+    }
+}
+
+/// `seconds` as `1 h 5 min`, `3 min 20 s` or `42 s`.
+fn duration(seconds: f64) -> String {
+    let s = seconds.round() as u64;
+    match s {
+        0..=59 => format!("{s} s"),
+        60..=3599 => format!("{} min {} s", s / 60, s % 60),
+        _ => format!("{} h {} min", s / 3600, s % 3600 / 60),
+    }
+}
+
+/// `--stats`: the memory estimated before rendering, part by part, and the peak measured.
+fn print_memory(estimate: &Estimate) {
+    let peak = super::memory::peak_resident().map_or("unknown".into(), illum::memory::gib);
+    eprintln!(
+        "memory: estimated {} ({} bytes), peak resident {peak} ({} bytes)",
+        illum::memory::gib(estimate.total()),
+        estimate.total(),
+        super::memory::peak_resident().unwrap_or(0)
+    );
+    for part in &estimate.parts {
+        eprintln!("  {}: {}", part.what, illum::memory::gib(part.bytes));
+    }
 }

@@ -235,6 +235,17 @@ impl LightMap {
         Self::build_with(scene, light, &mut Scratch::default())
     }
 
+    /// How many faces `light`'s map would have in `scene` (1 for a perspective or
+    /// directional map, 6 for a cube map, 0 for none), found as [`LightMap::build`] finds
+    /// them but without drawing: what the memory estimate counts before rendering.
+    pub fn face_count(scene: &Scene, light: &Light) -> usize {
+        let geometry = Geometry::of(scene);
+        if geometry.casters.iter().all(|m| m.triangles.is_empty()) {
+            return 0;
+        }
+        views(light, &geometry, light.shadow).map_or(0, |(_, views, _)| views.len())
+    }
+
     /// As [`LightMap::build`], drawing in `scratch`'s frame.
     pub fn build_with(scene: &Scene, light: &Light, scratch: &mut Scratch) -> Option<LightMap> {
         let settings = light.shadow;

@@ -33,7 +33,7 @@ pub mod world;
 
 pub use integrator::Tracer;
 pub use ray::Ray;
-pub use render::RayCounts;
+pub use render::{Pilot, RayCounts};
 
 use crate::lighting::Rgb;
 use crate::scene::{InvalidScene, Scene};
@@ -54,6 +54,21 @@ pub fn render_counted(
     scene.validate()?;
     let tracer = Tracer::new(scene)?;
     let (width, height) = (scene.image.width, scene.image.height);
+    Ok(render::render_image(&tracer, width, height, progress))
+}
+
+/// As [`render_counted`], first tracing the pilot grid ([`render::pilot`]: 1/256 of the
+/// pixels) and giving `on_pilot` its estimate of the whole image's time, before the image
+/// starts: the command line says how long a slow render will take.
+pub fn render_piloted(
+    scene: &Scene,
+    progress: bool,
+    on_pilot: impl FnOnce(Pilot),
+) -> Result<(Vec<Rgb>, RayCounts), InvalidScene> {
+    scene.validate()?;
+    let tracer = Tracer::new(scene)?;
+    let (width, height) = (scene.image.width, scene.image.height);
+    on_pilot(render::pilot(&tracer, width, height));
     Ok(render::render_image(&tracer, width, height, progress))
 }
 

@@ -78,6 +78,49 @@ pub fn render_image(
     (image, total)
 }
 
+/// Every pilot pixel stands for a `PILOT_STRIDE × PILOT_STRIDE` block of the image: the
+/// pilot traces 1/256 of the pixels.
+pub const PILOT_STRIDE: u32 = 16;
+
+/// What tracing a sparse grid of the image's pixels took: the time the whole image will
+/// take, estimated before it starts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pilot {
+    /// The pixels traced, one near the centre of each `PILOT_STRIDE²` block.
+    pub pixels: u64,
+    /// The image's pixels.
+    pub of: u64,
+    /// The seconds the pilot took.
+    pub seconds: f64,
+}
+
+impl Pilot {
+    /// The estimated seconds for the whole image: the pilot's time per pixel times the
+    /// pixels (both traced in parallel on the same threads).
+    pub fn estimate_seconds(&self) -> f64 {
+        self.seconds * self.of as f64 / self.pixels.max(1) as f64
+    }
+}
+
+/// Traces the pilot grid of a `width × height` image (in parallel, as the image is) and
+/// times it. The pixels are the image's own (same samples, same seeds), so the time is
+/// theirs; their values are not kept.
+pub fn pilot(tracer: &Tracer, width: u32, height: u32) -> Pilot {
+    let camera = PrimaryRays::new(&tracer.scene.camera, width, height);
+    let centre = |i: u32, n: u32| (i * PILOT_STRIDE + PILOT_STRIDE / 2).min(n - 1);
+    let points: Vec<(u32, u32)> = (0..height.div_ceil(PILOT_STRIDE))
+        .flat_map(|j| (0..width.div_ceil(PILOT_STRIDE)).map(move |i| (i, j)))
+        .map(|(i, j)| (centre(i, width), centre(j, height)))
+        .collect();
+    let start = std::time::Instant::now();
+    points.par_iter().for_each(|&(col, row)| {
+        let mut ctx = Ctx::new(Pcg32::for_pixel(col, row));
+        std::hint::black_box(pixel(tracer, &camera, col, row, &mut ctx));
+    });
+    let seconds = start.elapsed().as_secs_f64();
+    Pilot { pixels: points.len() as u64, of: width as u64 * height as u64, seconds }
+}
+
 /// A bar on stderr when asked for and stderr is a terminal; hidden otherwise.
 fn progress_bar(progress: bool, tiles: u64) -> ProgressBar {
     if !progress || !std::io::stderr().is_terminal() {

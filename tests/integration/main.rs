@@ -16,6 +16,7 @@ mod jet;
 mod layering;
 mod light_region;
 mod lighting;
+mod memory;
 mod mesh;
 mod plot;
 mod raster;

@@ -844,3 +844,30 @@ proptest! {
         }
     }
 }
+
+/// The pilot that estimates a ray-traced image's time traces one pixel of every 16 × 16
+/// block (partial blocks at the edges count), is reported once before the image, and
+/// leaves the image as the plain render makes it.
+#[test]
+fn the_pilot_samples_one_pixel_a_block_and_leaves_the_image_alone() {
+    let colour = SurfaceColour::PerChannel {
+        k_a: Rgb::splat(0.1),
+        k_d: Rgb::splat(0.7),
+        k_s: Rgb::splat(0.2),
+    };
+    let m = Material::new("grey", colour, 20.0);
+    let s = scene(
+        (50, 33),
+        look(Vec3::new(0.0, 0.5, 4.0), Vec3::ZERO, 40.0),
+        vec![point_light(Vec3::new(3.0, 4.0, 5.0), 0.9)],
+        vec![(object("ball", sphere(Vec3::ZERO, 1.0, 32, 16), 0), m)],
+    );
+    let mut pilots = Vec::new();
+    let (img, _) = trace::render_piloted(&s, false, |p| pilots.push(p)).unwrap();
+    assert_eq!(pilots.len(), 1);
+    let p = pilots[0];
+    assert_eq!((p.pixels, p.of), (4 * 3, 50 * 33));
+    assert!(p.seconds > 0.0);
+    assert_eq!(p.estimate_seconds(), p.seconds * (50.0 * 33.0) / 12.0);
+    assert_eq!(img, trace::render(&s, false).unwrap());
+}

@@ -1,0 +1,206 @@
+//! What rendering a scene will hold in memory, estimated before anything is allocated,
+//! so that a scene the machine cannot hold is refused with a message saying what to
+//! lower instead of failing (or being killed) half-way.
+//!
+//! Each limit of the scene format bounds one part (the triangles, the pixels, the shadow
+//! maps' texels, the display stage's output); together, at their limits, they reach tens
+//! of GiB. The estimate is a sum of parts, each a count the scene states times the bytes
+//! a unit of it costs. The per-unit figures are peak resident memory measured on this
+//! project's release build (Linux, glibc, 2026-12-18; `VmHWM`, as `illum render --stats`
+//! prints it) and rounded up, so the estimate is meant to be a little above the peak:
+//!
+//! | part | measured | counted |
+//! |---|---|---|
+//! | rasterizer, a triangle (mesh, clip positions, setup, bins) | 84 B (16.8M-triangle sphere at 64 × 64) to 125 B (1M at 1000 × 1000: larger triangles touch more bins) | [`RASTER_TRIANGLE_BYTES`] |
+//! | rasterizer with shadow maps, a triangle (the maps' draw buffers, which the allocator keeps while the image is drawn) | 93–105 B more | [`SHADOW_TRIANGLE_BYTES`] |
+//! | ray tracer, a triangle (mesh, triangles, BVH) | 236 B | [`TRACE_TRIANGLE_BYTES`] |
+//! | rasterizer, a pixel (tiles, resolved image) | 22–23 B (4M to 25M pixels) | [`RASTER_PIXEL_BYTES`] |
+//! | ray tracer, a pixel | 18–19 B | [`TRACE_PIXEL_BYTES`] |
+//! | a shadow-map texel kept, and the frame a face is drawn in | 3.3 B + 16 B | 4 B and [`MAP_FRAME_BYTES`] |
+//! | an output pixel after the display stage (halftoning enlarges the image) | 5.3–5.8 B | [`OUTPUT_PIXEL_BYTES`] |
+//!
+//! Not counted: transparent objects' fragment lists (they grow with how many transparent
+//! surfaces overlap a pixel) and the transient memory of reading OBJ files (done before
+//! the estimate, bounded by the file-size limits).
+
+use crate::scene::{Renderer, Scene};
+use crate::shadow::LightMap;
+
+/// The process itself: code, tables, thread stacks.
+pub const BASE_BYTES: u64 = 16 << 20;
+/// A triangle drawn by the rasterizer.
+pub const RASTER_TRIANGLE_BYTES: u64 = 128;
+/// A triangle's share of the shadow maps' draw buffers, when any light has a map.
+pub const SHADOW_TRIANGLE_BYTES: u64 = 112;
+/// A triangle in the ray tracer's world.
+pub const TRACE_TRIANGLE_BYTES: u64 = 256;
+/// A pixel of the rasterizer's frame.
+pub const RASTER_PIXEL_BYTES: u64 = 24;
+/// A pixel of the ray tracer's image.
+pub const TRACE_PIXEL_BYTES: u64 = 20;
+/// A texel of the frame a shadow-map face is drawn in (one, reused for every face).
+pub const MAP_FRAME_BYTES: u64 = 16;
+/// A texel of a shadow map kept for the image (its linear depth; the block bounds add
+/// an eighth of a byte).
+pub const MAP_TEXEL_BYTES: u64 = 4;
+/// A pixel of the output image.
+pub const OUTPUT_PIXEL_BYTES: u64 = 6;
+
+/// One part of the estimate: what it is, its bytes, and what lowers it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Part {
+    /// What the bytes hold, with the count they come from.
+    pub what: String,
+    /// The estimated bytes.
+    pub bytes: u64,
+    /// What the user can lower to shrink it.
+    pub lower: &'static str,
+}
+
+/// The estimated peak memory of rendering a scene, part by part.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Estimate {
+    /// The parts, largest first.
+    pub parts: Vec<Part>,
+}
+
+impl Estimate {
+    /// The estimate for rendering `scene` with its renderer (`scene.render.renderer`).
+    pub fn of(scene: &Scene) -> Estimate {
+        let triangles: u64 = scene.objects.iter().map(|o| o.mesh.triangle_count() as u64).sum();
+        let pixels = scene.image.width as u64 * scene.image.height as u64;
+        let mut parts = vec![Part { what: "the program".into(), bytes: BASE_BYTES, lower: "" }];
+        match scene.render.renderer {
+            Renderer::Raster => parts.extend(raster_parts(scene, triangles, pixels)),
+            Renderer::Raytrace => parts.extend(trace_parts(triangles, pixels)),
+        }
+        parts.push(output_part(scene));
+        parts.sort_by_key(|p| std::cmp::Reverse(p.bytes));
+        Estimate { parts }
+    }
+
+    /// The sum of the parts.
+    pub fn total(&self) -> u64 {
+        self.parts.iter().map(|p| p.bytes).sum()
+    }
+
+    /// `Ok` when the total is within `limit` bytes; otherwise a message with the total,
+    /// the limit (`limit_source` says where it comes from) and the largest parts, each
+    /// with what to lower.
+    pub fn check(&self, limit: u64, limit_source: &str) -> Result<(), String> {
+        let total = self.total();
+        if total <= limit {
+            return Ok(());
+        }
+        Err(format!(
+            "rendering this scene would need about {}, more than the memory limit of {} \
+             ({limit_source}); {}",
+            gib(total),
+            gib(limit),
+            self.advice().join("; ")
+        ))
+    }
+
+    /// What to lower, one line per remedy, the remedy saving most first, each with the
+    /// parts it shrinks; parts under 2 % of the total are left out.
+    fn advice(&self) -> Vec<String> {
+        let total = self.total();
+        let mut remedies: Vec<(&str, u64, Vec<String>)> = Vec::new();
+        for p in self.parts.iter().filter(|p| !p.lower.is_empty() && p.bytes * 50 >= total) {
+            let part = format!("{} ≈ {}", p.what, gib(p.bytes));
+            if let Some(r) = remedies.iter_mut().find(|r| r.0 == p.lower) {
+                r.1 += p.bytes;
+                r.2.push(part);
+            } else {
+                remedies.push((p.lower, p.bytes, vec![part]));
+            }
+        }
+        remedies.sort_by_key(|r| std::cmp::Reverse(r.1));
+        remedies
+            .iter()
+            .map(|(lower, _, parts)| format!("lower {lower}: {}", parts.join(", ")))
+            .collect()
+    }
+}
+
+/// The rasterizer's parts: its triangles, its frame, and the shadow maps.
+fn raster_parts(scene: &Scene, triangles: u64, pixels: u64) -> Vec<Part> {
+    let mut parts = vec![
+        triangle_part("the rasterizer's", triangles, RASTER_TRIANGLE_BYTES),
+        pixel_part(scene, "the rasterizer's frame", pixels, RASTER_PIXEL_BYTES),
+    ];
+    let maps: Vec<(u64, u64)> = (scene.illumination.lights.iter())
+        .filter(|l| l.shadow.enabled)
+        .map(|l| (LightMap::face_count(scene, l) as u64, l.shadow.map_size as u64))
+        .filter(|&(faces, _)| faces > 0)
+        .collect();
+    if !maps.is_empty() {
+        parts.push(shadow_part(&maps));
+        parts.push(triangle_part(
+            "the shadow maps' draw buffers for",
+            triangles,
+            SHADOW_TRIANGLE_BYTES,
+        ));
+    }
+    parts
+}
+
+/// The ray tracer's parts: its world (triangles and BVH) and its image.
+fn trace_parts(triangles: u64, pixels: u64) -> Vec<Part> {
+    vec![
+        triangle_part("the ray tracer's world of", triangles, TRACE_TRIANGLE_BYTES),
+        Part {
+            what: format!("the ray tracer's image of {pixels} pixels"),
+            bytes: pixels * TRACE_PIXEL_BYTES,
+            lower: "the image size (`[image]` or --size)",
+        },
+    ]
+}
+
+fn triangle_part(whose: &str, triangles: u64, bytes: u64) -> Part {
+    Part {
+        what: format!("{whose} {triangles} triangles"),
+        bytes: triangles * bytes,
+        lower: "the triangle count (a primitive's `segments`/`rings`/`sides`, or a lighter mesh)",
+    }
+}
+
+fn pixel_part(scene: &Scene, what: &str, pixels: u64, bytes: u64) -> Part {
+    let (w, h) = (scene.image.width, scene.image.height);
+    Part {
+        what: format!("{what} of {w} × {h} pixels"),
+        bytes: pixels * bytes,
+        lower: "the image size (`[image]` or --size)",
+    }
+}
+
+/// `maps`: (faces, size) of each light's map. The kept texels, and one frame of the
+/// largest size to draw faces in.
+fn shadow_part(maps: &[(u64, u64)]) -> Part {
+    let kept: u64 = maps.iter().map(|&(faces, size)| faces * size * size).sum();
+    let frame = maps.iter().map(|&(_, size)| size * size).max().unwrap_or(0);
+    Part {
+        what: format!("the shadow maps of {} light(s), {kept} texels", maps.len()),
+        bytes: kept * MAP_TEXEL_BYTES + frame * MAP_FRAME_BYTES,
+        lower: "`shadow_map_size`, or set `shadows = false` on some lights",
+    }
+}
+
+/// The display stage's output image (halftoning makes it `n²` times the image).
+fn output_part(scene: &Scene) -> Part {
+    let (w, h) = (scene.image.width, scene.image.height);
+    let (ow, oh) = scene.display.output_size(w, h).unwrap_or((w, h));
+    Part {
+        what: format!("the output image of {ow} × {oh} pixels"),
+        bytes: ow as u64 * oh as u64 * OUTPUT_PIXEL_BYTES,
+        lower: "the image size (`[image]` or --size), or the halftone pattern size",
+    }
+}
+
+/// `bytes` in GiB (or MiB below one GiB), for messages.
+pub fn gib(bytes: u64) -> String {
+    match bytes >= 1 << 30 {
+        true => format!("{:.1} GiB", bytes as f64 / (1u64 << 30) as f64),
+        false => format!("{:.0} MiB", bytes as f64 / (1u64 << 20) as f64),
+    }
+}
