@@ -17,6 +17,7 @@
 //! | rasterizer, a pixel (tiles, resolved image) | 22–23 B (4M to 25M pixels) | [`RASTER_PIXEL_BYTES`] |
 //! | ray tracer, a pixel | 18–19 B | [`TRACE_PIXEL_BYTES`] |
 //! | a shadow-map texel kept, and the frame a face is drawn in | 3.3 B + 16 B | 4 B and [`MAP_FRAME_BYTES`] |
+//! | an object (its record, mesh allocations, its share of the parsed file) | 1,007 B (250,000 cubes) | [`OBJECT_BYTES`] |
 //! | an output pixel after the display stage (halftoning enlarges the image) | 5.3–5.8 B | [`OUTPUT_PIXEL_BYTES`] |
 //!
 //! Not counted: transparent objects' fragment lists (they grow with how many transparent
@@ -28,6 +29,9 @@ use crate::shadow::LightMap;
 
 /// The process itself: code, tables, thread stacks.
 pub const BASE_BYTES: u64 = 16 << 20;
+/// An `[[objects]]` entry: the object, its mesh's own allocations, and its share of the
+/// parsed scene file.
+pub const OBJECT_BYTES: u64 = 1024;
 /// A triangle drawn by the rasterizer.
 pub const RASTER_TRIANGLE_BYTES: u64 = 128;
 /// A triangle's share of the shadow maps' draw buffers, when any light has a map.
@@ -69,7 +73,15 @@ impl Estimate {
     pub fn of(scene: &Scene) -> Estimate {
         let triangles: u64 = scene.objects.iter().map(|o| o.mesh.triangle_count() as u64).sum();
         let pixels = scene.image.width as u64 * scene.image.height as u64;
-        let mut parts = vec![Part { what: "the program".into(), bytes: BASE_BYTES, lower: "" }];
+        let objects = scene.objects.len() as u64;
+        let mut parts = vec![
+            Part { what: "the program".into(), bytes: BASE_BYTES, lower: "" },
+            Part {
+                what: format!("the scene's {objects} objects"),
+                bytes: objects * OBJECT_BYTES,
+                lower: "the number of objects (one mesh file holds many shapes)",
+            },
+        ];
         match scene.render.renderer {
             Renderer::Raster => parts.extend(raster_parts(scene, triangles, pixels)),
             Renderer::Raytrace => parts.extend(trace_parts(triangles, pixels)),

@@ -48,12 +48,14 @@ fn the_parts_are_the_counts_times_their_bytes() {
     // The light is outside the sphere: one perspective face of 2048².
     let texels = 2048 * 2048;
     let expected = memory::BASE_BYTES
+        + memory::OBJECT_BYTES
         + t * (memory::RASTER_TRIANGLE_BYTES + memory::SHADOW_TRIANGLE_BYTES)
         + 300 * 200 * (memory::RASTER_PIXEL_BYTES + memory::OUTPUT_PIXEL_BYTES)
         + texels * (memory::MAP_TEXEL_BYTES + memory::MAP_FRAME_BYTES);
     assert_eq!(Estimate::of(&s).total(), expected);
     s.render.renderer = Renderer::Raytrace;
     let expected = memory::BASE_BYTES
+        + memory::OBJECT_BYTES
         + t * memory::TRACE_TRIANGLE_BYTES
         + 300 * 200 * (memory::TRACE_PIXEL_BYTES + memory::OUTPUT_PIXEL_BYTES);
     assert_eq!(Estimate::of(&s).total(), expected);
