@@ -16,9 +16,13 @@ pub struct BenchArgs {
     /// Only the workloads whose name contains this text.
     #[arg(long)]
     pub filter: Option<String>,
-    /// Image size, WxH.
-    #[arg(long, default_value = "1920x1080", value_parser = super::parse_size)]
-    pub size: (u32, u32),
+    /// Image size, WxH (default 1920x1080; with --scene, the scene's own).
+    #[arg(long, value_parser = super::parse_size)]
+    pub size: Option<(u32, u32)>,
+    /// Time this scene file as `illum render` would make it (shadow maps, frame, display
+    /// stage; or BVH, trace, display stage), instead of the built-in workloads.
+    #[arg(long, value_name = "FILE", conflicts_with = "filter")]
+    pub scene: Option<std::path::PathBuf>,
 }
 
 /// `--frames`: 1 to 10,000 (0 would time nothing; a huge count would run for days).
@@ -81,7 +85,10 @@ fn bench_trace(width: u32, height: u32, frames: usize) -> anyhow::Result<()> {
 
 /// Runs the benchmark and prints one line per workload.
 pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
-    let (width, height) = args.size;
+    if let Some(path) = &args.scene {
+        return super::bench_scene::run(path, args.size, args.frames);
+    }
+    let (width, height) = args.size.unwrap_or((1920, 1080));
     let frames = args.frames;
     println!(
         "illum bench: {width}x{height}, median of {frames} frames, {} threads, SIMD {} x {}",

@@ -1,6 +1,7 @@
 //! The subcommands of the `illum` binary: the command-line layer, above the library.
 
 pub mod bench;
+pub mod bench_scene;
 pub mod compare;
 pub mod levels;
 pub mod memory;

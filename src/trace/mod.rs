@@ -93,12 +93,18 @@ impl BenchResult {
 /// Traces `scene` with its settings and reports the time and the rays counted while
 /// tracing.
 pub fn bench_rays(scene: &Scene) -> Result<BenchResult, InvalidScene> {
+    Ok(bench_image(scene)?.1)
+}
+
+/// As [`bench_rays`], with the image traced.
+pub fn bench_image(scene: &Scene) -> Result<(Vec<Rgb>, BenchResult), InvalidScene> {
     scene.validate()?;
     let start = Instant::now();
     let tracer = Tracer::new(scene)?;
     let build_seconds = start.elapsed().as_secs_f64();
     let start = Instant::now();
     let (width, height) = (scene.image.width, scene.image.height);
-    let (_, rays) = render::render_image(&tracer, width, height, false);
-    Ok(BenchResult { seconds: start.elapsed().as_secs_f64(), build_seconds, rays })
+    let (pixels, rays) = render::render_image(&tracer, width, height, false);
+    let seconds = start.elapsed().as_secs_f64();
+    Ok((pixels, BenchResult { seconds, build_seconds, rays }))
 }

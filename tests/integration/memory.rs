@@ -1,6 +1,7 @@
 //! The memory estimate of a render (`illum::memory`, issue 12): its parts in closed form,
 //! its agreement with the peak the binary measures on itself (`--stats`), and the refusal
-//! of a scene over `--memory-limit`, saying what to lower, with nothing written.
+//! of a scene over `--memory-limit`, saying what to lower, with nothing written; and
+//! `illum bench --scene`, which times the same render stage by stage.
 
 use illum::memory::{self, Estimate};
 use illum::scene::{self, Format, Renderer, Scene};
@@ -153,4 +154,30 @@ fn bad_limits_are_refused_naming_the_flag() {
         assert!(text.contains("--memory-limit"), "{bad}: {text}");
         assert!(!dir.join("o.png").exists());
     }
+}
+
+/// `illum bench --scene`: each stage's median and the whole, for either renderer, and
+/// bad input refused.
+#[test]
+fn bench_scene_times_each_stage_of_either_renderer() {
+    let dir = test_dir("bench_scene");
+    for (renderer, stages) in [("raster", ["maps", "draw"]), ("raytrace", ["bvh", "trace"])] {
+        std::fs::write(dir.join("s.toml"), sphere_scene(renderer, 16, 8, true)).unwrap();
+        let o = illum(&dir, &["bench", "--scene", "s.toml", "--frames", "2", "--size", "40x30"]);
+        let out = String::from_utf8_lossy(&o.stdout).into_owned();
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(out.contains("40x30, 224 triangles, median of 2 frames"), "{out}");
+        let ms = |stage: &str| -> f64 {
+            let line = out.lines().find(|l| l.split_whitespace().next() == Some(stage));
+            line.and_then(|l| l.split_whitespace().nth(1)?.parse().ok()).expect(&out)
+        };
+        let parts = ms(stages[0]) + ms(stages[1]) + ms("display");
+        // The whole is timed around the stages, and each median is of its own frames.
+        assert!(ms("ms/frame") > 0.0 && parts > 0.0, "{out}");
+    }
+    let o = illum(&dir, &["bench", "--scene", "missing.toml"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("missing.toml"));
+    let o = illum(&dir, &["bench", "--scene", "s.toml", "--filter", "phong"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
 }

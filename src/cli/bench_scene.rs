@@ -1,0 +1,106 @@
+//! `illum bench --scene FILE`: the frame `illum render FILE` would make, timed — median
+//! milliseconds over frames, one frame buffer reused, each stage on its own line so that
+//! a side-by-side table (scripts/bench-peers.sh) can quote the same work as a peer.
+
+use super::BadInput;
+use illum::bench::median;
+use illum::display;
+use illum::scene::{self, Renderer, Scene};
+use illum::shade::{render, render_into, Request};
+use illum::shadow::ShadowMaps;
+use std::path::Path;
+use std::time::Instant;
+
+/// Milliseconds of each frame's stages.
+#[derive(Default)]
+struct Stages {
+    maps: Vec<f64>,
+    draw: Vec<f64>,
+    display: Vec<f64>,
+    total: Vec<f64>,
+}
+
+/// Loads `path`, applies `size`, and prints the medians of `frames` frames.
+pub fn run(path: &Path, size: Option<(u32, u32)>, frames: usize) -> anyhow::Result<()> {
+    let (mut scene, warnings) = scene::load_with_warnings(path)?;
+    warnings.iter().for_each(|w| eprintln!("illum: warning: {w}"));
+    if let Some((w, h)) = size {
+        (scene.image.width, scene.image.height) = (w, h);
+    }
+    scene.validate().map_err(|e| BadInput(format!("--size: {e}")))?;
+    let triangles: usize = scene.objects.iter().map(|o| o.mesh.triangle_count()).sum();
+    let (w, h) = (scene.image.width, scene.image.height);
+    println!(
+        "illum bench --scene {}: {w}x{h}, {triangles} triangles, median of {frames} frames, \
+         {} threads, SIMD {} x {}",
+        path.display(),
+        rayon::current_num_threads(),
+        illum::simd::LANES,
+        illum::simd::BACKEND
+    );
+    match scene.render.renderer {
+        Renderer::Raster => raster(&scene, frames),
+        Renderer::Raytrace => raytrace(&scene, frames),
+    }
+}
+
+/// The rasterizer: shadow maps (rebuilt every frame, as `illum render` builds them),
+/// the frame drawn into a reused buffer, and the display stage.
+fn raster(scene: &Scene, frames: usize) -> anyhow::Result<()> {
+    let mut frame = render(scene, &Request::default())?;
+    let mut stages = Stages::default();
+    for _ in 0..=frames {
+        let start = Instant::now();
+        let maps = ShadowMaps::build(scene);
+        let drawn = Instant::now();
+        let request = Request { maps: Some(&maps), ..Request::default() };
+        render_into(&mut frame, scene, &request)?;
+        let displayed = Instant::now();
+        let (w, h) = (scene.image.width, scene.image.height);
+        std::hint::black_box(display::apply(&scene.display, w, h, &frame.pixels())?);
+        let end = Instant::now();
+        stages.maps.push(ms(drawn - start));
+        stages.draw.push(ms(displayed - drawn));
+        stages.display.push(ms(end - displayed));
+        stages.total.push(ms(end - start));
+    }
+    print_stages(&mut stages, "draw");
+    Ok(())
+}
+
+/// The ray tracer: the BVH built and the image traced, every frame.
+fn raytrace(scene: &Scene, frames: usize) -> anyhow::Result<()> {
+    let mut stages = Stages::default();
+    let mut rays = 0;
+    for _ in 0..=frames {
+        let start = Instant::now();
+        let (pixels, r) = illum::trace::bench_image(scene)?;
+        let traced = Instant::now();
+        let (w, h) = (scene.image.width, scene.image.height);
+        std::hint::black_box(display::apply(&scene.display, w, h, &pixels)?);
+        let end = Instant::now();
+        stages.maps.push(r.build_seconds * 1e3);
+        stages.draw.push(r.seconds * 1e3);
+        stages.display.push(ms(end - traced));
+        stages.total.push(ms(end - start));
+        rays = r.rays.primary + r.rays.shadow + r.rays.secondary;
+    }
+    print_stages(&mut stages, "trace");
+    let trace_s = median(&mut stages.draw) / 1e3;
+    println!("rays/frame {rays}  Mrays/s {:.2}", rays as f64 / trace_s / 1e6);
+    Ok(())
+}
+
+/// One line per stage, the first (warm-up) frame left out; `total` is the line a script
+/// reads (`ms/frame`).
+fn print_stages(s: &mut Stages, draw: &str) {
+    let first = if draw == "trace" { "bvh" } else { "maps" };
+    for (name, v) in [(first, &mut s.maps), (draw, &mut s.draw), ("display", &mut s.display)] {
+        println!("{name:<10} {:>10.2} ms", median(&mut v[1..]));
+    }
+    println!("ms/frame   {:>10.2}", median(&mut s.total[1..]));
+}
+
+fn ms(d: std::time::Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
