@@ -56,8 +56,7 @@ fn raster(scene: &Scene, frames: usize) -> anyhow::Result<()> {
         let request = Request { maps: Some(&maps), ..Request::default() };
         render_into(&mut frame, scene, &request)?;
         let displayed = Instant::now();
-        let (w, h) = (scene.image.width, scene.image.height);
-        std::hint::black_box(display::apply(&scene.display, w, h, &frame.pixels())?);
+        std::hint::black_box(display::apply_frame(&scene.display, &frame)?);
         let end = Instant::now();
         stages.maps.push(ms(drawn - start));
         stages.draw.push(ms(displayed - drawn));

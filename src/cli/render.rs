@@ -342,7 +342,8 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             eprintln!("wrote {}", path.display());
         }
     }
-    let pixels = match renderer {
+    let (w, h) = (scene.image.width, scene.image.height);
+    let image = match renderer {
         Renderer::Raster => {
             let path = match (args.scalar, args.reference) {
                 (_, true) => PixelPath::Reference,
@@ -352,7 +353,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             let request = Request { maps: Some(&maps), path, stats: args.stats };
             let (frame, stats) = with_spinner("rasterizing", || rasterize(&scene, &request))?;
             stats.objects.iter().for_each(print_stats);
-            frame.pixels()
+            display::apply_frame(&scene.display, &frame)?
         }
         Renderer::Raytrace => {
             let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
@@ -363,11 +364,9 @@ pub fn run(args: &RenderArgs) -> Result<()> {
                     rays.primary, rays.shadow, rays.secondary
                 );
             }
-            pixels
+            display::apply(&scene.display, w, h, &pixels)?
         }
     };
-    let (w, h) = (scene.image.width, scene.image.height);
-    let image = display::apply(&scene.display, w, h, &pixels)?;
     save(&args.output, &image)?;
     if args.stats {
         print_memory(&estimate);

@@ -21,6 +21,12 @@ impl Device {
         Device { transfer, shown }
     }
 
+    /// Whether this is the plain 8-bit channel, the linear curve on 256 levels, whose
+    /// file code for `i` is [`crate::output::quantize`]`(i)`.
+    pub fn is_plain_8bit(&self) -> bool {
+        self.transfer == Transfer::Linear && self.shown.len() == 256
+    }
+
     /// The number of levels L.
     pub fn levels(&self) -> u32 {
         self.shown.len() as u32

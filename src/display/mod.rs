@@ -43,7 +43,8 @@ pub use levels::levels_ladder;
 pub use spec::{BlackLevel, DisplaySpec, MethodKind, TransferKind};
 
 use crate::lighting::Rgb;
-use crate::output::Image8;
+use crate::output::{quantize, Image8};
+use crate::raster::Frame;
 use device::Device;
 use rayon::prelude::*;
 use spec::{Method, Resolved};
@@ -81,6 +82,32 @@ pub fn apply(
     Ok(interleave(&stage.devices, &planes, out_w, out_h))
 }
 
+/// As [`apply`], reading the intensities from `frame`'s tiles. The default stage (the
+/// linear curve on 256 levels, no method) is applied as the tiles are read, without the
+/// row-major copy of the linear intensities that [`Frame::pixels`] makes (24 MiB at
+/// 1920×1080); any other stage runs on that copy.
+pub fn apply_frame(spec: &DisplaySpec, frame: &Frame) -> Result<Image8, DisplayError> {
+    let stage = spec.resolve()?;
+    let (width, height) = (frame.width, frame.height);
+    if !matches!(stage.method, Method::None) || !is_plain(&stage) {
+        return apply(spec, width, height, &frame.pixels());
+    }
+    let codes = frame.gather(|tile, i| quantize3(tile.colour(i)));
+    Ok(Image8 { width, height, channels: 3, data: codes.into_flattened() })
+}
+
+/// Whether `stage` writes each channel's [`quantize`]d intensity: three plain 8-bit
+/// channels ([`Device::is_plain_8bit`]), not reduced to grey.
+fn is_plain(stage: &Resolved) -> bool {
+    !stage.grey && stage.devices.iter().all(Device::is_plain_8bit)
+}
+
+/// The file codes of a plain 8-bit pixel.
+#[inline]
+fn quantize3(p: Rgb) -> [u8; 3] {
+    [quantize(p.x), quantize(p.y), quantize(p.z)]
+}
+
 /// `method = "none"` in one pass: each pixel's channels to their nearest levels and file
 /// codes, what [`levels_of`] and [`interleave`] give in three (the explorer's frames go
 /// through here: the three passes took 7 ms at 800×600).
@@ -88,6 +115,16 @@ fn pixel_by_pixel(stage: &Resolved, width: u32, height: u32, pixels: &[Rgb]) -> 
     const CHUNK: usize = 4096;
     let channels = stage.devices.len();
     let mut data = vec![0u8; pixels.len() * channels];
+    if is_plain(stage) {
+        // The default stage: a branch-free loop the compiler vectorises (the general one
+        // below took 21 ms for 1920×1080 on two cores, 3.4 ns a value).
+        (data.par_chunks_mut(CHUNK * 3).zip(pixels.par_chunks(CHUNK))).for_each(|(out, px)| {
+            for (o, p) in out.chunks_exact_mut(3).zip(px) {
+                o.copy_from_slice(&quantize3(*p));
+            }
+        });
+        return Image8 { width, height, channels: 3, data };
+    }
     // Each level's file code once per device, not an integer division per value.
     let bytes: Vec<[u8; 256]> = (stage.devices.iter())
         .map(|d| std::array::from_fn(|j| d.byte(j.min(d.levels() as usize - 1) as u8)))

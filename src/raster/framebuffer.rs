@@ -186,7 +186,12 @@ impl Frame {
         self.gather(|t, i| t.depth[i])
     }
 
-    fn gather<T: Copy + Default + Send>(&self, value: impl Fn(&Tile, usize) -> T + Sync) -> Vec<T> {
+    /// `value(tile, i)` of every pixel (`i` its index in the tile), row-major, row 0 at
+    /// the top: what [`Frame::pixels`] and [`Frame::depths`] are made by.
+    pub fn gather<T: Copy + Default + Send>(
+        &self,
+        value: impl Fn(&Tile, usize) -> T + Sync,
+    ) -> Vec<T> {
         use rayon::prelude::*;
         let width = self.width as usize;
         let mut out = vec![T::default(); width * self.height as usize];

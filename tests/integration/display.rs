@@ -661,3 +661,36 @@ fn a_dithered_image_saves_as_pbm_and_reads_back() {
     assert_eq!(bytes.len(), 8 + 3 * 7, "three bytes a row for 21 pixels");
     assert_eq!(netpbm::read(&bytes).unwrap(), image);
 }
+
+/// The default stage's fast loop gives `output::quantize` of each channel (the one
+/// formula, `round(clamp(i, 0, 1) · 255)`, NaN as 0) on values at and around every code
+/// boundary, out of range and not numbers.
+#[test]
+fn the_default_stage_is_quantize_on_every_channel() {
+    let mut values: Vec<f32> = (0..=2 * 255).map(|k| (k as f32 + 0.5) / (2.0 * 255.0)).collect();
+    let around = values.clone();
+    values.extend(around.iter().flat_map(|&v| [v.next_down(), v.next_up()]));
+    values.extend([0.0, -0.0, 1.0, -1.0, 2.0, f32::NAN, f32::INFINITY, f32::NEG_INFINITY]);
+    let pixels: Vec<Rgb> =
+        values.chunks(3).map(|c| Rgb::new(c[0], c[c.len().min(2) - 1], c[c.len() - 1])).collect();
+    let n = pixels.len() as u32;
+    let image = apply(&DisplaySpec::default(), n, 1, &pixels).unwrap();
+    assert_eq!(image, Image8::from_linear(n, 1, &pixels));
+}
+
+/// `apply_frame` (the stage read straight from a frame's tiles) writes what `apply` writes
+/// from the frame's row-major pixels, for the default stage and for others, on a frame
+/// with drawn pixels and background ones across several tiles.
+#[test]
+fn the_stage_on_a_frame_is_the_stage_on_its_pixels() {
+    let mut scene = illum::scene::default_scene();
+    (scene.image.width, scene.image.height) = (150, 97);
+    let frame = illum::shade::render(&scene, &illum::shade::Request::default()).unwrap();
+    let gamma =
+        DisplaySpec { transfer: TransferKind::Gamma, gamma: Some(2.2), ..Default::default() };
+    let halftone = DisplaySpec { method: MethodKind::Halftone, ..Default::default() };
+    for spec in [DisplaySpec::default(), gamma, halftone, grey_spec(MethodKind::None)] {
+        let from_pixels = apply(&spec, 150, 97, &frame.pixels()).unwrap();
+        assert_eq!(illum::display::apply_frame(&spec, &frame).unwrap(), from_pixels, "{spec:?}");
+    }
+}
