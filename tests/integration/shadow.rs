@@ -459,3 +459,52 @@ fn shadow_maps_are_dumped_as_png_files() {
     assert!(e.contains("illum-shadow-file"), "{e}");
     std::fs::remove_file(&blocked).unwrap();
 }
+
+/// Where the teapot of the default scene touches the floor (issue 10 §4: a sliver of
+/// floor showed lit at pixel (320, 372) inside the spot's shadow). For every floor pixel of
+/// the window whose 3 × 3 neighbourhood is wholly in a light's shadow by the geometry (a
+/// ray from the surface point to the light, through the ray tracer's own world), the shadow
+/// map must let at most one of its nine PCF taps through (a tap can reach past the edge
+/// of the shadow, whose texels are larger than pixels here). Returns the pixels where
+/// more comes through.
+fn contact_leaks(scene: &Scene) -> Vec<(u32, u32, usize, f32)> {
+    use illum::shade::inspect::Inspector;
+    use illum::trace::ray::{offset_origin, Ray};
+    let maps = ShadowMaps::build(scene);
+    let inspector = Inspector::new(scene, &maps).unwrap();
+    let world = illum::trace::world::World::new(scene);
+    let floor = scene.objects.iter().position(|o| o.name == "floor").unwrap();
+    let (cols, rows) = (285..356u32, 350..392u32);
+    let blocked = |col: u32, row: u32, k: usize| -> Option<bool> {
+        let probe = inspector.probe(col, row).unwrap()?;
+        let to = scene.illumination.lights[k].position().unwrap() - probe.p;
+        let ray = Ray::new(offset_origin(probe.p, probe.n), to.normalize());
+        (probe.object == floor).then(|| world.nearest(&ray, 0.0, to.length() * 0.999).is_some())
+    };
+    let mut leaks = Vec::new();
+    for (row, col) in rows.flat_map(|r| cols.clone().map(move |c| (r, c))) {
+        let Some(probe) = inspector.probe(col, row).unwrap() else { continue };
+        for (k, light) in probe.lights.iter().enumerate() {
+            let around = (-1..=1).flat_map(|dy| (-1..=1).map(move |dx| (dx, dy)));
+            let mut around = around.map(|(dx, dy)| {
+                blocked(col.wrapping_add_signed(dx), row.wrapping_add_signed(dy), k)
+            });
+            if around.all(|b| b == Some(true)) && light.visibility > 1.5 / 9.0 {
+                leaks.push((col, row, k, light.visibility));
+            }
+        }
+    }
+    leaks
+}
+
+#[test]
+fn the_default_scenes_contact_shadow_is_dark() {
+    let scene = illum::scene::default_scene();
+    assert_eq!(contact_leaks(&scene), vec![]);
+    // The check has teeth: with the spot's bias at the default 0.002 (the scene sets
+    // 0.0005), light leaks in under the teapot's base.
+    let mut biased = scene.clone();
+    biased.illumination.lights[1].shadow.bias = 0.002;
+    let leaks = contact_leaks(&biased);
+    assert!(leaks.iter().any(|&(_, _, k, v)| k == 1 && v == 1.0), "{leaks:?}");
+}
