@@ -21,6 +21,10 @@ enum Command {
     Render(cli::render::RenderArgs),
     /// Render flat | Gouraud | Phong | fast Phong side by side, labelled.
     Compare(cli::compare::CompareArgs),
+    /// One image per value of a scene key (`--set KEY=V1,V2,…`) and a labelled contact sheet.
+    Sweep(cli::sweep::SweepArgs),
+    /// The display stage (levels, halftone, dither, gamma) on a PNG, a ramp or a step wedge.
+    Display(cli::display::DisplayCmdArgs),
     /// Print (or plot) the lecture's intensity levels I_k = r^k I_0.
     Levels(cli::levels::LevelsArgs),
     /// Plot the lecture's curves (cos^n_s φ, w(θ), f(d), Warn's spot, levels, a scanline).
@@ -38,6 +42,8 @@ fn main() {
     let result = match &cli.command {
         Command::Render(a) => cli::render::run(a),
         Command::Compare(a) => cli::compare::run(a),
+        Command::Sweep(a) => cli::sweep::run(a),
+        Command::Display(a) => cli::display::run(a),
         Command::Levels(a) => cli::levels::run(a),
         Command::Plot(a) => cli::plot::run(a),
         Command::Bench(a) => cli::bench::run(a),

@@ -34,7 +34,7 @@ pub enum Layout {
 }
 
 /// The label bar's height in pixels, for a cell of height `h`.
-fn label_height(h: u32) -> u32 {
+pub fn label_height(h: u32) -> u32 {
     (h / 12).clamp(16, 40)
 }
 
@@ -105,16 +105,21 @@ fn cell(scene: &Scene, method: Shading) -> Result<Image8> {
     let scene = scene.with_shading(method);
     let pixels = render(&scene, &Request::default())?.pixels();
     let image = display::apply(&scene.display, scene.image.width, scene.image.height, &pixels)?;
-    Ok(match image.channels {
+    Ok(to_rgb(image))
+}
+
+/// `image` as RGB: a grey image's value in all three channels.
+pub fn to_rgb(image: Image8) -> Image8 {
+    match image.channels {
         1 => {
             Image8 { channels: 3, data: image.data.iter().flat_map(|&g| [g; 3]).collect(), ..image }
         }
         _ => image,
-    })
+    }
 }
 
 /// Copies `src` into `dst` with its top-left corner at `(x0, y0)`.
-fn blit(dst: &mut Image8, src: &Image8, x0: u32, y0: u32) {
+pub fn blit(dst: &mut Image8, src: &Image8, x0: u32, y0: u32) {
     let row_bytes = (src.width * 3) as usize;
     for r in 0..src.height {
         let s = (r * src.width * 3) as usize;

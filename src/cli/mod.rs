@@ -2,11 +2,13 @@
 
 pub mod bench;
 pub mod compare;
+pub mod display;
 pub mod levels;
 pub mod plot;
 pub mod render;
 pub mod serve;
 pub mod signals;
+pub mod sweep;
 
 use std::fmt;
 

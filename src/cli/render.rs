@@ -3,11 +3,12 @@
 //! Every flag that mirrors a scene key is applied to the loaded scene, then checked with
 //! the same rule as the key ([`Scene`]'s own checks), so the renderers see one scene.
 
+use super::sweep::{parse_set_list, SetList};
 use super::BadInput;
 use anyhow::Result;
 use illum::display::{self, DisplayArgs, DisplayError};
 use illum::lighting::SpecularForm;
-use illum::output::save;
+use illum::output::{save, Image8};
 use illum::raster::Frame;
 use illum::scene::InvalidScene;
 use illum::scene::{self, Interpolation, Renderer, Scene, Shading};
@@ -39,19 +40,35 @@ pub struct SceneArgs {
     /// How intensities are displayed (overrides the scene's `[display]`).
     #[command(flatten)]
     pub display: DisplayArgs,
+    /// Set a scene key, as in the scene file: `materials.red.ns=20`, `lights[0].intensity=0.5`,
+    /// `objects.floor.shading=flat`; repeatable (`illum sweep`: a list, `ns=5,20,80`).
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_set_list)]
+    pub set: Vec<SetList>,
 }
 
 impl SceneArgs {
-    /// Loads the scene and applies the overrides.
+    /// Loads the scene with its `--set` values and applies the overrides.
     pub fn load(&self) -> Result<Scene> {
-        let mut scene = match &self.scene {
-            Some(path) => {
-                let (scene, warnings) = scene::load_with_warnings(path)?;
-                warnings.iter().for_each(|w| eprintln!("illum: warning: {w}"));
-                scene
-            }
-            None => scene::default_scene(),
+        self.load_with(&self.single_sets()?)
+    }
+
+    /// Each `--set` with its one value (a list of values is `illum sweep`'s).
+    fn single_sets(&self) -> Result<Vec<scene::Set>> {
+        let one = |list: &SetList| match list.0.as_slice() {
+            [set] => Ok(set.clone()),
+            sets => Err(BadInput(format!(
+                "--set {}=…: {} values; a list of values is for illum sweep, give one here",
+                sets[0].key(),
+                sets.len()
+            ))),
         };
+        Ok(self.set.iter().map(one).collect::<Result<_, _>>()?)
+    }
+
+    /// Loads the scene with `sets` written over it and applies the other overrides.
+    pub fn load_with(&self, sets: &[scene::Set]) -> Result<Scene> {
+        let (mut scene, warnings) = scene::load_with_sets(self.scene.as_deref(), sets)?;
+        warnings.iter().for_each(|w| eprintln!("illum: warning: {w}"));
         if let Some(form) = self.specular {
             scene.illumination.form = form;
         }
@@ -90,7 +107,7 @@ impl SceneArgs {
 /// choosing a transfer or method clears the keys of the one it replaces, so these were
 /// made by flags: `--i0` is missing only after `--levels` chose the ladder, and a key out
 /// of place was given by its flag.
-fn display_flag_error(e: &DisplayError) -> String {
+pub fn display_flag_error(e: &DisplayError) -> String {
     let flag = match e.key() {
         Some("i0") => "--i0",
         Some("levels") => "--levels",
@@ -161,9 +178,14 @@ pub struct RenderArgs {
 }
 
 impl RenderArgs {
-    /// The scene with every override applied and checked.
+    /// The scene with its `--set` values and every override applied and checked.
     pub fn load(&self) -> Result<Scene> {
-        let mut scene = self.scene.load()?;
+        self.load_with(&self.scene.single_sets()?)
+    }
+
+    /// The scene with `sets` written over it and every other override applied and checked.
+    pub fn load_with(&self, sets: &[scene::Set]) -> Result<Scene> {
+        let mut scene = self.scene.load_with(sets)?;
         if let Some(method) = self.shading {
             scene.set_shading(method);
         }
@@ -309,10 +331,19 @@ fn print_stats(o: &ObjectStats) {
 pub fn run(args: &RenderArgs) -> Result<()> {
     check_output(&args.output)?;
     let scene = args.load()?;
+    let image = image_of(args, &scene)?;
+    save(&args.output, &image)?;
+    eprintln!("wrote {} ({}x{})", args.output.display(), image.width, image.height);
+    Ok(())
+}
+
+/// The image `illum render` writes for `scene` (loaded by [`RenderArgs::load`]): its
+/// frame by the renderer and pixel path the flags choose, through the display stage.
+pub fn image_of(args: &RenderArgs, scene: &Scene) -> Result<Image8> {
     let renderer = scene.render.renderer;
     // Shadow maps are built once: the rasterizer uses them, and they are dumped if asked.
     let maps = match (renderer, &args.dump_shadow_maps) {
-        (Renderer::Raster, _) | (_, Some(_)) => ShadowMaps::build(&scene),
+        (Renderer::Raster, _) | (_, Some(_)) => ShadowMaps::build(scene),
         (Renderer::Raytrace, None) => ShadowMaps::none(),
     };
     if let Some(dir) = &args.dump_shadow_maps {
@@ -328,17 +359,14 @@ pub fn run(args: &RenderArgs) -> Result<()> {
                 _ => PixelPath::Wide,
             };
             let request = Request { maps: Some(&maps), path, stats: args.stats };
-            let (frame, stats) = with_spinner("rasterizing", || rasterize(&scene, &request))?;
+            let (frame, stats) = with_spinner("rasterizing", || rasterize(scene, &request))?;
             stats.objects.iter().for_each(print_stats);
             frame.pixels()
         }
         Renderer::Raytrace => {
-            trace::render(&scene, std::io::IsTerminal::is_terminal(&std::io::stderr()))?
+            trace::render(scene, std::io::IsTerminal::is_terminal(&std::io::stderr()))?
         }
     };
     let (w, h) = (scene.image.width, scene.image.height);
-    let image = display::apply(&scene.display, w, h, &pixels)?;
-    save(&args.output, &image)?;
-    eprintln!("wrote {} ({}x{})", args.output.display(), image.width, image.height);
-    Ok(())
+    Ok(display::apply(&scene.display, w, h, &pixels)?)
 }

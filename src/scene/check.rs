@@ -29,6 +29,9 @@ pub(crate) struct Ctx<'a> {
     pub warnings: std::cell::RefCell<Vec<String>>,
     /// Small primitives' meshes built so far, before their objects' transforms.
     pub shapes: std::cell::RefCell<Vec<(super::objects::Shape, crate::mesh::Mesh)>>,
+    /// The `--set` values written over the text, with the paths they set: an error at or
+    /// under one names the flag, not a line.
+    pub sets: Vec<(KeyPath, super::set::Set)>,
     tree: OnceCell<Option<Node>>,
 }
 
@@ -47,7 +50,8 @@ impl<'a> Ctx<'a> {
         let max_triangles = options.max_triangles.min(super::MAX_TRIANGLES);
         let (meshes, warnings) = (options.meshes, Default::default());
         let shapes = Default::default();
-        Ctx { text, file, format, max_triangles, triangles, meshes, warnings, shapes, tree }
+        let sets = Vec::new();
+        Ctx { text, file, format, max_triangles, triangles, meshes, warnings, shapes, sets, tree }
     }
 
     fn tree(&self) -> Option<&Node> {
@@ -56,12 +60,21 @@ impl<'a> Ctx<'a> {
 
     /// An error at `path`, with the line of its value (of its table, if the key is absent).
     pub fn error(&self, path: &KeyPath, message: impl Into<String>) -> SceneError {
+        let set = self.sets.iter().rev().find(|(at, _)| super::set::covers(at, path));
+        if let Some((_, set)) = set {
+            return set.error(Some(path.to_string()), message);
+        }
+        let mut message = message.into();
+        let touched = self.sets.iter().filter(|(at, _)| super::set::touches(at, path));
+        for (_, set) in touched {
+            message += &format!(" (with --set {})", set.text);
+        }
         let line = self.tree().and_then(|root| {
             let (node, depth) = root.find(&path.0);
             (depth > 0 || path.0.is_empty()).then(|| locate::line_at(self.text, node.start))
         });
         let key = (!path.0.is_empty()).then(|| path.to_string());
-        SceneError { file: self.file.to_path_buf(), line, key, message: message.into() }
+        SceneError { file: self.file.to_path_buf(), line, key, message }
     }
 
     /// A TOML syntax or type error, with the key found from its span.
@@ -215,7 +228,7 @@ impl<'a> Ctx<'a> {
 
 /// A serde message in the scene format's words: no Rust type names (`struct ImageFile`,
 /// `f32`, `i128`, `sequence`), but tables or objects, arrays and numbers.
-fn plain_words(message: &str, format: Format) -> String {
+pub(crate) fn plain_words(message: &str, format: Format) -> String {
     let table = match format {
         Format::Toml => "a table",
         Format::Json => "an object",

@@ -32,6 +32,7 @@ mod locate;
 mod materials;
 mod meshes;
 mod objects;
+mod set;
 mod settings;
 mod spectral;
 mod validate;
@@ -39,6 +40,7 @@ mod validate;
 pub use camera::Camera;
 pub use error::SceneError;
 pub use meshes::MeshCache;
+pub use set::Set;
 pub use settings::{BackFaces, Interpolation, RenderSettings, Renderer, Shading, TraceSettings};
 pub use spectral::SpectralScene;
 pub use validate::InvalidScene;
@@ -102,12 +104,7 @@ pub fn load(path: &Path) -> Result<Scene, SceneError> {
 /// statements of its mesh and MTL files that are ignored, `usemtl` names no MTL file
 /// defines, MTL files not found, a scene without objects.
 pub fn load_with_warnings(path: &Path) -> Result<(Scene, Vec<String>), SceneError> {
-    let format = Format::from_path(path).ok_or_else(|| {
-        SceneError::file(path, "unknown scene format: the file name must end in .toml or .json")
-    })?;
-    let text = crate::input::read_text(path, crate::input::Kind::Scene)
-        .map_err(|e| SceneError { file: e.file, line: e.line, key: None, message: e.message })?;
-    parse_with_warnings(&text, path, format, &Options::default())
+    load_with_sets(Some(path), &[])
 }
 
 /// Parses and validates scene `text` read from `origin` (named in errors; relative mesh
@@ -150,7 +147,20 @@ pub fn parse_with_warnings(
     format: Format,
     options: &Options,
 ) -> Result<(Scene, Vec<String>), SceneError> {
-    let ctx = check::Ctx::new(text, origin, format, options);
+    parse_with_sets(text, origin, format, options, &[])
+}
+
+/// As [`parse_with_warnings`], with each of `sets` (`--set KEY=VALUE`) written over the
+/// text before it is checked: the file's own errors keep their lines, and an error in a
+/// set value names the flag.
+pub fn parse_with_sets(
+    text: &str,
+    origin: &Path,
+    format: Format,
+    options: &Options,
+    sets: &[Set],
+) -> Result<(Scene, Vec<String>), SceneError> {
+    let mut ctx = check::Ctx::new(text, origin, format, options);
     let file: file::SceneFile = match format {
         Format::Toml => toml::from_str(text).map_err(|e| ctx.toml_error(&e))?,
         Format::Json => {
@@ -158,8 +168,27 @@ pub fn parse_with_warnings(
             serde_json::from_str(text).map_err(|e| ctx.json_error(&e))?
         }
     };
+    let file = if sets.is_empty() { file } else { set::apply_all(&mut ctx, sets)? };
     let scene = build::scene(&ctx, file)?;
     Ok((scene, ctx.warnings.into_inner()))
+}
+
+/// As [`load_with_warnings`], with `sets` written over the file ([`parse_with_sets`]);
+/// without a path, over the embedded default scene.
+pub fn load_with_sets(
+    path: Option<&Path>,
+    sets: &[Set],
+) -> Result<(Scene, Vec<String>), SceneError> {
+    let Some(path) = path else {
+        let origin = Path::new("scenes/default.toml");
+        return parse_with_sets(DEFAULT_SCENE, origin, Format::Toml, &Options::default(), sets);
+    };
+    let format = Format::from_path(path).ok_or_else(|| {
+        SceneError::file(path, "unknown scene format: the file name must end in .toml or .json")
+    })?;
+    let text = crate::input::read_text(path, crate::input::Kind::Scene)
+        .map_err(|e| SceneError { file: e.file, line: e.line, key: None, message: e.message })?;
+    parse_with_sets(&text, path, format, &Options::default(), sets)
 }
 
 /// The text of the embedded default scene, `scenes/default.toml`.
