@@ -4,6 +4,7 @@
 
 mod cli;
 mod cli_plot;
+mod cli_sweep;
 mod common;
 mod display;
 mod display_units;
@@ -23,6 +24,7 @@ mod scene;
 mod scene_file;
 mod scene_keys;
 mod scene_locate;
+mod scene_set;
 mod scene_spectral;
 mod serve;
 mod shading;
