@@ -211,6 +211,16 @@ fn a_ramp_displays_as_the_lectures_levels() {
         seen.insert(code);
     }
     assert_eq!(seen.into_iter().collect::<Vec<_>>(), [0, 64, 128, 191, 255]);
+    // Linear, the ramp itself: I = x / 255 across 256 pixels is code x; the wedge's step
+    // k of 10 is round(255 k / 9).
+    ok(&dir, &["display", "--ramp", "--size", "256x1", "-o", "linear.png"]);
+    let (_, _, _, data) = read_png(&dir.join("linear.png"));
+    let expected: Vec<u8> = (0..=255u8).flat_map(|x| [x; 3]).collect();
+    assert_eq!(data, expected);
+    ok(&dir, &["display", "--wedge", "10", "--size", "100x1", "-o", "wedge.png"]);
+    let (_, _, _, data) = read_png(&dir.join("wedge.png"));
+    let step = |x: usize| (255.0 * (x / 10) as f64 / 9.0).round() as u8;
+    assert_eq!(data, (0..100).flat_map(|x| [step(x); 3]).collect::<Vec<_>>());
 }
 
 #[test]
