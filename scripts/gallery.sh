@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates the README gallery (docs/images/gallery/) from the shipped scenes with the
 # release binary: the ray tracer's scenes, the same transparent scene in both renderers,
-# the Mach-band scene under Gouraud and Phong with its scanline profile, and the shadow
-# scene in both renderers. Takes a few minutes on two cores (frosted glass is the slow one).
+# the Mach-band scene under Gouraud and Phong with its scanline profile, the shadow scene
+# in both renderers, two sweeps (n_s, k_d) and docs/images/display-photo-halftone.png. Takes a few minutes on two cores (frosted glass is the slow one).
 #   scripts/gallery.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -37,5 +37,18 @@ if [ -f scenes/shadows.toml ]; then
   "$illum" render scenes/shadows.toml --size 480x360 --renderer raytrace --samples 2 \
     -o "$out/shadows-raytrace.png"
 fi
+
+# Varying n_s and k_d on the default scene (illum sweep: one render per value, labelled);
+# the single renders go to a scratch directory, the contact sheets to the gallery.
+sweeps=$(mktemp -d)
+trap 'rm -rf "$sweeps"' EXIT
+"$illum" sweep --set materials.porcelain.ns=3,15,60,250 --size 320x240 -o "$sweeps/sweep-ns.png"
+"$illum" sweep --set materials.porcelain.kd=0.15,0.4,0.75,1 --size 320x240 -o "$sweeps/sweep-kd.png"
+cp "$sweeps/sweep-ns.png" "$sweeps/sweep-kd.png" "$out/"
+
+# The display stage on an image read back from a PNG (illum display): a render of the
+# default scene halftoned with 3 x 3 cells (grey).
+"$illum" render --size 320x240 -o "$sweeps/photo.png"
+"$illum" display "$sweeps/photo.png" --halftone 3 --grey -o docs/images/display-photo-halftone.png
 
 ls -l "$out"
