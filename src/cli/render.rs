@@ -11,7 +11,7 @@ use illum::lighting::SpecularForm;
 use illum::output::{save, Image8};
 use illum::raster::Frame;
 use illum::scene::InvalidScene;
-use illum::scene::{self, Interpolation, Renderer, Scene, Shading};
+use illum::scene::{self, Interpolation, MeshCache, Renderer, Scene, Shading};
 use illum::shade::fast_phong::MAX_LIGHTS;
 use illum::shade::{render_into, FastPhongPath, ObjectStats, PixelPath, RenderStats, Request};
 use illum::shadow::ShadowMaps;
@@ -49,7 +49,7 @@ pub struct SceneArgs {
 impl SceneArgs {
     /// Loads the scene with its `--set` values and applies the overrides.
     pub fn load(&self) -> Result<Scene> {
-        self.load_with(&self.single_sets()?)
+        self.load_with(&self.single_sets()?, None)
     }
 
     /// Each `--set` with its one value (a list of values is `illum sweep`'s).
@@ -65,9 +65,11 @@ impl SceneArgs {
         Ok(self.set.iter().map(one).collect::<Result<_, _>>()?)
     }
 
-    /// Loads the scene with `sets` written over it and applies the other overrides.
-    pub fn load_with(&self, sets: &[scene::Set]) -> Result<Scene> {
-        let (mut scene, warnings) = scene::load_with_sets(self.scene.as_deref(), sets)?;
+    /// Loads the scene with `sets` written over it (its meshes kept in `meshes`, if
+    /// given) and applies the other overrides.
+    pub fn load_with(&self, sets: &[scene::Set], meshes: Option<&MeshCache>) -> Result<Scene> {
+        let options = scene::Options { meshes, ..Default::default() };
+        let (mut scene, warnings) = scene::load_with_sets(self.scene.as_deref(), sets, &options)?;
         warnings.iter().for_each(|w| eprintln!("illum: warning: {w}"));
         if let Some(form) = self.specular {
             scene.illumination.form = form;
@@ -180,12 +182,13 @@ pub struct RenderArgs {
 impl RenderArgs {
     /// The scene with its `--set` values and every override applied and checked.
     pub fn load(&self) -> Result<Scene> {
-        self.load_with(&self.scene.single_sets()?)
+        self.load_with(&self.scene.single_sets()?, None)
     }
 
-    /// The scene with `sets` written over it and every other override applied and checked.
-    pub fn load_with(&self, sets: &[scene::Set]) -> Result<Scene> {
-        let mut scene = self.scene.load_with(sets)?;
+    /// The scene with `sets` written over it (its meshes kept in `meshes`, if given) and
+    /// every other override applied and checked.
+    pub fn load_with(&self, sets: &[scene::Set], meshes: Option<&MeshCache>) -> Result<Scene> {
+        let mut scene = self.scene.load_with(sets, meshes)?;
         if let Some(method) = self.shading {
             scene.set_shading(method);
         }

@@ -4,7 +4,7 @@
 //!
 //! Each image is rendered exactly as `illum render --set KEY=VALUE` with the same flags
 //! renders it ([`render::image_of`]); every scene is loaded, so every value checked,
-//! before the first is rendered, and nothing is written unless all of them rendered.
+//! before the first is rendered, and nothing is left written unless all of them were.
 
 use super::compare::{blit, label_height, to_rgb};
 use super::render::{self, check_output, RenderArgs};
@@ -12,7 +12,7 @@ use super::BadInput;
 use anyhow::Result;
 use illum::output::text::{draw_text, text_width};
 use illum::output::{save, Image8};
-use illum::scene::{Scene, Set};
+use illum::scene::{MeshCache, Scene, Set};
 use std::path::{Path, PathBuf};
 
 /// The most images one sweep renders (the product of the `--set` lists' lengths).
@@ -55,8 +55,15 @@ fn top_level_items(s: &str) -> Vec<&str> {
     items
 }
 
+const OUTPUT_HELP: &str =
+    "The contact sheet (.png, .ppm, .pgm, .pbm); image k is written beside it as STEM-k.EXT";
+const SET_HELP: &str = "A scene key and its values, comma-separated (`materials.red.ns=5,20,80`, \
+    `lights[0].intensity=[1, 0, 0],0.5`); several --set: every combination";
+
 /// Options of `illum sweep`: those of `illum render`, with `--set` taking lists.
 #[derive(clap::Args, Debug, Clone)]
+#[command(mut_arg("output", |a| a.default_value("sweep.png").help(OUTPUT_HELP)))]
+#[command(mut_arg("set", |a| a.value_name("KEY=V1,V2,…").required(true).help(SET_HELP)))]
 pub struct SweepArgs {
     /// The scene, its `--set KEY=V1,V2,…` lists and the render flags; `-o` names the
     /// contact sheet, and image k is written beside it as `STEM-k.EXT`.
@@ -126,11 +133,17 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     }
     let n = count(&r.scene.set)?;
     let combos = combinations(&r.scene.set);
-    let scenes = combos.iter().map(|sets| r.load_with(sets)).collect::<Result<Vec<Scene>>>()?;
-    let cell = same_size(&scenes, &combos)?;
+    // Every value is checked before the first render; the scenes are loaded again to
+    // render (one at a time, so a sweep holds one scene), their meshes from the cache.
+    let meshes = MeshCache::default();
+    let load = |sets: &Vec<Set>| r.load_with(sets, Some(&meshes));
+    let sizes =
+        combos.iter().map(|sets| Ok(output_size(&load(sets)?)?)).collect::<Result<Vec<_>>>()?;
+    let cell = same_size(&sizes, &combos)?;
     let cols = columns(&r.scene.set, n);
     let sheet_size = sheet_size(cell, cols, n)?;
-    let images = scenes.iter().map(|s| render::image_of(r, s)).collect::<Result<Vec<_>>>()?;
+    let images =
+        combos.iter().map(|sets| render::image_of(r, &load(sets)?)).collect::<Result<Vec<_>>>()?;
     let captions: Vec<String> = combos.iter().map(|c| caption(c)).collect();
     let sheet = contact_sheet(&images, &captions, cell, cols, sheet_size);
     let paths: Vec<PathBuf> = (1..=n).map(|k| image_path(&r.output, k, n)).collect();
@@ -142,13 +155,16 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     Ok(())
 }
 
-/// The size every image will have after the display stage: one for all, or an error
-/// naming the values that change it.
-fn same_size(scenes: &[Scene], combos: &[Vec<Set>]) -> Result<(u32, u32)> {
-    let size = |s: &Scene| s.display.output_size(s.image.width, s.image.height);
-    let first = size(&scenes[0])?;
-    for (scene, sets) in scenes.iter().zip(combos) {
-        if size(scene)? != first {
+/// A scene's image size after the display stage.
+fn output_size(s: &Scene) -> Result<(u32, u32), illum::display::DisplayError> {
+    s.display.output_size(s.image.width, s.image.height)
+}
+
+/// The one size of every image, or an error naming the values that change it.
+fn same_size(sizes: &[(u32, u32)], combos: &[Vec<Set>]) -> Result<(u32, u32)> {
+    let first = sizes[0];
+    for (&size, sets) in sizes.iter().zip(combos) {
+        if size != first {
             let given: Vec<&str> = sets.iter().map(|s| s.text.as_str()).collect();
             return Err(BadInput(format!(
                 "--set {}: the images differ in size, and a contact sheet needs one size",

@@ -104,7 +104,7 @@ pub fn load(path: &Path) -> Result<Scene, SceneError> {
 /// statements of its mesh and MTL files that are ignored, `usemtl` names no MTL file
 /// defines, MTL files not found, a scene without objects.
 pub fn load_with_warnings(path: &Path) -> Result<(Scene, Vec<String>), SceneError> {
-    load_with_sets(Some(path), &[])
+    load_with_sets(Some(path), &[], &Options::default())
 }
 
 /// Parses and validates scene `text` read from `origin` (named in errors; relative mesh
@@ -173,22 +173,23 @@ pub fn parse_with_sets(
     Ok((scene, ctx.warnings.into_inner()))
 }
 
-/// As [`load_with_warnings`], with `sets` written over the file ([`parse_with_sets`]);
-/// without a path, over the embedded default scene.
+/// As [`load_with_warnings`], with `sets` written over the file ([`parse_with_sets`])
+/// and `options`; without a path, over the embedded default scene.
 pub fn load_with_sets(
     path: Option<&Path>,
     sets: &[Set],
+    options: &Options,
 ) -> Result<(Scene, Vec<String>), SceneError> {
     let Some(path) = path else {
         let origin = Path::new("scenes/default.toml");
-        return parse_with_sets(DEFAULT_SCENE, origin, Format::Toml, &Options::default(), sets);
+        return parse_with_sets(DEFAULT_SCENE, origin, Format::Toml, options, sets);
     };
     let format = Format::from_path(path).ok_or_else(|| {
         SceneError::file(path, "unknown scene format: the file name must end in .toml or .json")
     })?;
     let text = crate::input::read_text(path, crate::input::Kind::Scene)
         .map_err(|e| SceneError { file: e.file, line: e.line, key: None, message: e.message })?;
-    parse_with_sets(&text, path, format, &Options::default(), sets)
+    parse_with_sets(&text, path, format, options, sets)
 }
 
 /// The text of the embedded default scene, `scenes/default.toml`.

@@ -175,7 +175,7 @@ fn a_sweep_refuses_before_writing_anything() {
     refused(&dir, &["sweep", "s.toml", "--set", &many, "-o", "m.png"], "more than 64 images", 1);
     let bad = ["sweep", "s.toml", "--set", "materials.red.ns=5,-1,7", "-o", "b.png"];
     refused(&dir, &bad, "--set materials.red.ns=-1: materials.red.ns: must not be negative", 1);
-    refused(&dir, &["sweep", "s.toml", "-o", "b.png"], "--set: give the key to sweep", 1);
+    refused(&dir, &["sweep", "s.toml", "-o", "b.png"], "required arguments were not provided", 1);
     let sizes = ["sweep", "s.toml", "--set", "image.width=20,40", "-o", "b.png"];
     refused(&dir, &sizes, "the images differ in size", 1);
 }
