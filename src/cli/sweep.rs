@@ -220,7 +220,9 @@ fn contact_sheet(
     for (k, (image, text)) in images.iter().zip(captions).enumerate() {
         let (x0, y0) = ((k as u32 % cols) * w, (k as u32 / cols) * (h + bar));
         blit(&mut sheet, &to_rgb(image.clone()), x0, y0 + bar);
-        let size = bar as f32 * 0.7;
+        // As large as the bar allows, smaller where the caption would overrun its cell.
+        let full = bar as f32 * 0.7;
+        let size = full * (0.95 * w as f32 / text_width(text, full).max(1.0)).min(1.0);
         let tx = x0 as f32 + (w as f32 - text_width(text, size)).max(0.0) * 0.5;
         draw_text(&mut sheet, text, tx, y0 as f32 + bar as f32 * 0.12, size, [235, 235, 235]);
     }
