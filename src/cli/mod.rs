@@ -3,12 +3,14 @@
 pub mod bench;
 pub mod bench_scene;
 pub mod compare;
+pub mod display;
 pub mod levels;
 pub mod memory;
 pub mod plot;
 pub mod render;
 pub mod serve;
 pub mod signals;
+pub mod sweep;
 
 use std::fmt;
 

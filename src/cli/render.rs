@@ -4,15 +4,16 @@
 //! the same rule as the key ([`Scene`]'s own checks), so the renderers see one scene.
 
 use super::memory::MemoryLimit;
+use super::sweep::{parse_set_list, SetList};
 use super::BadInput;
 use anyhow::Result;
 use illum::display::{self, DisplayArgs, DisplayError};
 use illum::lighting::SpecularForm;
 use illum::memory::Estimate;
-use illum::output::save;
+use illum::output::{save, Image8};
 use illum::raster::Frame;
 use illum::scene::InvalidScene;
-use illum::scene::{self, Interpolation, Renderer, Scene, Shading};
+use illum::scene::{self, Interpolation, MeshCache, Renderer, Scene, Shading};
 use illum::shade::fast_phong::MAX_LIGHTS;
 use illum::shade::{render_into, FastPhongPath, ObjectStats, PixelPath, RenderStats, Request};
 use illum::shadow::ShadowMaps;
@@ -45,19 +46,37 @@ pub struct SceneArgs {
     /// 4G, 512M, or none); by default 3/4 of the memory this process may use.
     #[arg(long, value_name = "SIZE", allow_negative_numbers = true, value_parser = super::memory::parse_memory_limit)]
     pub memory_limit: Option<MemoryLimit>,
+    /// Set a scene key, as in the scene file: `materials.red.ns=20`, `lights[0].intensity=0.5`,
+    /// `objects.floor.shading=flat`; repeatable (`illum sweep`: a list, `ns=5,20,80`).
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_set_list)]
+    pub set: Vec<SetList>,
 }
 
 impl SceneArgs {
-    /// Loads the scene and applies the overrides.
+    /// Loads the scene with its `--set` values and applies the overrides.
     pub fn load(&self) -> Result<Scene> {
-        let mut scene = match &self.scene {
-            Some(path) => {
-                let (scene, warnings) = scene::load_with_warnings(path)?;
-                warnings.iter().for_each(|w| eprintln!("illum: warning: {w}"));
-                scene
-            }
-            None => scene::default_scene(),
+        self.load_with(&self.single_sets()?, None)
+    }
+
+    /// Each `--set` with its one value (a list of values is `illum sweep`'s).
+    fn single_sets(&self) -> Result<Vec<scene::Set>> {
+        let one = |list: &SetList| match list.0.as_slice() {
+            [set] => Ok(set.clone()),
+            sets => Err(BadInput(format!(
+                "--set {}=…: {} values; a list of values is for illum sweep, give one here",
+                sets[0].key(),
+                sets.len()
+            ))),
         };
+        Ok(self.set.iter().map(one).collect::<Result<_, _>>()?)
+    }
+
+    /// Loads the scene with `sets` written over it (its meshes kept in `meshes`, if
+    /// given) and applies the other overrides.
+    pub fn load_with(&self, sets: &[scene::Set], meshes: Option<&MeshCache>) -> Result<Scene> {
+        let options = scene::Options { meshes, ..Default::default() };
+        let (mut scene, warnings) = scene::load_with_sets(self.scene.as_deref(), sets, &options)?;
+        warnings.iter().for_each(|w| eprintln!("illum: warning: {w}"));
         if let Some(form) = self.specular {
             scene.illumination.form = form;
         }
@@ -109,7 +128,7 @@ impl SceneArgs {
 /// choosing a transfer or method clears the keys of the one it replaces, so these were
 /// made by flags: `--i0` is missing only after `--levels` chose the ladder, and a key out
 /// of place was given by its flag.
-fn display_flag_error(e: &DisplayError) -> String {
+pub fn display_flag_error(e: &DisplayError) -> String {
     let flag = match e.key() {
         Some("i0") => "--i0",
         Some("levels") => "--levels",
@@ -181,9 +200,15 @@ pub struct RenderArgs {
 }
 
 impl RenderArgs {
-    /// The scene with every override applied and checked.
+    /// The scene with its `--set` values and every override applied and checked.
     pub fn load(&self) -> Result<Scene> {
-        let mut scene = self.scene.load()?;
+        self.load_with(&self.scene.single_sets()?, None)
+    }
+
+    /// The scene with `sets` written over it (its meshes kept in `meshes`, if given) and
+    /// every other override applied and checked.
+    pub fn load_with(&self, sets: &[scene::Set], meshes: Option<&MeshCache>) -> Result<Scene> {
+        let mut scene = self.scene.load_with(sets, meshes)?;
         if let Some(method) = self.shading {
             scene.set_shading(method);
         }
@@ -329,11 +354,23 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     check_output(&args.output)?;
     let scene = args.load()?;
     let estimate = args.scene.check_memory(&scene)?;
+    let image = image_of(args, &scene)?;
+    save(&args.output, &image)?;
+    if args.stats {
+        print_memory(&estimate);
+    }
+    eprintln!("wrote {} ({}x{})", args.output.display(), image.width, image.height);
+    Ok(())
+}
+
+/// The image `illum render` writes for `scene` (loaded by [`RenderArgs::load`]): its
+/// frame by the renderer and pixel path the flags choose, through the display stage.
+pub fn image_of(args: &RenderArgs, scene: &Scene) -> Result<Image8> {
     let renderer = scene.render.renderer;
     // Shadow maps are built once: the rasterizer uses them, and they are dumped if asked.
     let maps = match (renderer, &args.dump_shadow_maps) {
         (Renderer::Raster, _) | (_, Some(_)) => {
-            with_spinner("building shadow maps", || ShadowMaps::build(&scene))
+            with_spinner("building shadow maps", || ShadowMaps::build(scene))
         }
         (Renderer::Raytrace, None) => ShadowMaps::none(),
     };
@@ -351,13 +388,13 @@ pub fn run(args: &RenderArgs) -> Result<()> {
                 _ => PixelPath::Wide,
             };
             let request = Request { maps: Some(&maps), path, stats: args.stats };
-            let (frame, stats) = with_spinner("rasterizing", || rasterize(&scene, &request))?;
+            let (frame, stats) = with_spinner("rasterizing", || rasterize(scene, &request))?;
             stats.objects.iter().for_each(print_stats);
             display::apply_frame(&scene.display, &frame)?
         }
         Renderer::Raytrace => {
             let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
-            let (pixels, rays) = trace::render_piloted(&scene, terminal, tell_estimate)?;
+            let (pixels, rays) = trace::render_piloted(scene, terminal, tell_estimate)?;
             if args.stats {
                 eprintln!(
                     "rays: {} primary, {} shadow, {} reflected or transmitted",
@@ -367,12 +404,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             display::apply(&scene.display, w, h, &pixels)?
         }
     };
-    save(&args.output, &image)?;
-    if args.stats {
-        print_memory(&estimate);
-    }
-    eprintln!("wrote {} ({}x{})", args.output.display(), image.width, image.height);
-    Ok(())
+    Ok(image)
 }
 
 /// A ray-traced image estimated to take at least this long is announced before it
