@@ -29,7 +29,8 @@ pub struct SceneArgs {
     /// Specular term (overrides `[render] specular`).
     #[arg(long, value_enum)]
     pub specular: Option<SpecularForm>,
-    /// Gouraud interpolation (overrides `[render] interpolation`).
+    /// How Gouraud's intensities and Phong's and fast Phong's normals are interpolated
+    /// (overrides `[render] interpolation`).
     #[arg(long, value_enum)]
     pub interpolation: Option<Interpolation>,
     /// Fast Phong's angle limit in degrees, [0, 180]: a triangle whose vertex normals
@@ -216,9 +217,9 @@ impl RenderArgs {
             scene.render.renderer = renderer;
         }
         let (interpolation, angle) = (&self.scene.interpolation, &self.scene.fast_phong_max_angle);
-        let gouraud = (Shading::Gouraud, "Gouraud");
-        warn_if_unread(&scene, interpolation.is_some(), "--interpolation", gouraud);
-        let fast_phong = (Shading::FastPhong, "fast Phong");
+        let interpolating = (Shading::interpolates, "Gouraud, Phong or fast Phong");
+        warn_if_unread(&scene, interpolation.is_some(), "--interpolation", interpolating);
+        let fast_phong = (|m| m == Shading::FastPhong, "fast Phong");
         warn_if_unread(&scene, angle.is_some(), "--fast-phong-max-angle", fast_phong);
         let t = &mut scene.trace;
         t.samples = self.samples.unwrap_or(t.samples);
@@ -272,12 +273,17 @@ impl RenderArgs {
     }
 }
 
-/// A flag read by one shading method alone (`--interpolation`: Gouraud's,
-/// `--fast-phong-max-angle`: fast Phong's), given while the rasterizer draws no object with
-/// that method, changes nothing: a warning says so. (The same key in a scene file is an
+/// A flag read by some shading methods alone (`--interpolation`: every method but flat;
+/// `--fast-phong-max-angle`: fast Phong), given while the rasterizer draws no object with
+/// one of them, changes nothing: a warning says so. (The same key in a scene file is an
 /// error; on the command line it may come with a `--shading` trying methods.)
-fn warn_if_unread(scene: &Scene, given: bool, flag: &str, (method, label): (Shading, &str)) {
-    let drawn = scene.draws_with(method);
+fn warn_if_unread(
+    scene: &Scene,
+    given: bool,
+    flag: &str,
+    (reads, label): (impl Fn(Shading) -> bool, &str),
+) {
+    let drawn = scene.objects.iter().any(|o| reads(o.method(scene.render.shading)));
     let raster = scene.render.renderer == Renderer::Raster;
     if given && raster && !scene.objects.is_empty() && !drawn {
         eprintln!(

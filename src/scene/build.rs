@@ -6,7 +6,7 @@ use super::error::KeyPath;
 use super::file::{CameraFile, ImageFile, RenderFile, SceneFile};
 use super::{
     budget, check_size, lights, materials, objects, spectral, Camera, ImageSettings,
-    RenderSettings, Scene, Shading, MAX_DIMENSION,
+    RenderSettings, Scene, MAX_DIMENSION,
 };
 use crate::lighting::Illumination;
 
@@ -29,13 +29,13 @@ pub(crate) fn scene(ctx: &Ctx, file: SceneFile) -> Checked<Scene> {
         let message = "the scene has no objects: the image shows only the background";
         ctx.warnings.borrow_mut().push(format!("{}: {message}", ctx.file.display()));
     }
-    // Only Gouraud reads `interpolation`: given where no object is drawn with Gouraud it
-    // would be silently ignored.
-    let gouraud = objects.iter().any(|o| o.method(render.shading) == Shading::Gouraud);
-    if file.render.interpolation.is_some() && !objects.is_empty() && !gouraud {
+    // Flat shading interpolates nothing: `interpolation` given where every object is
+    // drawn flat would be silently ignored.
+    let interpolated = objects.iter().any(|o| o.method(render.shading).interpolates());
+    if file.render.interpolation.is_some() && !objects.is_empty() && !interpolated {
         let message = format!(
-            "applies only to Gouraud shading, and no object is drawn with Gouraud (shading = \"{}\"); \
-             leave it out or choose shading = \"gouraud\"",
+            "applies only to Gouraud, Phong and fast Phong shading, and every object is drawn \
+             with {} shading; leave it out or choose another shading",
             render.shading.name()
         );
         return Err(ctx.error(&root.key("render").key("interpolation"), message));

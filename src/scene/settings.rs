@@ -27,6 +27,13 @@ impl Shading {
     pub const ALL: [Shading; 4] =
         [Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::FastPhong];
 
+    /// Whether the method interpolates values across a polygon (every method but flat
+    /// shading: Gouraud its intensities, Phong and fast Phong their normals), so that
+    /// [`Interpolation`] applies to it.
+    pub fn interpolates(self) -> bool {
+        self != Shading::Flat
+    }
+
     /// The name used in scene files and on the command line (`fast-phong`), as the
     /// derives spell it.
     pub fn name(self) -> String {
@@ -36,7 +43,8 @@ impl Shading {
     }
 }
 
-/// How Gouraud intensities are interpolated across a triangle (`interpolation = ...`).
+/// How a polygon's vertex values are interpolated across it (`interpolation = ...`):
+/// Gouraud's intensities, Phong's and fast Phong's normals.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum Interpolation {

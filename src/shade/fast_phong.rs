@@ -11,8 +11,8 @@
 //! - the expansion point is the triangle's screen centroid, which keeps the truncation
 //!   error small (it grows with the cube of the distance from that point); the Taylor
 //!   coefficients come from exact second-order jet arithmetic ([`super::jet`]);
-//! - `N` is interpolated affinely in screen space (as in the paper), from the unit vertex
-//!   normals;
+//! - `N` is interpolated from the unit vertex normals, as `N/w` (perspective-correct) or,
+//!   with `interpolation = "screen"`, affinely in screen space as in the paper;
 //! - the lecture and the paper assume light and eye far away, so that `L` and `H` are
 //!   constant. We do not: with local lights and a local viewer, `L_i`, `V` and `H_i` vary
 //!   over the triangle, and so do `f(d_i)` and the spot factor `cos^p γ`. The jets carry
@@ -22,8 +22,8 @@
 //!   `S_i = N̂·Ĥ_i` (or `V·R_i = 2 (N̂·L_i)(N̂·V) − L_i·V` for the `(V·R)^n_s` form), each
 //!   a second-order polynomial, so the per-pixel work stays three forward differences a
 //!   light: `I = k_a I_a + Σ_i [k_d I_li D_i + k_s I_li F_i S_i^n_s]`. With a distant light
-//!   and viewer this is exactly the paper's method. `N` is interpolated as `N/w` (its
-//!   direction is perspective-correct; its length does not matter);
+//!   and viewer this is exactly the paper's method. Interpolated as `N/w`, the normal's
+//!   direction is perspective-correct (its length does not matter);
 //! - per triangle we fall back to exact Phong when the vertex normals diverge by more
 //!   than a stated angle (the expansion is poor there), when a spotlight's cone or flaps
 //!   or the attenuation's `min(1, ·)` cut the triangle (the terms are not smooth there;
@@ -161,14 +161,14 @@ impl<'a, const L: usize, S: Shadowing> FastPhong<'a, L, S> {
         let n = tri.attr(unit);
         let corners = tri.attr(self.view.vertex_positions(tri.id));
         let centre = tri.v.iter().map(|v| Vec2::new(v.x, v.y)).sum::<Vec2>() / 3.0;
-        let linear = |v: [Vec3; 3]| {
+        let linear = |v: [Vec3; 3], q: [f32; 3]| {
             let plane = grad.plane(v[0] * q[0], v[1] * q[1], v[2] * q[2]);
             JetVec3::linear(plane.at(centre.x, centre.y), plane.a, plane.b)
         };
         let q_plane = grad.plane(q[0], q[1], q[2]);
         let inv_q = Jet::linear(q_plane.at(centre.x, centre.y), q_plane.a, q_plane.b).recip();
-        let geometry =
-            Geometry { n_hat: linear(n).normalize(), p: linear(corners).scale(inv_q), corners };
+        let n_hat = linear(n, self.view.normal_weights(q)).normalize();
+        let geometry = Geometry { n_hat, p: linear(corners, q).scale(inv_q), corners };
         let v_hat = (JetVec3::constant(self.view.eye) - geometry.p).normalize();
         let mut lights = [LightPoly::default(); L];
         for (i, poly) in lights.iter_mut().enumerate() {

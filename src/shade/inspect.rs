@@ -10,13 +10,14 @@
 //! [`Surface::direct`] and the sum [`Surface::sum`], with the same power tables
 //! ([`TabledSurface`]) and shadow maps as the frame. So for Phong shading the sum is the
 //! pixel's value (to float rounding: the rasterizer interpolates `N/w` and `P/w` in
-//! screen space, the ray its barycentric coordinates). For flat and Gouraud shading the
+//! screen space, the ray its barycentric coordinates; with `interpolation = "screen"` the
+//! normal is weighted as the rasterizer's plane of `N` weighs it). For flat and Gouraud shading the
 //! pixel's value is the method's interpolation of the model evaluated elsewhere (the
 //! polygon's centroid, its vertices); the probe still gives the model at the point, which
 //! is what those methods approximate.
 
 use crate::lighting::{specular, Light, Rgb, Source, Surface, TabledSurface};
-use crate::scene::{InvalidScene, Scene, Shading};
+use crate::scene::{Interpolation, InvalidScene, Scene, Shading};
 use crate::shadow::ShadowMaps;
 use crate::trace::camera::PrimaryRays;
 use crate::trace::world::{Interface, World};
@@ -132,7 +133,8 @@ impl<'s> Inspector<'s> {
             true => self.maps.visibility(i, p, at.n_g),
             false => 1.0,
         };
-        let (p, n) = (at.p, at.n);
+        let method = object.method(scene.render.shading);
+        let (p, n) = (at.p, self.shading_normal(&at, method));
         let v = (scene.camera.eye - p).normalize_or_zero();
         let lights = (0..surface.lights.len())
             .map(|k| light_probe(&tabled, k, (p, n, v), &visible))
@@ -140,7 +142,7 @@ impl<'s> Inspector<'s> {
         let material = &scene.materials[at.material];
         Ok(Some(Probe {
             object: at.object,
-            method: object.method(scene.render.shading),
+            method,
             p,
             n,
             v,
@@ -150,6 +152,30 @@ impl<'s> Inspector<'s> {
             lights,
             sum: tabled.eval_with(p, n, v, visible),
         }))
+    }
+
+    /// The normal the frame shades the hit with: the ray's barycentric interpolation,
+    /// or for Phong and fast Phong with `interpolation = "screen"` the vertex normals
+    /// weighted by the point's screen-space barycentric coordinates `β_k = b_k w_k / Σ b_j
+    /// w_j` (`b` the ray's, `w` each vertex's clip `w`), as the rasterizer's plane of `N`.
+    fn shading_normal(&self, at: &Interface, method: Shading) -> Vec3 {
+        let phong = matches!(method, Shading::Phong | Shading::FastPhong);
+        if !phong || self.scene.render.interpolation != Interpolation::Screen {
+            return at.n;
+        }
+        let mesh = &self.scene.objects[at.object].mesh;
+        let corners = mesh.triangles[at.triangle];
+        let image = &self.scene.image;
+        let vp = self.scene.camera.view_projection(image.width as f32 / image.height as f32);
+        let w = corners.map(|v| (vp * mesh.positions[v as usize].extend(1.0)).w);
+        let bw: [f32; 3] = std::array::from_fn(|k| at.barycentric[k] * w[k]);
+        let sum = bw[0] + bw[1] + bw[2];
+        let n: Vec3 = (0..3).map(|k| bw[k] / sum * mesh.normals[corners[k] as usize]).sum();
+        let n = n.normalize_or_zero();
+        match n.dot(at.n_g) < 0.0 {
+            true => -n,
+            false => n,
+        }
     }
 
     /// Where world point `q` projects on the image, in pixels (`None` behind the eye).

@@ -1,6 +1,8 @@
-//! Phong shading: vertex normals and positions interpolated (perspective-correct), the
-//! normal renormalised, and the full illumination model evaluated at every pixel —
-//! shadows too: each light's term is scaled by its visibility at the pixel's own point.
+//! Phong shading: vertex normals and positions interpolated (perspective-correct, or the
+//! normal linearly in screen space with `interpolation = "screen"`, the lecture's
+//! recurrences), the normal renormalised, and the full illumination model evaluated at
+//! every pixel — shadows too: each light's term is scaled by its visibility at the
+//! pixel's own point.
 
 use super::shadowing::{Shadowing, Unshadowed};
 use super::ObjectView;
@@ -15,7 +17,8 @@ pub struct Phong<'a, S: Shadowing = Unshadowed> {
     shadow: S,
 }
 
-/// Per-triangle planes of `N/w`, `P/w` and `1/w`, and the shadow test's face data.
+/// Per-triangle planes of `N/w` (or `N`, in screen space), `P/w` and `1/w`, and the
+/// shadow test's face data.
 pub struct Setup<F = ()> {
     normal: Plane<Vec3>,
     position: Plane<Vec3>,
@@ -52,9 +55,10 @@ impl<'a, S: Shadowing> Phong<'a, S> {
     /// The per-triangle planes (shared with fast Phong's fallback).
     pub fn planes(&self, tri: &ScreenTriangle, grad: &Gradients) -> Setup<S::Face> {
         let q = tri.v.map(|v| v.inv_w);
+        let q_n = self.view.normal_weights(q);
         let n = tri.attr(self.view.vertex_normals(tri.id, tri.front));
         let p = tri.attr(self.view.vertex_positions(tri.id));
-        let (n, p) = ([0, 1, 2].map(|k| n[k] * q[k]), [0, 1, 2].map(|k| p[k] * q[k]));
+        let (n, p) = ([0, 1, 2].map(|k| n[k] * q_n[k]), [0, 1, 2].map(|k| p[k] * q[k]));
         Setup {
             normal: grad.plane(n[0], n[1], n[2]),
             position: grad.plane(p[0], p[1], p[2]),

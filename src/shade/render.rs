@@ -205,6 +205,7 @@ impl FrameCtx<'_> {
             eye: scene.camera.eye,
             two_sided,
             shadows: receives.then_some(maps),
+            interpolation: scene.render.interpolation,
         };
         let clip: Vec<Vec4> =
             object.mesh.positions.par_iter().map(|p| vp * p.extend(1.0)).collect();

@@ -3,6 +3,7 @@
 
 use crate::lighting::{Rgb, Surface, TabledSurface};
 use crate::mesh::Mesh;
+use crate::scene::Interpolation;
 use crate::shadow::ShadowMaps;
 use glam::Vec3;
 
@@ -19,6 +20,11 @@ pub struct ObjectView<'a> {
     pub two_sided: bool,
     /// The frame's shadow maps, if this object receives shadows and any light has one.
     pub shadows: Option<&'a ShadowMaps>,
+    /// How Phong and fast Phong interpolate the normal: `N/w` (perspective-correct) or
+    /// `N` linearly in screen space (the lecture's recurrences along edges and scan
+    /// lines). The surface point is perspective-correct either way: it is where the
+    /// pixel's ray meets the triangle.
+    pub interpolation: Interpolation,
 }
 
 impl<'a> ObjectView<'a> {
@@ -37,6 +43,16 @@ impl<'a> ObjectView<'a> {
             n.map(|n| -n)
         } else {
             n
+        }
+    }
+
+    /// The weights of a triangle's vertex normals in their interpolation plane: `1/w_k`
+    /// (the plane of `N/w`, perspective-correct) or 1 (`N` linear in screen space).
+    #[inline]
+    pub fn normal_weights(&self, inv_w: [f32; 3]) -> [f32; 3] {
+        match self.interpolation {
+            Interpolation::Perspective => inv_w,
+            Interpolation::Screen => [1.0; 3],
         }
     }
 

@@ -69,6 +69,11 @@ pub struct Interface {
     pub object: usize,
     /// Index into [`Scene::materials`].
     pub material: usize,
+    /// Index into the object's mesh triangles.
+    pub triangle: usize,
+    /// The hit's barycentric coordinates on that triangle, weights of its vertices in
+    /// order (perspective-correct: the ray's own).
+    pub barycentric: [f32; 3],
 }
 
 impl Interface {
@@ -101,6 +106,8 @@ impl Interface {
             entering,
             object: r.object as usize,
             material: object.material,
+            triangle: r.triangle as usize,
+            barycentric: [1.0 - u - v, u, v],
         }
     }
 

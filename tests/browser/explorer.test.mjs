@@ -250,16 +250,21 @@ test('switching the shading method changes the image; methods side by side', asy
   const gouraud = await canvasRgb();
   assert.ok(!gouraud.rgb.equals(flat.rgb));
   assert.equal((await page.evaluate(() => window.illum.state)).scene.render.shading, 'gouraud');
-  // interpolation is Gouraud's alone: shown under Gouraud, set aside under Phong (a scene
-  // file with it and no Gouraud object is an error), back when Gouraud returns.
+  // interpolation is read by every method but flat: shown under Gouraud and Phong, set
+  // aside under flat (a scene file with it and only flat objects is an error), back when
+  // an interpolating method returns.
   await row('render.interpolation').locator('select').selectOption('screen');
   await settled();
   await sel.selectOption('phong');
   await settled();
   let state = await page.evaluate(() => window.illum);
-  assert.equal(state.error, null, `no error under Phong: ${state.error}`);
+  assert.equal(state.state.scene.render.interpolation, 'screen', 'interpolation kept under Phong');
+  await sel.selectOption('flat');
+  await settled();
+  state = await page.evaluate(() => window.illum);
+  assert.equal(state.error, null, `no error under flat: ${state.error}`);
   assert.equal(state.state.scene.render.interpolation, undefined, 'interpolation set aside');
-  assert.equal(await row('render.interpolation').count(), 0, 'no interpolation control under Phong');
+  assert.equal(await row('render.interpolation').count(), 0, 'no interpolation control under flat');
   await sel.selectOption('gouraud');
   await settled();
   state = await page.evaluate(() => window.illum);

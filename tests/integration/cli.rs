@@ -671,18 +671,20 @@ fn the_fast_phong_angle_flag_is_the_render_tables_key() {
     );
 }
 
-/// `--interpolation` with no object drawn with Gouraud changes nothing: the image is
-/// written, and a warning on stderr says so; with Gouraud there is no warning.
+/// `--interpolation` with every object drawn flat changes nothing: the image is written,
+/// and a warning on stderr says so; with Gouraud or Phong there is no warning.
 #[test]
-fn interpolation_without_gouraud_warns() {
+fn interpolation_with_only_flat_objects_warns() {
     let dir = test_dir("interpolation_warns");
     let scene = scene_file(&dir, "scene.toml", &[]);
-    let warning = "illum: warning: --interpolation: only Gouraud shading reads it, and no \
-                   object is drawn with Gouraud (shading phong); it changes nothing";
-    let cases: [(&[&str], &[&str]); 3] = [
-        (&["--shading", "phong", "--interpolation", "screen"], &[warning]),
+    let warning = "illum: warning: --interpolation: only Gouraud, Phong or fast Phong shading \
+                   reads it, and no object is drawn with Gouraud, Phong or fast Phong (shading \
+                   flat); it changes nothing";
+    let cases: [(&[&str], &[&str]); 4] = [
+        (&["--shading", "flat", "--interpolation", "screen"], &[warning]),
         (&["--shading", "gouraud", "--interpolation", "screen"], &[]),
-        (&["--shading", "phong"], &[]),
+        (&["--shading", "phong", "--interpolation", "screen"], &[]),
+        (&["--shading", "flat"], &[]),
     ];
     for (i, (args, want)) in cases.into_iter().enumerate() {
         let out = dir.join(format!("out{i}.png"));

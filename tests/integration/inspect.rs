@@ -28,7 +28,33 @@ fn interior(inspector: &Inspector, col: u32, row: u32) -> Option<usize> {
 
 #[test]
 fn inspector_sum_is_the_phong_pixel_within_1_255() {
-    let scene = scene(Shading::Phong);
+    // Most of the image is covered: the check is not vacuous.
+    let checked = sum_is_the_pixel(scene(Shading::Phong));
+    assert!(checked > 500, "only {checked} pixels checked");
+}
+
+/// With `interpolation = "screen"` the inspector weighs the vertex normals as the
+/// rasterizer's screen-space plane does. On a coarse sphere seen from close by, the two
+/// weightings differ by far more than the tolerance, so the check is not vacuous.
+#[test]
+fn inspector_sum_is_the_screen_space_phong_pixel_within_1_255() {
+    let text = "[image]\nwidth = 200\nheight = 150\n[camera]\neye = [0.4, 0.5, 1.9]\n\
+        fov_y = 60\n[render]\ninterpolation = \"screen\"\n[[lights]]\ntype = \"point\"\n\
+        position = [2, 3, 4]\n[materials.m]\nks = 0.5\nns = 20\n[[objects]]\n\
+        primitive = \"sphere\"\nsegments = 8\nrings = 5\nmaterial = \"m\"\n";
+    let scene = scene::parse(text, std::path::Path::new("x.toml"), scene::Format::Toml).unwrap();
+    let checked = sum_is_the_pixel(scene.clone());
+    assert!(checked > 300, "only {checked} pixels checked");
+    let mut persp = scene.clone();
+    persp.render.interpolation = scene::Interpolation::Perspective;
+    let (a, b) = (crate::common::frame(&scene), crate::common::frame(&persp));
+    let diff = a.pixels().into_iter().zip(b.pixels()).map(|(a, b)| (a - b).abs().max_element());
+    assert!(diff.fold(0.0, f32::max) > 4.0 / 255.0);
+}
+
+/// Checks the inspector's sum against the frame's pixel on a grid of interior pixels;
+/// returns how many were checked.
+fn sum_is_the_pixel(scene: Scene) -> usize {
     let maps = ShadowMaps::build(&scene);
     let frame = crate::common::frame_with(&scene, &maps, Default::default());
     let inspector = Inspector::new(&scene, &maps).unwrap();
@@ -49,9 +75,8 @@ fn inspector_sum_is_the_phong_pixel_within_1_255() {
             (checked, worst) = (checked + 1, worst.max(error));
         }
     }
-    // Most of the image is covered: the check is not vacuous.
-    assert!(checked > 500, "only {checked} pixels checked");
     eprintln!("{checked} pixels, largest error {worst} ({} / 255)", worst * 255.0);
+    checked
 }
 
 #[test]

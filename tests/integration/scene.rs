@@ -730,26 +730,25 @@ fn parsing_with_a_mesh_cache_gives_the_same_scene_and_rebuilds_only_what_changed
     assert_eq!(moved.objects[1].mesh, again.objects[1].mesh);
 }
 
-/// `interpolation` is Gouraud's: where no object is drawn with Gouraud it would be
-/// silently ignored, so it is an error naming the key and its line; an object drawn with
-/// Gouraud (its own `shading`) or leaving the key out is accepted.
+/// `interpolation` is read by every method but flat: where every object is drawn flat it
+/// would be silently ignored, so it is an error naming the key and its line; an object
+/// drawn with Gouraud, Phong or fast Phong (its own `shading`) or leaving the key out is
+/// accepted.
 #[test]
-fn interpolation_without_a_gouraud_object_is_an_error() {
+fn interpolation_with_only_flat_objects_is_an_error() {
     let sphere = "[[objects]]\nprimitive = \"sphere\"\n";
-    for method in ["flat", "phong", "fast-phong"] {
-        let render = format!("[render]\nshading = \"{method}\"\n");
-        let e = toml_error(&format!("{render}interpolation = \"screen\"\n{sphere}"));
-        let want = format!(
-            "scenes/x.toml:3: render.interpolation: applies only to Gouraud shading, and no \
-             object is drawn with Gouraud (shading = \"{method}\")"
-        );
-        assert!(e.starts_with(&want), "{e}");
-        toml(&format!("{render}{sphere}")).unwrap();
-        let own = format!("{render}interpolation = \"screen\"\n{sphere}shading = \"gouraud\"\n");
+    let render = "[render]\nshading = \"flat\"\n";
+    let e = toml_error(&format!("{render}interpolation = \"screen\"\n{sphere}"));
+    let want = "scenes/x.toml:3: render.interpolation: applies only to Gouraud, Phong and fast \
+                Phong shading, and every object is drawn with flat shading";
+    assert!(e.starts_with(want), "{e}");
+    toml(&format!("{render}{sphere}")).unwrap();
+    for method in ["gouraud", "phong", "fast-phong"] {
+        let own = format!("{render}interpolation = \"screen\"\n{sphere}shading = \"{method}\"\n");
         let scene = toml(&own).unwrap();
         assert_eq!(scene.render.interpolation, Interpolation::Screen);
+        let scene_wide = format!("[render]\nshading = \"{method}\"\ninterpolation = \"screen\"\n");
+        toml(&format!("{scene_wide}{sphere}")).unwrap();
+        toml(&format!("{scene_wide}{sphere}shading = \"flat\"\n")).unwrap_err();
     }
-    let gouraud = "[render]\nshading = \"gouraud\"\ninterpolation = \"screen\"\n";
-    toml(&format!("{gouraud}{sphere}shading = \"phong\"\n")).unwrap_err();
-    toml(&format!("{gouraud}{sphere}")).unwrap();
 }

@@ -543,8 +543,8 @@ fn scene(key: &Key, on: Option<&str>, value: Option<&str>) -> String {
             s + &set
         }
         "render" => {
-            // With an object, so that a key read by one method alone (`interpolation`:
-            // Gouraud) is judged against the shading `on`.
+            // With an object, so that a key read by some methods alone (`interpolation`:
+            // all but flat) is judged against the shading `on`.
             let mut s = String::from("[render]\n");
             if let Some(on) = on.filter(|_| name != "shading") {
                 s += &format!("shading = \"{on}\"\n");

@@ -264,6 +264,65 @@ fn screen_space_gouraud_matches_the_lectures_recurrences() {
     assert!(diff > 2.0 * TOL, "perspective and screen interpolation differ ({diff})");
 }
 
+/// Screen-space Phong (`interpolation = "screen"`): the normal interpolated by the
+/// lecture's recurrences — along the edges at the scan line, then along it — renormalised,
+/// and the model evaluated at the pixel's surface point (where its ray meets the
+/// triangle). Phong's wide path and fast Phong's fallbacks use the same planes.
+#[test]
+fn screen_space_phong_interpolates_normals_by_the_lectures_recurrences() {
+    for (mesh, eye) in
+        [(quad(), Vec3::new(0.6, 0.9, 2.4)), (sphere(12, 6), Vec3::new(0.5, 0.8, 2.6))]
+    {
+        let mut scene = scene_with(mesh, 120, 90, eye);
+        scene.render.interpolation = Interpolation::Screen;
+        let frame = common::frame_as(&scene, Shading::Phong);
+        let (mesh, m) = (&scene.objects[0].mesh, &scene.materials[0]);
+        let vp = scene.camera.view_projection(120.0 / 90.0);
+        let screen = |p: Vec3| {
+            let c = vp * p.extend(1.0);
+            Vec2::new((c.x / c.w * 0.5 + 0.5) * 120.0, (0.5 - c.y / c.w * 0.5) * 90.0)
+        };
+        let mut checked = 0;
+        for (col, row, k, _, p) in samples(&scene, 4, 0.03) {
+            let corners = vertex_values(mesh, k, |v| screen(mesh.positions[v as usize]));
+            let normals = vertex_values(mesh, k, |v| mesh.normals[v as usize]);
+            let (x, y) = (col as f32 + 0.5, row as f32 + 0.5);
+            if let Some(n) = scanline_gouraud(corners, normals, x, y) {
+                let want = formula(&scene, m, p, n.normalize());
+                assert_close(frame.at(col, row), want, &format!("screen Phong at ({col}, {row})"));
+                checked += 1;
+            }
+        }
+        assert!(checked > 60, "checked {checked} pixels");
+        // Not the perspective-correct result, or the test would be vacuous.
+        scene.render.interpolation = Interpolation::Perspective;
+        let persp = common::frame_as(&scene, Shading::Phong);
+        let diff = (frame.pixels().iter().zip(persp.pixels()))
+            .map(|(a, b)| (*a - b).abs().max_element())
+            .fold(0.0, f32::max);
+        assert!(diff > 2.0 * TOL, "perspective and screen Phong differ ({diff})");
+    }
+}
+
+/// Fast Phong expands the same screen-space normal: against exact screen-space Phong it
+/// keeps its stated accuracy (the coarsest sphere's row of
+/// [`fast_phong_is_close_to_exact_phong`]), with most triangles on the Taylor path.
+#[test]
+fn screen_space_fast_phong_is_close_to_screen_space_phong() {
+    let mut scene = scene_with(sphere(32, 16), 480, 360, Vec3::new(0.4, 0.6, 3.0));
+    scene.render.interpolation = Interpolation::Screen;
+    let exact = common::frame_as(&scene, Shading::Phong);
+    let (fast, counts) = fast_phong_counted(&scene.with_shading(Shading::FastPhong));
+    let covered = exact.depths().into_iter().map(f32::is_finite);
+    let exact_pixels = exact.pixels();
+    let errs = (exact_pixels.iter().zip(fast.pixels()).zip(covered))
+        .filter(|(_, covered)| *covered)
+        .map(|((a, b), _)| (*a - b).abs().max_element());
+    let max = errs.fold(0.0, f32::max);
+    assert!(counts.taylor * 2 >= counts.total(), "{counts:?}");
+    assert!(max * 255.0 <= 1.0, "max error {:.2}/255", max * 255.0);
+}
+
 #[test]
 fn flat_is_one_intensity_per_polygon_at_its_centroid() {
     for (mesh, eye) in

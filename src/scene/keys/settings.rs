@@ -116,11 +116,11 @@ pub(super) const RENDER: &[Key] = &[
         "interpolation",
         choice(&["perspective", "screen"]),
         Value::Text("perspective"),
-        "Gouraud: perspective-correct, or the lecture's screen-space recurrences",
+        "Gouraud's intensities, Phong's and fast Phong's normals: perspective-correct, or the lecture's screen-space recurrences",
     )
-    // Read by Gouraud alone: the explorer shows it (and keeps it in the document) only
-    // while the shading is Gouraud, as a scene file accepts it only then.
-    .applies(&["gouraud"]),
+    // Flat shading interpolates nothing: the explorer sets it aside (and out of the
+    // document) while the shading is flat, as a scene file accepts it only then.
+    .applies(&["gouraud", "phong", "fast-phong"]),
     Key::new(
         "render",
         "back_faces",

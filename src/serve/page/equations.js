@@ -175,6 +175,7 @@ function renderEq(path) {
     s += `<div class="subst">intensities at the vertices, interpolated ${esc(eff(path, 'interpolation') === 'screen' ? 'in screen space (the lecture\'s recurrences: Mach bands)' : 'perspective-correctly')}</div>`;
   } else {
     s = M.math(M.row(M.mi('N'), M.mo('='), M.frac(M.row(M.mi('y'), M.mo('−'), M.sub(M.mi('y'), M.mn('2'))), M.row(M.sub(M.mi('y'), M.mn('1')), M.mo('−'), M.sub(M.mi('y'), M.mn('2')))), M.sub(M.mi('N'), M.mn('1')), M.mo('+'), M.frac(M.row(M.sub(M.mi('y'), M.mn('1')), M.mo('−'), M.mi('y')), M.row(M.sub(M.mi('y'), M.mn('1')), M.mo('−'), M.sub(M.mi('y'), M.mn('2')))), M.sub(M.mi('N'), M.mn('2'))));
+    s += `<div class="subst">normals at the vertices, interpolated ${esc(eff(path, 'interpolation') === 'screen' ? 'in screen space (the lecture\'s recurrences)' : 'perspective-correctly')}, renormalised</div>`;
     if (m === 'fast-phong') s += `<div class="subst">Bishop &amp; Weimer's Taylor series; exact Phong where vertex normals differ by more than ${fmt(eff(path, 'fast_phong_max_angle'))}°</div>`;
   }
   if (spec === 'phong') s += M.math(M.row(M.mi('R'), M.mo('='), M.row(M.mn('2'), M.paren(M.row(M.mi('N'), M.mo('·'), M.mi('L'))), M.mi('N'), M.mo('−'), M.mi('L')), M.mo(','), M.sub(M.mi('I'), M.mi('spec')), M.mo('='), sym.ks, sym.Il, M.sup(M.paren(M.row(M.mi('V'), M.mo('·'), M.mi('R'))), sym.ns)));
