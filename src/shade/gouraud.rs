@@ -7,8 +7,12 @@
 //! scanline `I_p = (x_5 − x_p)/(x_5 − x_4) I_4 + (x_p − x_4)/(x_5 − x_4) I_5`, done by the
 //! recurrences `I' = I + ΔI` per scanline and per pixel. On a triangle both steps are
 //! the same plane `I(x, y)`, whose x-step `∂I/∂x = (I_5 − I_4)/(x_5 − x_4)` is constant,
-//! so the rasterizer adds it once per pixel and starts each span from the plane.
+//! so the rasterizer adds it once per pixel and starts each span from the plane. A
+//! triangle cut from a convex polygon of more corners takes `I_4`, `I_5` and the x-step
+//! from the polygon's own edges at each scan line ([`super::polygon_scan`]), so the
+//! polygon is scanned whole, without a crease along the cut.
 
+use super::polygon_scan::ScreenPolygons;
 use super::ObjectView;
 use crate::lighting::Rgb;
 use crate::raster::{Gradients, Plane, ScreenTriangle, TriangleShader};
@@ -19,12 +23,24 @@ pub struct Gouraud<'a, const PERSPECTIVE: bool> {
     view: &'a ObjectView<'a>,
     /// The model at each vertex with its (front) normal.
     vertex_intensity: Vec<Rgb>,
+    /// Screen space only: the polygons scanned whole.
+    polygons: Option<ScreenPolygons<'a>>,
 }
 
-/// Per-triangle planes: `I/w` and `1/w` (perspective) or `I` with `1/w` unused.
+/// Per-triangle planes: `I/w` and `1/w` (perspective) or `I` with `1/w` unused; and the
+/// polygon scanned whole in its place, if any.
 pub struct Setup {
     intensity: Plane<Rgb>,
     inv_w: Plane<f32>,
+    polygon: Option<u32>,
+}
+
+/// The interpolants at one pixel: `I` (or `I/w`), `1/w`, and the x-step of `I`.
+#[derive(Clone, Copy)]
+pub struct Cursor {
+    i: Rgb,
+    inv_w: f32,
+    di_dx: Rgb,
 }
 
 impl<'a, const PERSPECTIVE: bool> Gouraud<'a, PERSPECTIVE> {
@@ -34,7 +50,33 @@ impl<'a, const PERSPECTIVE: bool> Gouraud<'a, PERSPECTIVE> {
         let vertex_intensity = (mesh.positions.par_iter().zip(&mesh.normals))
             .map(|(&p, &n)| view.intensity(p, n))
             .collect();
-        Gouraud { view, vertex_intensity }
+        Gouraud { view, vertex_intensity, polygons: None }
+    }
+
+    /// As [`Gouraud::new`], scanning convex polygons whole (screen space only): `polygons`
+    /// holds the draw's screen positions of the mesh's vertices.
+    pub fn scanning(view: &'a ObjectView<'a>, polygons: ScreenPolygons<'a>) -> Self {
+        let polygons = (!PERSPECTIVE).then_some(polygons);
+        Gouraud { polygons, ..Gouraud::new(view) }
+    }
+
+    /// The polygon triangle `tri` is scanned with, if any: back faces lit two-sided take
+    /// other intensities than the vertices', so they keep their own plane.
+    fn scanned(&self, tri: &ScreenTriangle) -> Option<u32> {
+        let own = tri.front || !self.view.two_sided;
+        self.polygons.as_ref().filter(|_| own).and_then(|p| p.scanned(tri.id))
+    }
+
+    /// `I` and its x-step at `(x, y)` from polygon `p`'s edges at scan line `y`.
+    fn scan(&self, p: u32, x: f32, y: f32) -> Option<(Rgb, Rgb)> {
+        let (l, r) = self.polygons.as_ref()?.crossings(p, y)?;
+        let i = |c: super::polygon_scan::Crossing| {
+            let (a, b) = (self.vertex_intensity[c.a as usize], self.vertex_intensity[c.b as usize]);
+            a * (1.0 - c.t) + b * c.t
+        };
+        let (i4, i5) = (i(l), i(r));
+        let di_dx = (i5 - i4) / (r.x - l.x);
+        Some((i4 + di_dx * (x - l.x), di_dx))
     }
 
     /// The intensities at the original triangle's vertices (re-evaluated with the flipped
@@ -51,34 +93,37 @@ impl<'a, const PERSPECTIVE: bool> Gouraud<'a, PERSPECTIVE> {
 
 impl<const PERSPECTIVE: bool> TriangleShader for Gouraud<'_, PERSPECTIVE> {
     type Setup = Setup;
-    type Cursor = (Rgb, f32);
+    type Cursor = Cursor;
 
     fn setup(&self, tri: &ScreenTriangle, grad: &Gradients) -> Option<Setup> {
         let i = tri.attr(self.corner_intensities(tri));
         let q = tri.v.map(|v| v.inv_w);
         let i = if PERSPECTIVE { [0, 1, 2].map(|k| i[k] * q[k]) } else { i };
-        Some(Setup { intensity: grad.plane(i[0], i[1], i[2]), inv_w: grad.plane(q[0], q[1], q[2]) })
+        let (intensity, inv_w) = (grad.plane(i[0], i[1], i[2]), grad.plane(q[0], q[1], q[2]));
+        Some(Setup { intensity, inv_w, polygon: self.scanned(tri) })
     }
 
     #[inline]
-    fn cursor(&self, s: &Setup, x: f32, y: f32) -> (Rgb, f32) {
-        (s.intensity.at(x, y), if PERSPECTIVE { s.inv_w.at(x, y) } else { 1.0 })
+    fn cursor(&self, s: &Setup, x: f32, y: f32) -> Cursor {
+        let scanned = s.polygon.and_then(|p| self.scan(p, x, y));
+        let (i, di_dx) = scanned.unwrap_or((s.intensity.at(x, y), s.intensity.a));
+        Cursor { i, inv_w: if PERSPECTIVE { s.inv_w.at(x, y) } else { 1.0 }, di_dx }
     }
 
     #[inline]
-    fn step(&self, s: &Setup, c: &mut (Rgb, f32)) {
-        c.0 += s.intensity.a;
+    fn step(&self, s: &Setup, c: &mut Cursor) {
+        c.i += c.di_dx;
         if PERSPECTIVE {
-            c.1 += s.inv_w.a;
+            c.inv_w += s.inv_w.a;
         }
     }
 
     #[inline]
-    fn shade(&self, _: &Setup, c: &(Rgb, f32)) -> Rgb {
+    fn shade(&self, _: &Setup, c: &Cursor) -> Rgb {
         if PERSPECTIVE {
-            c.0 / c.1
+            c.i / c.inv_w
         } else {
-            c.0
+            c.i
         }
     }
 }

@@ -15,6 +15,7 @@ pub mod inspect;
 pub mod jet;
 pub mod light_region;
 pub mod phong;
+pub mod polygon_scan;
 pub mod render;
 pub mod shadowing;
 pub mod view;

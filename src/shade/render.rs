@@ -27,6 +27,7 @@ use super::flat::Flat;
 use super::gouraud::Gouraud;
 use super::gouraud_shadowed::{GouraudShadowed, MAX_SHADOWED};
 use super::phong::Phong;
+use super::polygon_scan::ScreenPolygons;
 use super::shadowing::{Shadowed, Shadowing, Unshadowed};
 use super::ObjectView;
 use crate::lighting::TabledSurface;
@@ -221,7 +222,10 @@ impl FrameCtx<'_> {
             (Shading::Gouraud, None) if perspective => {
                 batch.draw(frame, &Gouraud::<true>::new(&view))
             }
-            (Shading::Gouraud, None) => batch.draw(frame, &Gouraud::<false>::new(&view)),
+            (Shading::Gouraud, None) => {
+                let polygons = ScreenPolygons::new(&object.mesh, &clip, frame.width, frame.height);
+                batch.draw(frame, &Gouraud::<false>::scanning(&view, polygons))
+            }
             (Shading::Gouraud, Some(s)) if perspective => gouraud::<true>(frame, &view, s, &batch),
             (Shading::Gouraud, Some(s)) => gouraud::<false>(frame, &view, s, &batch),
             (Shading::Phong, None) => batch.draw(frame, &Phong::new(&view)),

@@ -207,10 +207,11 @@ fn gouraud_matches_interpolated_vertex_intensities() {
     }
 }
 
-/// The lecture's two-step form: intensities along the edges at the scanline, then along it.
-fn scanline_gouraud(p: [Vec2; 3], i: [Rgb; 3], x: f32, y: f32) -> Option<Rgb> {
+/// The lecture's two-step form over a convex polygon `p` with vertex values `i`: values
+/// along the edges at the scanline, then along it.
+fn scanline_gouraud<const N: usize>(p: [Vec2; N], i: [Rgb; N], x: f32, y: f32) -> Option<Rgb> {
     let mut hits = Vec::new();
-    for (a, b) in [(0, 1), (1, 2), (2, 0)] {
+    for (a, b) in (0..N).map(|k| (k, (k + 1) % N)) {
         let (y1, y2) = (p[a].y, p[b].y);
         if (y - y1) * (y - y2) > 0.0 || y1 == y2 {
             continue;
@@ -229,6 +230,8 @@ fn scanline_gouraud(p: [Vec2; 3], i: [Rgb; 3], x: f32, y: f32) -> Option<Rgb> {
     Some(i4 * ((x5 - x) / (x5 - x4)) + i5 * ((x - x4) / (x5 - x4)))
 }
 
+/// Screen-space Gouraud on a quad scans the whole polygon: the lecture's recurrences
+/// along its four edges and the scan lines, not along each of its two triangles.
 #[test]
 fn screen_space_gouraud_matches_the_lectures_recurrences() {
     let mut scene = scene_with(quad(), 120, 90, Vec3::new(0.6, 0.9, 2.4));
@@ -240,12 +243,12 @@ fn screen_space_gouraud_matches_the_lectures_recurrences() {
         let c = vp * p.extend(1.0);
         Vec2::new((c.x / c.w * 0.5 + 0.5) * 120.0, (0.5 - c.y / c.w * 0.5) * 90.0)
     };
+    let corners: [u32; 4] = mesh.polygon(0).try_into().unwrap();
+    let p = corners.map(|v| screen(mesh.positions[v as usize]));
+    let i =
+        corners.map(|v| formula(&scene, m, mesh.positions[v as usize], mesh.normals[v as usize]));
     let mut checked = 0;
-    for (col, row, k, _, _) in samples(&scene, 4, 0.03) {
-        let p = vertex_values(mesh, k, |v| screen(mesh.positions[v as usize]));
-        let i = vertex_values(mesh, k, |v| {
-            formula(&scene, m, mesh.positions[v as usize], mesh.normals[v as usize])
-        });
+    for (col, row, _, _, _) in samples(&scene, 4, 0.03) {
         if let Some(want) = scanline_gouraud(p, i, col as f32 + 0.5, row as f32 + 0.5) {
             assert_close(frame.at(col, row), want, &format!("screen Gouraud at ({col}, {row})"));
             checked += 1;
@@ -262,6 +265,25 @@ fn screen_space_gouraud_matches_the_lectures_recurrences() {
         .map(|(a, b)| (*a - b).abs().max_element())
         .fold(0.0, f32::max);
     assert!(diff > 2.0 * TOL, "perspective and screen interpolation differ ({diff})");
+    // Cut along the other diagonal, the quad shows the same scan (the triangles' own
+    // planes differ by 2.5/255 here).
+    let mut other = scene.clone();
+    other.objects[0].mesh = quad_cut_the_other_way();
+    other.render.interpolation = Interpolation::Screen;
+    let frame_other = common::frame_as(&other, Shading::Gouraud);
+    let diff = (frame.pixels().iter().zip(frame_other.pixels()))
+        .map(|(a, b)| (*a - b).abs().max_element())
+        .fold(0.0, f32::max);
+    assert!(diff < 1e-5, "the two cuts of the quad differ by {diff}");
+}
+
+/// [`quad`] with its corners listed from the second, so that it is cut into triangles
+/// along the other diagonal.
+fn quad_cut_the_other_way() -> Mesh {
+    let q = quad();
+    let normals = Some(q.normals.clone());
+    Mesh::from_polygons(q.positions.clone(), &[vec![1, 2, 3, 0]], normals, NormalMode::Auto, false)
+        .unwrap()
 }
 
 /// Screen-space Phong (`interpolation = "screen"`): the normal interpolated by the
