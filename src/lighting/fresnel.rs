@@ -11,6 +11,11 @@
 //! - [`conductor`]: exact, unpolarised, for a complex index `η + iκ` seen from air,
 //!   with published `(η, κ)` for four metals ([`GOLD`], [`SILVER`], [`COPPER`],
 //!   [`ALUMINIUM`]).
+//! - [`HighlightFresnel`]: `w(θ)/w(0)`, the factor on `k_s` of a material with
+//!   `specular_fresnel`, in every shading method and the ray tracer.
+
+use super::real::Lanewise;
+use super::Rgb;
 
 /// Exact unpolarised Fresnel reflectance of a dielectric interface.
 ///
@@ -152,3 +157,69 @@ pub const ALUMINIUM: MetalIndex = MetalIndex {
 
 /// The four metals, for plots of `w(θ)`.
 pub const METALS: [MetalIndex; 4] = [GOLD, SILVER, COPPER, ALUMINIUM];
+
+/// Whose reflectance weights the highlight (`specular_fresnel` of a material): a
+/// dielectric of index `η` seen from air, or a named metal.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum HighlightIndex {
+    /// [`dielectric`]`(cos θ, 1, η)`, the same in every channel.
+    Dielectric {
+        /// `η`, the material's index of refraction (≠ 1: equal indices reflect nothing).
+        eta: f32,
+    },
+    /// [`conductor`] at the metal's three wavelengths, one per channel.
+    Conductor(MetalIndex),
+}
+
+/// The lecture's `w(θ)` in the specular term, normalised at normal incidence:
+/// `I_spec = k_s (w(θ)/w(0)) I_l cos^n_s φ`, per channel.
+///
+/// Dividing by `w(0)` keeps `k_s` the highlight's coefficient at normal incidence, so a
+/// material keeps its brightness there and gains the rise of `w` toward grazing incidence
+/// (`w(90°) = 1`: for glass `1/w(0) = 25` times `k_s`). `θ` is the angle of incidence of
+/// the light on the surface that reflects it toward the eye: for the halfway form the
+/// facets of normal `H`, `cos θ = L·H`; for Phong's `(V·R)` the surface itself,
+/// `cos θ = N·L` ([`crate::lighting::specular::cos_theta`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HighlightFresnel {
+    /// The reflecting material's index.
+    pub index: HighlightIndex,
+    /// `w(0)` per channel.
+    pub w_0: [f32; 3],
+}
+
+impl HighlightFresnel {
+    /// The weight of `index`, `None` where `w(0) = 0` in some channel (a dielectric of
+    /// `η = 1`: no interface, nothing to normalise by).
+    pub fn new(index: HighlightIndex) -> Option<Self> {
+        let w = HighlightFresnel { index, w_0: [1.0; 3] };
+        let w_0 = w.reflectance(1.0);
+        w_0.iter().all(|&w| w > 0.0).then_some(HighlightFresnel { index, w_0 })
+    }
+
+    /// `w(θ)` per channel for `cos_theta = cos θ`.
+    #[inline]
+    pub fn reflectance(&self, cos_theta: f32) -> [f32; 3] {
+        match self.index {
+            HighlightIndex::Dielectric { eta } => [dielectric(cos_theta, 1.0, eta); 3],
+            HighlightIndex::Conductor(metal) => metal.reflectance(cos_theta),
+        }
+    }
+
+    /// `w(θ)/w(0)` per channel for `cos_theta = cos θ`: the factor on `k_s`.
+    #[inline]
+    pub fn weight(&self, cos_theta: f32) -> [f32; 3] {
+        let w = self.reflectance(cos_theta);
+        std::array::from_fn(|c| w[c] / self.w_0[c])
+    }
+
+    /// `k w(θ)/w(0)` per channel at each value of `cos_theta` (one point, or lanes): the
+    /// weighted specular product `k = k_s I_l` as the model's sum uses it.
+    #[inline(always)]
+    pub fn scale<T: Lanewise>(&self, k: Rgb, cos_theta: T) -> T::V {
+        cos_theta.per_lane(|c| {
+            let w = self.weight(c);
+            [k.x * w[0], k.y * w[1], k.z * w[2]]
+        })
+    }
+}

@@ -1,6 +1,7 @@
 //! Surface optical properties.
 
 use super::colour::SurfaceColour;
+use super::fresnel::{HighlightFresnel, HighlightIndex, MetalIndex};
 use super::Rgb;
 use crate::range::{unit_channels, within, SettingError};
 
@@ -44,6 +45,8 @@ pub struct Material {
     pub emission: Rgb,
     /// Whether `k_r` is scaled by the Fresnel reflectance `w(θ)` (MTL illum 5, 7).
     pub fresnel: bool,
+    /// Whether the specular coefficient is weighted by `w(θ)/w(0)`, and whose `w`.
+    pub specular_fresnel: SpecularFresnel,
     /// Roughness of diffuse refraction (frosted glass): cone half-angle in radians (0: clear).
     pub roughness: f32,
     /// The MTL `illum` value as given, if any (kept for the transparency stages).
@@ -67,8 +70,38 @@ impl Material {
             t_f: Rgb::ONE,
             emission: Rgb::ZERO,
             fresnel: false,
+            specular_fresnel: SpecularFresnel::Off,
             roughness: 0.0,
             illum: None,
+        }
+    }
+}
+
+/// `specular_fresnel`: the specular coefficient `k_s` (constant), or `k_s w(θ)/w(0)` with
+/// the Fresnel reflectance of the material's own `η` or of a metal
+/// ([`HighlightFresnel`]).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum SpecularFresnel {
+    /// `k_s` constant: the lecture's simplification, `w(θ)` taken constant.
+    #[default]
+    Off,
+    /// A dielectric of the material's `η`, seen from air.
+    Dielectric,
+    /// A metal's complex index at three wavelengths.
+    Conductor(MetalIndex),
+}
+
+impl Material {
+    /// The highlight's Fresnel weight, if the material asks for one (and `w(0) > 0`).
+    pub fn highlight_fresnel(&self) -> Option<HighlightFresnel> {
+        match self.specular_fresnel {
+            SpecularFresnel::Off => None,
+            SpecularFresnel::Dielectric => {
+                HighlightFresnel::new(HighlightIndex::Dielectric { eta: self.eta })
+            }
+            SpecularFresnel::Conductor(metal) => {
+                HighlightFresnel::new(HighlightIndex::Conductor(metal))
+            }
         }
     }
 }
@@ -80,7 +113,8 @@ impl Material {
     /// Checks the values the model and the renderers rely on against their ranges; the
     /// error names the scene file's key (`kt`, `eta`, …). `k_a`, `k_d`, `k_s`, emission:
     /// finite, ≥ 0; `n_s` ≥ 0; `k_t` in [0, 1]; `η` > 0; `k_r` and `Tf` in [0, 1] per
-    /// channel; roughness in [0, π/2) radians.
+    /// channel; roughness in [0, π/2) radians; `specular_fresnel = "dielectric"` needs
+    /// `η ≠ 1`.
     pub fn check(&self) -> Result<(), SettingError> {
         for (key, k) in [("ka", self.k_a), ("kd", self.k_d), ("ks", self.k_s)] {
             non_negative_channels(key, k)?;
@@ -91,6 +125,11 @@ impl Material {
         within("eta", self.eta, "(0, inf)", |v| v > 0.0)?;
         unit_channels("kr", self.k_r)?;
         unit_channels("tf", self.t_f)?;
+        if self.specular_fresnel == SpecularFresnel::Dielectric && self.eta == 1.0 {
+            let message = "\"dielectric\" weights k_s by w(θ)/w(0) of the material's eta, \
+                           and eta = 1 reflects nothing (w(0) = 0): give eta ≠ 1";
+            return Err(SettingError::new("specular_fresnel", message.to_string()));
+        }
         let what = "[0, pi/2) radians";
         within("roughness", self.roughness, what, |v| (0.0..Self::MAX_ROUGHNESS).contains(&v))
     }

@@ -38,7 +38,7 @@ pub mod tabled;
 pub type Rgb = glam::Vec3;
 
 pub use light::{Incident, Light, ShadowSettings, Source};
-pub use material::{Material, ReflectionModel};
+pub use material::{Material, ReflectionModel, SpecularFresnel};
 pub use model::{Exact, Illumination, LightTerms, Powers, SpecularForm, Surface};
-pub use real::{Real, Vector};
+pub use real::{Lanewise, Real, Vector};
 pub use tabled::TabledSurface;

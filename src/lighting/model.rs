@@ -8,7 +8,8 @@
 //! factors `f(d_i)`, `N·L_i` and `(N·H_i)^n_s` remain. The spectral colour form supplies
 //! its own products (summed over wavelength) through [`Surface::from_terms`].
 
-use super::real::{Real, Vector};
+use super::fresnel::HighlightFresnel;
+use super::real::{Lanewise, Real, Vector};
 use super::specular;
 use super::{Light, Material, ReflectionModel, Rgb};
 use glam::Vec3;
@@ -77,6 +78,8 @@ pub struct Surface<'a> {
     pub form: SpecularForm,
     /// Whether the specular term applies at all.
     pub specular: bool,
+    /// `w(θ)/w(0)` on `k_s`, if the material asks for it (`specular_fresnel`).
+    pub fresnel: Option<HighlightFresnel>,
     /// `illum 0`: the constant colour, if the material is unlit.
     pub constant: Option<Rgb>,
 }
@@ -98,6 +101,7 @@ impl<'a> Surface<'a> {
             n_s: m.n_s,
             form: illum.form,
             specular,
+            fresnel: m.highlight_fresnel(),
             constant: (m.model == ReflectionModel::Constant).then_some(m.k_d + m.emission),
         }
     }
@@ -126,12 +130,12 @@ impl<'a> Surface<'a> {
     /// type, with the powers from `powers`:
     ///
     /// `I = k_a I_a + Σ_i f(d_i) cos^p γ_i I_li [k_d (N·L_i) + k_s (N·H_i)^n_s]`
-    /// (or `(V·R_i)^n_s`), light `i`'s term scaled by `visible(i, p, lit)` in `[0, 1]`.
+    /// (or `(V·R_i)^n_s`; `k_s w(θ_i)/w(0)` with [`Surface::fresnel`]), light `i`'s term scaled by `visible(i, p, lit)` in `[0, 1]`.
     /// Only the points of `wanted` count (the others may hold anything); `visible` is
     /// asked only where light `i` reaches a wanted point on its lit side (`lit`), and its
     /// value elsewhere is ignored. Every renderer evaluates the model through this.
     #[inline(always)]
-    pub fn sum<V: Vector, P: Powers<V::S>>(
+    pub fn sum<V: Vector<S: Lanewise>, P: Powers<V::S>>(
         &self,
         powers: &P,
         p: V,
@@ -155,7 +159,7 @@ impl<'a> Surface<'a> {
     /// Light `k`'s term of [`Surface::sum`], `f(d) I_l [k_d (N·L) + k_s (N·H)^n_s]` times
     /// its visibility, or `None` where it lights no wanted point.
     #[inline(always)]
-    pub fn direct<V: Vector, P: Powers<V::S>>(
+    pub fn direct<V: Vector<S: Lanewise>, P: Powers<V::S>>(
         &self,
         powers: &P,
         k: usize,
@@ -169,7 +173,7 @@ impl<'a> Surface<'a> {
 
     /// [`Surface::direct`] for light `k` with its products `t`.
     #[inline(always)]
-    fn term<V: Vector, P: Powers<V::S>>(
+    fn term<V: Vector<S: Lanewise>, P: Powers<V::S>>(
         &self,
         powers: &P,
         (k, light, t): (usize, &Light, &LightTerms),
@@ -191,7 +195,11 @@ impl<'a> Surface<'a> {
         let mut colour = V::splat(t.kd_il).scale(n_dot_l);
         if self.specular {
             let spec = powers.specular(specular::cos_phi(self.form, n, a.l, v));
-            colour = colour + V::splat(t.ks_il).scale(spec);
+            let ks_il = match &self.fresnel {
+                None => V::splat(t.ks_il),
+                Some(w) => w.scale(t.ks_il, specular::cos_theta(self.form, n, a.l, v)),
+            };
+            colour = colour + ks_il.scale(spec);
         }
         Some(colour.scale(f))
     }

@@ -206,3 +206,28 @@ impl Vector for Vec3s {
         Vec3s::normalize_or_zero(self)
     }
 }
+
+/// A number type of plain `f32` values, one or in lanes: a law with no form in [`Real`]'s
+/// arithmetic (the Fresnel reflectance, with its square roots and branches) is applied
+/// to each value by its one scalar definition. (Jets are not: a jet's value would lose
+/// its derivatives; fast Phong expands the law's argument and applies it per pixel.)
+pub trait Lanewise: Real {
+    /// The three channels `f(x)` of each value `x`, as a vector.
+    fn per_lane(self, f: impl Fn(f32) -> [f32; 3]) -> Self::V;
+}
+
+impl Lanewise for f32 {
+    #[inline(always)]
+    fn per_lane(self, f: impl Fn(f32) -> [f32; 3]) -> Vec3 {
+        Vec3::from_array(f(self))
+    }
+}
+
+impl Lanewise for F32s {
+    #[inline(always)]
+    fn per_lane(self, f: impl Fn(f32) -> [f32; 3]) -> Vec3s {
+        let values = self.to_array().map(f);
+        let channel = |c: usize| F32s::from_array(std::array::from_fn(|k| values[k][c]));
+        Vec3s { x: channel(0), y: channel(1), z: channel(2) }
+    }
+}

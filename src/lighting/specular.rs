@@ -28,6 +28,18 @@ pub fn cos_phi<V: Vector>(form: SpecularForm, n: V, l: V, v: V) -> V::S {
     }
 }
 
+/// `cos θ` of the highlight's Fresnel weight `w(θ)`, `θ` the angle of incidence on the
+/// surface that mirrors `L` into `V`: for the halfway form the microfacets of normal `H`,
+/// `cos θ = L·H` (`= V·H`); for Phong's form the surface itself, `cos θ = N·L`. At the
+/// highlight's peak (`H = N`, or `R = V`) the two agree.
+#[inline(always)]
+pub fn cos_theta<V: Vector>(form: SpecularForm, n: V, l: V, v: V) -> V::S {
+    match form {
+        SpecularForm::Blinn => l.dot(halfway(l, v)),
+        SpecularForm::Phong => n.dot(l),
+    }
+}
+
 /// `cos^n_s φ` for `cos φ = c`, taken as 0 for `c ≤ 0` (φ beyond 90°); `c` is clamped to 1
 /// against rounding (unit vectors can give `1 + ε`).
 #[inline]

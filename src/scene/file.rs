@@ -241,9 +241,23 @@ pub(crate) struct MaterialFile {
     pub tf: Option<Triple>,
     pub emission: Option<Triple>,
     pub fresnel: Option<bool>,
+    pub specular_fresnel: Option<SpecularFresnelFile>,
     pub roughness: Option<f32>,
     pub spectrum: Option<SpectrumSpec>,
     pub specular_spectrum: Option<SpectrumSpec>,
+}
+
+/// `specular_fresnel`: off, the material's own `η`, or a metal of
+/// [`crate::lighting::fresnel::METALS`].
+#[derive(DeriveDeserialize, Debug, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub(crate) enum SpecularFresnelFile {
+    Off,
+    Dielectric,
+    Gold,
+    Silver,
+    Copper,
+    Aluminium,
 }
 
 /// A procedural primitive's name.

@@ -74,6 +74,8 @@ fn light_json(index: usize, light: &Light, l: &LightProbe) -> Value {
         "kd_Il": rgb(l.kd_il), "diffuse": rgb(l.diffuse),
         "cos_phi": l.cos_phi, "cos_phi_ns": l.specular_power,
         "ks_Il": rgb(l.ks_il), "specular": rgb(l.specular), "term": rgb(l.term),
+        "fresnel": l.fresnel.map(|w| json!({"cos_theta": w.cos_theta, "w_theta": rgb(w.w_theta),
+            "w_0": rgb(w.w_0), "weight": rgb(w.weight)})),
     })
 }
 

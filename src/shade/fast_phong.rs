@@ -21,7 +21,10 @@
 //!   and we expand per light `D_i = f(d_i) cos^p γ_i (N̂·L_i)`, `F_i = f(d_i) cos^p γ_i` and
 //!   `S_i = N̂·Ĥ_i` (or `V·R_i = 2 (N̂·L_i)(N̂·V) − L_i·V` for the `(V·R)^n_s` form), each
 //!   a second-order polynomial, so the per-pixel work stays three forward differences a
-//!   light: `I = k_a I_a + Σ_i [k_d I_li D_i + k_s I_li F_i S_i^n_s]`. With a distant light
+//!   light: `I = k_a I_a + Σ_i [k_d I_li D_i + k_s I_li F_i S_i^n_s]`. With a material's
+//!   `specular_fresnel` the Fresnel weight's `cos θ_i` (`L_i·Ĥ_i`, or `N̂·L_i`) is
+//!   expanded too, a fourth difference, and `w(θ_i)/w(0)` applied to it per pixel by the
+//!   model's own [`HighlightFresnel::scale`](crate::lighting::fresnel::HighlightFresnel). With a distant light
 //!   and viewer this is exactly the paper's method. `N` is interpolated as `N/w` (its
 //!   direction is perspective-correct; its length does not matter);
 //! - per triangle we fall back to exact Phong when the vertex normals diverge by more
@@ -72,6 +75,8 @@ pub struct LightPoly {
     diffuse: Jet,
     /// `S = N̂·Ĥ` (or `V·R`) about the centroid.
     specular: Jet,
+    /// `cos θ = L·Ĥ` (or `N̂·L`) of the Fresnel weight about the centroid.
+    cos_theta: Jet,
     /// `F = f(d) cos^p γ` about the centroid.
     factor: Jet,
     /// `k_d I_l`.
@@ -85,6 +90,7 @@ pub struct LightPoly {
 pub struct LightCursor {
     diffuse: Forward,
     specular: Forward,
+    cos_theta: Forward,
     factor: Forward,
 }
 
@@ -206,9 +212,11 @@ impl<'a, const L: usize, S: Shadowing> FastPhong<'a, L, S> {
         let (l_hat, factor) = (a.l, a.factor);
         let n_dot_l = g.n_hat.dot(&l_hat);
         let specular = specular::cos_phi(s.form, g.n_hat, l_hat, *v_hat);
+        let cos_theta = specular::cos_theta(s.form, g.n_hat, l_hat, *v_hat);
         let t = &s.terms[i];
         let ks = if s.specular { t.ks_il } else { Rgb::ZERO };
-        Ok(LightPoly { diffuse: factor * n_dot_l, specular, factor, kd: t.kd_il, ks })
+        let diffuse = factor * n_dot_l;
+        Ok(LightPoly { diffuse, specular, cos_theta, factor, kd: t.kd_il, ks })
     }
 }
 
@@ -342,6 +350,7 @@ impl<const L: usize, S: Shadowing> TriangleShader for FastPhong<'_, L, S> {
                 let terms = lights.map(|p| LightCursor {
                     diffuse: Forward::start(&p.diffuse, dx, dy),
                     specular: Forward::start(&p.specular, dx, dy),
+                    cos_theta: Forward::start(&p.cos_theta, dx, dy),
                     factor: Forward::start(&p.factor, dx, dy),
                 });
                 Cursor::Fast(terms, self.shadow().cursor(shadow, x, y))
@@ -357,6 +366,7 @@ impl<const L: usize, S: Shadowing> TriangleShader for FastPhong<'_, L, S> {
                 for (p, c) in lights.iter().zip(f.iter_mut()) {
                     c.diffuse.step(p.diffuse.xx);
                     c.specular.step(p.specular.xx);
+                    c.cos_theta.step(p.cos_theta.xx);
                     c.factor.step(p.factor.xx);
                 }
                 self.shadow().step(shadow, position);
@@ -380,7 +390,11 @@ impl<const L: usize, S: Shadowing> TriangleShader for FastPhong<'_, L, S> {
                     if c.diffuse.value > 0.0 {
                         let power = self.view.model.specular_power(c.specular.value);
                         let spec = c.factor.value * power;
-                        let term = p.kd * c.diffuse.value + p.ks * spec;
+                        let ks = match &surface.fresnel {
+                            None => p.ks,
+                            Some(w) => w.scale(p.ks, c.cos_theta.value),
+                        };
+                        let term = p.kd * c.diffuse.value + ks * spec;
                         i += if S::ENABLED {
                             term * self.shadow().visibility(face, k, at)
                         } else {
@@ -423,6 +437,7 @@ impl<const L: usize, S: Shadowing> TriangleShader for FastPhong<'_, L, S> {
                 for (p, c) in lights.iter().zip(f.iter_mut()) {
                     c.diffuse.advance(pixels, p.diffuse.xx);
                     c.specular.advance(pixels, p.specular.xx);
+                    c.cos_theta.advance(pixels, p.cos_theta.xx);
                     c.factor.advance(pixels, p.factor.xx);
                 }
                 (0..pixels).for_each(|_| self.shadow().step(shadow, position));
@@ -459,14 +474,18 @@ impl<const L: usize, S: Shadowing> FastPhong<'_, L, S> {
             let power = self.view.model.specular_power(c.specular.lanes(p.specular.xx));
             let spec = c.factor.lanes(p.factor.xx) * power;
             let v = if S::ENABLED { visible(k, lit) } else { F32s::splat(1.0) };
-            let channel = |kd: f32, ks: f32| {
-                let term = F32s::splat(kd) * diffuse + F32s::splat(ks) * spec;
+            let ks = match &surface.fresnel {
+                None => Vec3s::splat(p.ks),
+                Some(w) => w.scale(p.ks, c.cos_theta.lanes(p.cos_theta.xx)),
+            };
+            let channel = |kd: f32, ks: F32s| {
+                let term = F32s::splat(kd) * diffuse + ks * spec;
                 lit.select(if S::ENABLED { term * v } else { term }, zero)
             };
             i += Vec3s {
-                x: channel(p.kd.x, p.ks.x),
-                y: channel(p.kd.y, p.ks.y),
-                z: channel(p.kd.z, p.ks.z),
+                x: channel(p.kd.x, ks.x),
+                y: channel(p.kd.y, ks.y),
+                z: channel(p.kd.z, ks.z),
             };
         }
         i

@@ -3,7 +3,8 @@
 //!
 //! `I = k_a I_a + Σ_i v_i f(d_i) cos^p γ_i I_li [k_d (N·L_i) + k_s (N·H_i)^n_s]`
 //!
-//! (`(V·R_i)^n_s` for Phong's own form; `v_i` the shadow-map visibility), evaluated by the
+//! (`(V·R_i)^n_s` for Phong's own form; `v_i` the shadow-map visibility; `k_s` weighted by
+//! `w(θ_i)/w(0)` with `specular_fresnel`, shown with `cos θ_i`, `w(θ_i)` and `w(0)`), evaluated by the
 //! renderers' own code: the point and its interpolated normal are found by casting the
 //! pixel centre's primary ray ([`crate::trace::camera::PrimaryRays`]) into the scene, the
 //! light law is [`Light::arrival`](crate::lighting::Light::arrival), each light's term
@@ -15,6 +16,7 @@
 //! polygon's centroid, its vertices); the probe still gives the model at the point, which
 //! is what those methods approximate.
 
+use crate::lighting::fresnel::HighlightFresnel;
 use crate::lighting::{specular, Light, Rgb, Source, Surface, TabledSurface};
 use crate::scene::{InvalidScene, Scene, Shading};
 use crate::shadow::ShadowMaps;
@@ -77,12 +79,39 @@ pub struct LightProbe {
     pub kd_il: Rgb,
     /// `k_s I_l`.
     pub ks_il: Rgb,
+    /// The Fresnel weight on `k_s`, if the material has `specular_fresnel`.
+    pub fresnel: Option<FresnelProbe>,
     /// `v f(d) cos^p γ k_d I_l (N·L)` (zero where the light does not light the point).
     pub diffuse: Rgb,
-    /// `v f(d) cos^p γ k_s I_l cos^n_s φ` (zero where the light does not light the point).
+    /// `v f(d) cos^p γ k_s (w(θ)/w(0)) I_l cos^n_s φ` (zero where the light does not light the point).
     pub specular: Rgb,
     /// The light's term of the sum, [`Surface::direct`]: `diffuse + specular`.
     pub term: Rgb,
+}
+
+/// The highlight's Fresnel weight at the point ([`HighlightFresnel`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FresnelProbe {
+    /// `cos θ`: `L·H` (halfway form) or `N·L` (Phong's form).
+    pub cos_theta: f32,
+    /// `w(θ)` per channel.
+    pub w_theta: Rgb,
+    /// `w(0)` per channel.
+    pub w_0: Rgb,
+    /// `w(θ)/w(0)` per channel: the factor on `k_s`.
+    pub weight: Rgb,
+}
+
+impl FresnelProbe {
+    /// The weight `w` at `cos_theta`, by the model's own law.
+    fn new(w: &HighlightFresnel, cos_theta: f32) -> Self {
+        FresnelProbe {
+            cos_theta,
+            w_theta: Rgb::from_array(w.reflectance(cos_theta)),
+            w_0: Rgb::from_array(w.w_0),
+            weight: w.scale(Rgb::ONE, cos_theta),
+        }
+    }
 }
 
 /// Warn's spot factor at the point.
@@ -182,6 +211,9 @@ fn light_probe(
     let lit = arrival.reach && n_dot_l > 0.0;
     let f = if lit { arrival.factor * visibility } else { 0.0 };
     let specular_on = surface.specular && surface.constant.is_none();
+    let fresnel = (surface.fresnel.as_ref())
+        .map(|w| FresnelProbe::new(w, specular::cos_theta(surface.form, n, arrival.l, v)));
+    let ks = t.ks_il * fresnel.map_or(Rgb::ONE, |w| w.weight);
     let term = direct(surface, tabled, k, (p, n, v), visible);
     LightProbe {
         l: arrival.l,
@@ -197,8 +229,9 @@ fn light_probe(
         specular_power,
         kd_il: t.kd_il,
         ks_il: t.ks_il,
+        fresnel,
         diffuse: t.kd_il * (n_dot_l * f),
-        specular: if specular_on { t.ks_il * (specular_power * f) } else { Rgb::ZERO },
+        specular: if specular_on { ks * (specular_power * f) } else { Rgb::ZERO },
         term,
     }
 }

@@ -1,7 +1,7 @@
 //! `[materials.NAME]`: the reflection coefficients in the lecture's colour forms, the
 //! transparency and ray-tracing properties, and the spectra.
 
-use super::{int, real, Key, Kind, Value, COLOUR, NON_NEGATIVE, POSITIVE, UNIT_COLOUR};
+use super::{choice, int, real, Key, Kind, Value, COLOUR, NON_NEGATIVE, POSITIVE, UNIT_COLOUR};
 use crate::scene::materials::{DEFAULT_NS, MAX_ILLUM};
 
 const fn material(name: &'static str, kind: Kind, default: Value, doc: &'static str) -> Key {
@@ -66,6 +66,13 @@ pub(super) const MATERIALS: &[Key] = &[
         .unit("intensity"),
     material("fresnel", Kind::Bool, Value::Bool(false), "scale kr by the Fresnel reflectance w(θ)")
         .symbol("w(θ)"),
+    material(
+        "specular_fresnel",
+        choice(&["off", "dielectric", "gold", "silver", "copper", "aluminium"]),
+        Value::Text("off"),
+        "weight ks by w(θ)/w(0): of eta (dielectric, eta ≠ 1) or of a metal; θ from L·H (N·L for V·R)",
+    )
+    .symbol("w(θ)/w(0)"),
     material(
         "roughness",
         // `Material::MAX_ROUGHNESS` is π/2 radians; the file gives degrees.

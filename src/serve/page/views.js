@@ -279,7 +279,10 @@ function showInspect(r) {
         const scale = M.row(M.mi('f'), M.mo('·'), l.spot ? M.row(M.mi('spot'), M.mo('·')) : '', M.mi('shadow'), M.mo('·'));
         const scaleV = M.row(mval(l.f_d), M.mo('·'), l.spot ? M.row(mval(l.spot.factor), M.mo('·')) : '', mval(l.shadow ?? 1), M.mo('·'));
         tbl.append(row('diffuse', lines(M.row(scale, sym.kd, sym.Il, NL), M.row(M.mo('='), scaleV, mval(l.kd_Il), M.mo('·'), mval(l.n_dot_l))), esc(fmt(l.diffuse))));
-        tbl.append(row('specular', lines(M.row(scale, sym.ks, sym.Il, M.sup(cosPhi, sym.ns)), powerM) + `<div class="muted">k_s I_l = ${esc(fmt(l.ks_Il))}</div>`, esc(fmt(l.specular))));
+        const w = l.fresnel;
+        const wM = w ? M.row(M.frac(M.row(M.mi('w'), M.paren(M.mi('θ'))), M.row(M.mi('w'), M.paren(M.mn('0')))), M.mo('·')) : '';
+        tbl.append(row('specular', lines(M.row(scale, wM, sym.ks, sym.Il, M.sup(cosPhi, sym.ns)), powerM) + `<div class="muted">k_s I_l = ${esc(fmt(l.ks_Il))}</div>`, esc(fmt(l.specular))));
+        if (w) tbl.append(row('w(θ)', lines(M.row(M.mi('cos'), M.mi('θ'), M.mo('='), M.mt(spec === 'N·H' ? 'L·H' : 'N·L'), M.mo('='), mval(w.cos_theta)), M.row(M.frac(M.row(M.mi('w'), M.paren(M.mi('θ'))), M.row(M.mi('w'), M.paren(M.mn('0')))), M.mo('='), M.frac(mval(w.w_theta), mval(w.w_0)))), `<span id="insp-fresnel-${l.index}">${esc(fmt(w.weight))}</span>`));
       } else {
         tbl.append(row('diffuse', lines(M.row(sym.kd, NL), M.row(M.mo('='), mval(l.kd), M.mo('·'), mval(l.n_dot_l))), esc(fmt(l.diffuse))));
         tbl.append(row('specular', lines(M.row(sym.ks, M.sup(cosPhi, sym.ns)), powerM) + `<div class="muted">k_s = ${esc(fmt(l.ks))}</div>`, esc(fmt(l.specular))));
