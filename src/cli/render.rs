@@ -10,7 +10,7 @@ use illum::lighting::SpecularForm;
 use illum::output::save;
 use illum::raster::Frame;
 use illum::scene::InvalidScene;
-use illum::scene::{self, Interpolation, Renderer, Scene, Shading};
+use illum::scene::{self, FresnelChoice, Interpolation, Renderer, Scene, Shading};
 use illum::shade::fast_phong::MAX_LIGHTS;
 use illum::shade::{render_into, FastPhongPath, ObjectStats, PixelPath, RenderStats, Request};
 use illum::shadow::ShadowMaps;
@@ -33,6 +33,10 @@ pub struct SceneArgs {
     /// differ by more is shaded by exact Phong (overrides `[render] fast_phong_max_angle`).
     #[arg(long, value_name = "DEGREES", allow_negative_numbers = true, value_parser = parse_max_angle)]
     pub fast_phong_max_angle: Option<f32>,
+    /// The highlight's Fresnel weight `k_s w(θ)/w(0)` for every material (overrides each
+    /// `[materials.NAME] specular_fresnel`; `dielectric` uses each material's `eta`).
+    #[arg(long, value_enum, value_name = "KIND")]
+    pub specular_fresnel: Option<FresnelChoice>,
     /// Image size WxH (overrides `[image]`).
     #[arg(long, value_parser = super::parse_size)]
     pub size: Option<(u32, u32)>,
@@ -61,6 +65,9 @@ impl SceneArgs {
         if let Some(angle) = self.fast_phong_max_angle {
             scene.render.fast_phong_max_angle = angle;
         }
+        if let Some(choice) = self.specular_fresnel {
+            set_specular_fresnel(&mut scene, choice)?;
+        }
         if let Some((w, h)) = self.size {
             (scene.image.width, scene.image.height) = (w, h);
         }
@@ -82,6 +89,19 @@ impl SceneArgs {
         };
         BadInput(format!("{flags}: {}", e.detail())).into()
     }
+}
+
+/// `--specular-fresnel`: every material's `specular_fresnel`, each checked by the key's
+/// rule (`dielectric` needs the material's `eta ≠ 1`).
+fn set_specular_fresnel(scene: &mut Scene, choice: FresnelChoice) -> Result<()> {
+    for m in &mut scene.materials {
+        m.specular_fresnel = choice.specular_fresnel();
+        if let Err(e) = m.check() {
+            let name = &m.name;
+            return Err(BadInput(format!("--specular-fresnel: material `{name}`: {}", e.message)).into());
+        }
+    }
+    Ok(())
 }
 
 /// A display error in the words of the flags: the flag that set the key, and for a key

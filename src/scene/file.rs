@@ -4,7 +4,8 @@
 //! and in `docs/scene-format.md`.
 
 use super::{BackFaces, Interpolation, Renderer, Shading, TraceSettings};
-use crate::lighting::SpecularForm;
+use crate::lighting::fresnel::{ALUMINIUM, COPPER, GOLD, SILVER};
+use crate::lighting::{SpecularForm, SpecularFresnel};
 use crate::mesh::NormalMode;
 use crate::spectral::SpectrumSpec;
 use serde::de::{self, Deserialize, Deserializer, SeqAccess, Visitor};
@@ -241,23 +242,43 @@ pub(crate) struct MaterialFile {
     pub tf: Option<Triple>,
     pub emission: Option<Triple>,
     pub fresnel: Option<bool>,
-    pub specular_fresnel: Option<SpecularFresnelFile>,
+    pub specular_fresnel: Option<FresnelChoice>,
     pub roughness: Option<f32>,
     pub spectrum: Option<SpectrumSpec>,
     pub specular_spectrum: Option<SpectrumSpec>,
 }
 
-/// `specular_fresnel`: off, the material's own `η`, or a metal of
-/// [`crate::lighting::fresnel::METALS`].
-#[derive(DeriveDeserialize, Debug, Clone, Copy, PartialEq, Eq)]
+/// `specular_fresnel` (and `--specular-fresnel`): off, the material's own `η`, or a metal
+/// of [`crate::lighting::fresnel::METALS`].
+#[derive(DeriveDeserialize, Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
-pub(crate) enum SpecularFresnelFile {
+pub enum FresnelChoice {
+    /// `k_s` constant (`w(θ)` taken constant).
     Off,
+    /// `k_s w(θ)/w(0)`, `w` of a dielectric of the material's `eta` (≠ 1).
     Dielectric,
+    /// `w` of gold.
     Gold,
+    /// `w` of silver.
     Silver,
+    /// `w` of copper.
     Copper,
+    /// `w` of aluminium.
     Aluminium,
+}
+
+impl FresnelChoice {
+    /// The material's setting for this choice.
+    pub fn specular_fresnel(self) -> SpecularFresnel {
+        match self {
+            FresnelChoice::Off => SpecularFresnel::Off,
+            FresnelChoice::Dielectric => SpecularFresnel::Dielectric,
+            FresnelChoice::Gold => SpecularFresnel::Conductor(GOLD),
+            FresnelChoice::Silver => SpecularFresnel::Conductor(SILVER),
+            FresnelChoice::Copper => SpecularFresnel::Conductor(COPPER),
+            FresnelChoice::Aluminium => SpecularFresnel::Conductor(ALUMINIUM),
+        }
+    }
 }
 
 /// A procedural primitive's name.

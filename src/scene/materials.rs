@@ -3,10 +3,9 @@
 
 use super::check::{show_triple, Checked, Ctx};
 use super::error::KeyPath;
-use super::file::{MaterialFile, SpecularFresnelFile, Triple};
+use super::file::{MaterialFile, Triple};
 use crate::lighting::colour::SurfaceColour;
-use crate::lighting::fresnel::{ALUMINIUM, COPPER, GOLD, SILVER};
-use crate::lighting::{Material, ReflectionModel, Rgb, SpecularFresnel};
+use crate::lighting::{Material, ReflectionModel, Rgb};
 use std::collections::BTreeMap;
 
 /// `k_d` when none is given.
@@ -121,18 +120,6 @@ fn scalar(ctx: &Ctx, path: &KeyPath, t: Option<Triple>, default: f32) -> Checked
     }
 }
 
-/// The highlight's Fresnel weight a file names (`η ≠ 1` is `Material::check`'s).
-fn specular_fresnel(f: SpecularFresnelFile) -> SpecularFresnel {
-    match f {
-        SpecularFresnelFile::Off => SpecularFresnel::Off,
-        SpecularFresnelFile::Dielectric => SpecularFresnel::Dielectric,
-        SpecularFresnelFile::Gold => SpecularFresnel::Conductor(GOLD),
-        SpecularFresnelFile::Silver => SpecularFresnel::Conductor(SILVER),
-        SpecularFresnelFile::Copper => SpecularFresnel::Conductor(COPPER),
-        SpecularFresnelFile::Aluminium => SpecularFresnel::Conductor(ALUMINIUM),
-    }
-}
-
 /// `k_t`, `η`, `k_r`, `Tf`, emission, Fresnel (mirror and highlight) and roughness (given in degrees).
 fn transmission(ctx: &Ctx, path: &KeyPath, f: &MaterialFile, m: &mut Material) -> Checked<()> {
     // Ranges (`k_t` in [0, 1], `η` > 0, ...) are `Material::check`'s, after this.
@@ -146,7 +133,9 @@ fn transmission(ctx: &Ctx, path: &KeyPath, f: &MaterialFile, m: &mut Material) -
     m.t_f = rgb("tf", f.tf, m.t_f)?;
     m.emission = rgb("emission", f.emission, m.emission)?;
     m.fresnel = f.fresnel.unwrap_or(m.fresnel);
-    m.specular_fresnel = f.specular_fresnel.map_or(m.specular_fresnel, specular_fresnel);
+    if let Some(choice) = f.specular_fresnel {
+        m.specular_fresnel = choice.specular_fresnel(); // `η ≠ 1` is `Material::check`'s
+    }
     if let Some(degrees) = f.roughness {
         let key = path.key("roughness");
         let ok = |v: f32| (0.0..90.0).contains(&v);

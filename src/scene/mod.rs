@@ -38,6 +38,7 @@ mod validate;
 
 pub use camera::Camera;
 pub use error::SceneError;
+pub use file::FresnelChoice;
 pub use meshes::MeshCache;
 pub use settings::{BackFaces, Interpolation, RenderSettings, Renderer, Shading, TraceSettings};
 pub use spectral::SpectralScene;

@@ -8,6 +8,7 @@ mod common;
 mod display;
 mod display_units;
 mod fast_surface;
+mod fresnel_highlight;
 mod gallery_scenes;
 mod golden;
 mod hostile;
