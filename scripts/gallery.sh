@@ -2,7 +2,8 @@
 # Regenerates the README gallery (docs/images/gallery/) from the shipped scenes with the
 # release binary: the ray tracer's scenes, the same transparent scene in both renderers,
 # the Mach-band scene under Gouraud and Phong with its scanline profile, and the shadow
-# scene in both renderers. Takes a few minutes on two cores (frosted glass is the slow one).
+# scene in both renderers, and the grazing highlight without and with w(θ). Takes a few
+# minutes on two cores (frosted glass is the slow one).
 #   scripts/gallery.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -37,5 +38,9 @@ if [ -f scenes/shadows.toml ]; then
   "$illum" render scenes/shadows.toml --size 480x360 --renderer raytrace --samples 2 \
     -o "$out/shadows-raytrace.png"
 fi
+
+# w(θ) in the specular term: the grazing highlight with w constant, then weighted.
+"$illum" render scenes/fresnel-highlight.toml --specular-fresnel off -o "$out/fresnel-off.png"
+"$illum" render scenes/fresnel-highlight.toml -o "$out/fresnel-on.png"
 
 ls -l "$out"

@@ -98,7 +98,9 @@ fn set_specular_fresnel(scene: &mut Scene, choice: FresnelChoice) -> Result<()> 
         m.specular_fresnel = choice.specular_fresnel();
         if let Err(e) = m.check() {
             let name = &m.name;
-            return Err(BadInput(format!("--specular-fresnel: material `{name}`: {}", e.message)).into());
+            return Err(
+                BadInput(format!("--specular-fresnel: material `{name}`: {}", e.message)).into()
+            );
         }
     }
     Ok(())

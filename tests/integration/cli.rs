@@ -744,3 +744,31 @@ fn bad_bench_and_plot_flags_exit_2() {
         assert!(!path.exists(), "--ns {ns} wrote a plot");
     }
 }
+
+/// `--specular-fresnel`: `dielectric` on a material of `eta = 1` (the default scene's) is
+/// refused with exit 2 naming the flag and the material, and writes nothing; on the shipped scene (its own weights on), `off` darkens the grazing highlight.
+#[test]
+fn specular_fresnel_flag_is_checked_and_applied() {
+    let dir = test_dir("specular-fresnel");
+    let out = dir.join("out.png");
+    let o = out.to_str().unwrap();
+    let output = illum(&["render", "--size", "32x24", "--specular-fresnel", "dielectric", "-o", o]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("--specular-fresnel: material `"), "{stderr}");
+    assert!(stderr.contains("eta"), "{stderr}");
+    assert!(!out.exists(), "wrote an image");
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/fresnel-highlight.toml");
+    let mut images = vec![];
+    for flag in [&["--specular-fresnel", "off"][..], &[]] {
+        let path = dir.join(format!("{}.png", flag.len()));
+        let p = path.to_str().unwrap();
+        let output = illum(&[&["render", scene, "--size", "160x90", "-o", p], flag].concat());
+        assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+        images.push(Png::read(&path));
+    }
+    // The floor's highlight below the horizon, centre column: brighter with the weight.
+    let at = |png: &Png, x: usize, y: usize| png.data[(y * png.width as usize + x) * png.channels];
+    let (off, on) = (at(&images[0], 80, 70), at(&images[1], 80, 70));
+    assert!(on as f32 > 1.5 * off as f32, "off {off}, on {on}");
+}

@@ -29,7 +29,10 @@ fn the_weight_is_w_theta_over_w_0_for_glass_and_gold_at_three_angles() {
         let c = deg.to_radians().cos();
         let got = glass.weight(c);
         let want = w / GLASS[0].1;
-        assert!(got.iter().all(|g| (g - want).abs() < 1e-4 * want), "glass {deg}°: {got:?} vs {want}");
+        assert!(
+            got.iter().all(|g| (g - want).abs() < 1e-4 * want),
+            "glass {deg}°: {got:?} vs {want}"
+        );
         assert!((glass.reflectance(c)[0] - w).abs() < 2e-6, "glass w({deg}°)");
     }
     let gold = HighlightFresnel::new(HighlightIndex::Conductor(GOLD)).unwrap();
@@ -37,7 +40,11 @@ fn the_weight_is_w_theta_over_w_0_for_glass_and_gold_at_three_angles() {
         let got = gold.weight(deg.to_radians().cos());
         for c in 0..3 {
             let want = w[c] / GOLD_W[0].1[c];
-            assert!((got[c] - want).abs() < 1e-4 * want, "gold {deg}° channel {c}: {} vs {want}", got[c]);
+            assert!(
+                (got[c] - want).abs() < 1e-4 * want,
+                "gold {deg}° channel {c}: {} vs {want}",
+                got[c]
+            );
         }
     }
     // 15.3 at 85° for glass: the grazing brightening the option exists for.
@@ -149,7 +156,12 @@ fn expected(scene: &Scene, method: Option<Shading>, p: Vec3) -> f32 {
         Some(Shading::Flat) => at(corner(0.5, 0.5)),
         Some(Shading::Gouraud) => {
             let (u, w) = ((p.x + 20.0) / CELL - i, (p.z + 20.0) / CELL - k);
-            let (a, b, c, d) = (at(corner(0.0, 0.0)), at(corner(0.0, 1.0)), at(corner(1.0, 1.0)), at(corner(1.0, 0.0)));
+            let (a, b, c, d) = (
+                at(corner(0.0, 0.0)),
+                at(corner(0.0, 1.0)),
+                at(corner(1.0, 1.0)),
+                at(corner(1.0, 0.0)),
+            );
             if w >= u {
                 a + w * (b - a) + u * (c - b)
             } else {
@@ -173,14 +185,18 @@ fn every_method_and_the_ray_tracer_render_the_weighted_highlight() {
         let (want, unweighted, weight) = formula(&scene, p);
         assert!(weight > 5.0 && want > 4.0 * unweighted, "{form}: θ grazing enough ({weight})");
         let methods = [Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::FastPhong];
-        let mut got: Vec<(Option<Shading>, f32)> =
-            methods.iter().map(|&m| (Some(m), common::frame_as(&scene, m).at(col, row).x)).collect();
+        let mut got: Vec<(Option<Shading>, f32)> = methods
+            .iter()
+            .map(|&m| (Some(m), common::frame_as(&scene, m).at(col, row).x))
+            .collect();
         let traced = common::traced(&scene)[(row * scene.image.width + col) as usize];
         got.push((None, traced.x));
         for (method, got) in got {
             let want = expected(&scene, method, p);
             let error = (got - want).abs() / want;
-            eprintln!("{form} {method:?} at ({col}, {row}): {got} vs {want} ({error:e}; weight {weight})");
+            eprintln!(
+                "{form} {method:?} at ({col}, {row}): {got} vs {want} ({error:e}; weight {weight})"
+            );
             let tolerance = if method == Some(Shading::FastPhong) { 0.01 } else { 1e-3 };
             assert!(error <= tolerance, "{form} {method:?}: {got} vs {want}");
         }

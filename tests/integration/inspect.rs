@@ -124,3 +124,49 @@ fn inspector_spot_factor_is_zero_behind_the_light_whatever_p() {
         }
     }
 }
+
+/// With `specular_fresnel` the probe shows `w(θ)`, `w(0)` and their ratio at `cos θ = L·H`,
+/// its specular term is `k_s I_l (w(θ)/w(0)) cos^n_s φ` times the light's factors, its
+/// terms add up to its sum, and the sum is the Phong pixel (within 1/255).
+#[test]
+fn inspector_shows_the_fresnel_weight_and_still_sums_to_the_pixel() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let mut scene = scene::load(&root.join("fresnel-highlight.toml")).expect("the scene");
+    (scene.image.width, scene.image.height) = (320, 180);
+    let maps = ShadowMaps::none();
+    let frame = illum::shade::render(
+        &scene,
+        &illum::shade::Request { maps: Some(&maps), ..Default::default() },
+    )
+    .unwrap();
+    let inspector = Inspector::new(&scene, &maps).unwrap();
+    let (mut weighted, mut checked) = (0, 0);
+    for row in (92..180).step_by(4) {
+        for col in (100..220).step_by(4) {
+            let Some(p) = inspector.probe(col, row).unwrap() else { continue };
+            let mut total = p.ambient;
+            for l in &p.lights {
+                let w = l.fresnel.expect("every material of the scene has the weight");
+                assert!((w.cos_theta - l.l.dot(l.h)).abs() < 1e-6);
+                assert!(
+                    (w.weight - w.w_theta / w.w_0).abs().max_element()
+                        < 1e-5 * w.weight.max_element()
+                );
+                let f = if l.reaches && l.n_dot_l > 0.0 { l.f_d * l.visibility } else { 0.0 };
+                let spec = l.ks_il * w.weight * (l.specular_power * f);
+                assert!(
+                    (l.specular - spec).abs().max_element() < 1e-5 * (1.0 + spec.max_element())
+                );
+                total += l.term;
+                weighted += usize::from(w.weight.x > 3.0 && l.specular.x > 0.05);
+            }
+            assert!((total - p.sum).abs().max_element() < 1e-5, "({col}, {row})");
+            if interior(&inspector, col, row).is_some() {
+                let error = (p.sum - frame.at(col, row)).abs().max_element();
+                assert!(error < 1.0 / 255.0, "({col}, {row}): {} vs {}", p.sum, frame.at(col, row));
+                checked += 1;
+            }
+        }
+    }
+    assert!(weighted > 10 && checked > 100, "{weighted} weighted, {checked} checked");
+}

@@ -507,7 +507,9 @@ fn scene(key: &Key, on: Option<&str>, value: Option<&str>) -> String {
             s + &set
         }
         "materials" => {
-            format!("{spectral}[materials.m]\n{set}[[objects]]\nprimitive = \"cube\"\nmaterial = \"m\"\n")
+            // `specular_fresnel = "dielectric"` needs `eta ≠ 1` (its own test is below).
+            let eta = if name == "specular_fresnel" { "eta = 1.5\n" } else { "" };
+            format!("{spectral}[materials.m]\n{eta}{set}[[objects]]\nprimitive = \"cube\"\nmaterial = \"m\"\n")
         }
         "objects" => {
             let mut s = String::from(if name == "material" { "[materials.m]\n" } else { "" });
@@ -804,4 +806,14 @@ fn the_schema_is_the_shape_the_explorer_reads() {
         assert!(seen.insert((key.section, key.name, key.applies)), "{} twice", at(key));
         assert!(!key.doc.is_empty(), "{}: no doc", at(key));
     }
+}
+
+/// `specular_fresnel = "dielectric"` normalises by `w(0)` of the material's `eta`, which is
+/// 0 for `eta = 1`: refused, naming the key.
+#[test]
+fn a_dielectric_highlight_weight_needs_eta_other_than_1() {
+    let text = "[materials.m]\nks = 0.5\nspecular_fresnel = \"dielectric\"\n[[objects]]\nprimitive = \"cube\"\nmaterial = \"m\"\n";
+    let e = parse_toml(text).expect_err("eta = 1 (the default)");
+    assert_eq!(e.key.as_deref(), Some("materials.m.specular_fresnel"), "{e}");
+    assert!(parse_toml(&text.replace("ks = 0.5", "ks = 0.5\neta = 1.5")).is_ok());
 }

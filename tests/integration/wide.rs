@@ -17,9 +17,12 @@ use crate::common;
 use glam::Vec3;
 use illum::bench::scenes::sphere_scene;
 use illum::lighting::attenuation::Attenuation;
+use illum::lighting::fresnel::GOLD;
 use illum::lighting::pow_table::PowTable;
 use illum::lighting::spot::{Flaps, LightFrame, Range, WarnSpot};
-use illum::lighting::{Illumination, Light, Material, Rgb, SpecularForm, TabledSurface};
+use illum::lighting::{
+    Illumination, Light, Material, Rgb, SpecularForm, SpecularFresnel, TabledSurface,
+};
 use illum::scene::Shading;
 use illum::scene::{self, Scene};
 use illum::shade::PixelPath;
@@ -81,6 +84,19 @@ fn specular_slack(illum: &Illumination, m: &Material, p: Vec3, n: Vec3, v: Vec3)
     .sum()
 }
 
+/// How far the Fresnel weight `w(θ)/w(0)` may move between the two paths when their
+/// `cos θ` differ by up to `DELTA` (2·10⁻⁶): its slope in `cos θ` is at most 146 for glass
+/// (`η` = 1.5, near grazing), 13 for gold (computed in Python, `cmath`), so at most
+/// `150 δ k_s I_l f(d)` per light (`cos^n_s φ ≤ 1`).
+fn fresnel_slack(illum: &Illumination, m: &Material, p: Vec3) -> f32 {
+    if m.highlight_fresnel().is_none() {
+        return 0.0;
+    }
+    let lit = illum.lights.iter().filter_map(|light| Some((light, light.incident(p)?)));
+    let k_s = m.k_s.max_element();
+    lit.map(|(light, i)| 150.0 * 2e-6 * k_s * light.intensity.max_element() * i.factor).sum()
+}
+
 fn lanes(v: [f32; 24]) -> [Vec3; LANES] {
     std::array::from_fn(|k| Vec3::new(v[3 * k], v[3 * k + 1], v[3 * k + 2]))
 }
@@ -96,10 +112,15 @@ proptest! {
         exponent in prop_oneof![Just(0.0f32), 0.5f32..2.0, 2.0f32..40.0],
         (clamp, cone, flaps, phong_form, zero_normal) in any::<(bool, bool, bool, bool, bool)>(),
         wanted in 0u32..1 << LANES,
+        fresnel in prop_oneof![
+            Just(SpecularFresnel::Off),
+            Just(SpecularFresnel::Dielectric),
+            Just(SpecularFresnel::Conductor(GOLD)),
+        ],
     ) {
         let form = if phong_form { SpecularForm::Phong } else { SpecularForm::Blinn };
         let illum = Illumination { i_a: Rgb::splat(0.1), form, lights: lights(clamp, exponent, cone, flaps) };
-        let m = Material { n_s, k_s: Rgb::splat(0.6), ..Material::default() };
+        let m = Material { n_s, k_s: Rgb::splat(0.6), eta: 1.5, specular_fresnel: fresnel, ..Material::default() };
         let surface = illum.surface(&m);
         let fast = TabledSurface::new(&surface);
         let (p, mut n) = (lanes(p), lanes(n).map(Vec3::normalize_or_zero));
@@ -125,7 +146,8 @@ proptest! {
                 visibility(i, q)
             });
             let tol = 2e-6 * (1.0 + n_s + exponent) * (1.0 + want.abs().max_element())
-                + specular_slack(&illum, &m, p[k], n[k], v[k]);
+                + specular_slack(&illum, &m, p[k], n[k], v[k])
+                + fresnel_slack(&illum, &m, p[k]);
             prop_assert!((want - got[k]).abs().max_element() <= tol, "lane {k}: {want} vs {}", got[k]);
             let wide_asked = (0..3).filter(|i| asked.get() & (1 << (LANES * i + k)) != 0);
             prop_assert_eq!(wide_asked.fold(0, |b, i| b | 1 << i), scalar_asked.get(), "lane {}", k);
@@ -186,6 +208,18 @@ fn wide_phong_matches_scalar_on_the_benchmark_sphere() {
     let scene = sphere_scene(50, 50, 480, 270);
     for method in [Shading::Phong, Shading::FastPhong] {
         assert_wide_matches_scalar(&scene, method, "bench sphere");
+    }
+}
+
+/// With `specular_fresnel` (glass floor and sphere, a gold sphere; the highlight at
+/// grazing incidence, weights up to ~10).
+#[test]
+fn wide_paths_match_scalar_with_the_fresnel_weight() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let mut scene = scene::load(&root.join("fresnel-highlight.toml")).expect("the scene");
+    (scene.image.width, scene.image.height) = (320, 180);
+    for method in [Shading::Phong, Shading::FastPhong, Shading::Gouraud] {
+        assert_wide_matches_scalar(&scene, method, "fresnel-highlight");
     }
 }
 
