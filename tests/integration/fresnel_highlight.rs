@@ -177,6 +177,7 @@ fn expected(scene: &Scene, method: Option<Shading>, p: Vec3) -> f32 {
 /// would be off by a factor of several.
 #[test]
 fn every_method_and_the_ray_tracer_render_the_weighted_highlight() {
+    let mut failures = vec![];
     for form in ["blinn", "phong"] {
         let scene = grazing_floor(form, "dielectric");
         // The sample pixel: the centre column, on the highlight, the floor 4.6 away.
@@ -198,9 +199,12 @@ fn every_method_and_the_ray_tracer_render_the_weighted_highlight() {
                 "{form} {method:?} at ({col}, {row}): {got} vs {want} ({error:e}; weight {weight})"
             );
             let tolerance = if method == Some(Shading::FastPhong) { 0.01 } else { 1e-3 };
-            assert!(error <= tolerance, "{form} {method:?}: {got} vs {want}");
+            if error > tolerance {
+                failures.push(format!("{form} {method:?} (None: ray tracer): {got} vs {want}"));
+            }
         }
     }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 #[test]
