@@ -1,7 +1,9 @@
 //! The complete local illumination model with many lights.
 //!
 //! `I = k_a I_a + Σ_i f(d_i) I_li [k_d (N·L_i) + k_s (N·H_i)^n_s]`, plus the material's
-//! emission `K_e` (zero unless a file gives it), which shines unlit.
+//! emission `K_e` (zero unless a file gives it), which shines unlit. With a material's
+//! `specular_fresnel`, `k_s` is the lecture's `w(θ)` normalised, `k_s w(θ_i)/w(0)`
+//! ([`HighlightFresnel`]).
 //!
 //! Evaluation is split in two: per material (per frame) the products `k_a I_a`,
 //! `k_d I_li` and `k_s I_li` are formed once ([`Surface`]); per point only the geometric

@@ -4,7 +4,10 @@
 //! At a hit with material `m`, unit view vector `V = −D` and normal `N`:
 //!
 //! - `I_local`: the core renderer's model ([`Surface::eval_with`]), each light's direct
-//!   term scaled by its visibility along a shadow ray (emission is part of it).
+//!   term scaled by its visibility along a shadow ray (emission is part of it); with
+//!   `m.specular_fresnel` its `k_s` is weighted by `w(θ)/w(0)` there, as in every shading
+//!   method (always the exact [`fresnel::dielectric`] seen from air, `[trace] schlick`
+//!   being the mirror term's).
 //! - `I_refl = I_local + k_r w(θ_i) I(R)`, `R = 2(N·V)N − V` — the lecture's reflecting
 //!   light sources: what the mirror direction sees lights the surface. `w = 1` unless
 //!   `m.fresnel`; then `w` is the Fresnel reflectance of the interface `(η_i, η_t)`
