@@ -2,7 +2,9 @@
 # Regenerates the README gallery (docs/images/gallery/) from the shipped scenes with the
 # release binary: the ray tracer's scenes, the same transparent scene in both renderers,
 # the Mach-band scene under Gouraud and Phong with its scanline profile, the shadow scene
-# in both renderers, two sweeps (n_s, k_d) and docs/images/display-photo-halftone.png. Takes a few minutes on two cores (frosted glass is the slow one).
+# in both renderers, two sweeps (n_s, k_d), docs/images/display-photo-halftone.png and the
+# grazing highlight without and with w(θ). Takes a few minutes on two cores (frosted glass
+# is the slow one).
 #   scripts/gallery.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -50,5 +52,9 @@ cp "$sweeps/sweep-ns.png" "$sweeps/sweep-kd.png" "$out/"
 # default scene halftoned with 3 x 3 cells (grey).
 "$illum" render --size 320x240 -o "$sweeps/photo.png"
 "$illum" display "$sweeps/photo.png" --halftone 3 --grey -o docs/images/display-photo-halftone.png
+
+# w(θ) in the specular term: the grazing highlight with w constant, then weighted.
+"$illum" render scenes/fresnel-highlight.toml --specular-fresnel off -o "$out/fresnel-off.png"
+"$illum" render scenes/fresnel-highlight.toml -o "$out/fresnel-on.png"
 
 ls -l "$out"

@@ -120,7 +120,7 @@ fn scalar(ctx: &Ctx, path: &KeyPath, t: Option<Triple>, default: f32) -> Checked
     }
 }
 
-/// `k_t`, `η`, `k_r`, `Tf`, emission, Fresnel and roughness (given in degrees).
+/// `k_t`, `η`, `k_r`, `Tf`, emission, Fresnel (mirror and highlight) and roughness (given in degrees).
 fn transmission(ctx: &Ctx, path: &KeyPath, f: &MaterialFile, m: &mut Material) -> Checked<()> {
     // Ranges (`k_t` in [0, 1], `η` > 0, ...) are `Material::check`'s, after this.
     m.k_t = f.kt.unwrap_or(m.k_t);
@@ -133,6 +133,9 @@ fn transmission(ctx: &Ctx, path: &KeyPath, f: &MaterialFile, m: &mut Material) -
     m.t_f = rgb("tf", f.tf, m.t_f)?;
     m.emission = rgb("emission", f.emission, m.emission)?;
     m.fresnel = f.fresnel.unwrap_or(m.fresnel);
+    if let Some(choice) = f.specular_fresnel {
+        m.specular_fresnel = choice.specular_fresnel(); // `η ≠ 1` is `Material::check`'s
+    }
     if let Some(degrees) = f.roughness {
         let key = path.key("roughness");
         let ok = |v: f32| (0.0..90.0).contains(&v);

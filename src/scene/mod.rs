@@ -39,6 +39,7 @@ mod validate;
 
 pub use camera::Camera;
 pub use error::SceneError;
+pub use file::FresnelChoice;
 pub use meshes::MeshCache;
 pub use set::Set;
 pub use settings::{BackFaces, Interpolation, RenderSettings, Renderer, Shading, TraceSettings};
