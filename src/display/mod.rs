@@ -92,8 +92,18 @@ pub fn apply_frame(spec: &DisplaySpec, frame: &Frame) -> Result<Image8, DisplayE
     if !matches!(stage.method, Method::None) || !is_plain(&stage) {
         return apply(spec, width, height, &frame.pixels());
     }
-    let codes = frame.gather(|tile, i| quantize3(tile.colour(i)));
-    Ok(Image8 { width, height, channels: 3, data: codes.into_flattened() })
+    let mut data = vec![0u8; width as usize * height as usize * 3];
+    frame.fill_rows(&mut data, 3, |tile, r, row| {
+        let first = r * tile.width as usize;
+        let range = first..first + tile.width as usize;
+        let pixels = tile.color[range.clone()].iter().zip(&tile.depth[range]);
+        for (o, (&colour, &depth)) in row.chunks_exact_mut(3).zip(pixels) {
+            // What `Tile::colour` shows, written branch-free.
+            let drawn = !tile.stale || depth != f32::INFINITY;
+            o.copy_from_slice(&quantize3(if drawn { colour } else { tile.background }));
+        }
+    });
+    Ok(Image8 { width, height, channels: 3, data })
 }
 
 /// Whether `stage` writes each channel's [`quantize`]d intensity: three plain 8-bit

@@ -33,12 +33,10 @@ impl Image8 {
     }
 }
 
-/// `round(clamp(i, 0, 1) · 255)`; NaN maps to 0.
+/// `round(clamp(i, 0, 1) · 255)`; NaN maps to 0 (the clamp keeps NaN, and Rust's
+/// float-to-integer cast takes NaN to 0: no branch, so loops of it vectorise).
 #[inline]
 pub fn quantize(i: f32) -> u8 {
-    if i.is_nan() {
-        return 0;
-    }
     (i.clamp(0.0, 1.0) * 255.0).round() as u8
 }
 

@@ -192,22 +192,36 @@ impl Frame {
         &self,
         value: impl Fn(&Tile, usize) -> T + Sync,
     ) -> Vec<T> {
+        let mut out = vec![T::default(); self.width as usize * self.height as usize];
+        self.fill_rows(&mut out, 1, |tile, r, row| {
+            let first = r * tile.width as usize;
+            row.iter_mut().enumerate().for_each(|(c, o)| *o = value(tile, first + c));
+        });
+        out
+    }
+
+    /// Fills `out`, row-major with `per_pixel` values a pixel, one tile row at a time:
+    /// `fill(tile, r, row)` writes the values of the tile's row `r` into `row` (its
+    /// `tile.width · per_pixel` entries). Bands of tile rows in parallel; called once a
+    /// tile row, so the per-pixel loop is the caller's own (and vectorises).
+    pub fn fill_rows<T: Send>(
+        &self,
+        out: &mut [T],
+        per_pixel: usize,
+        fill: impl Fn(&Tile, usize, &mut [T]) + Sync,
+    ) {
         use rayon::prelude::*;
-        let width = self.width as usize;
-        let mut out = vec![T::default(); width * self.height as usize];
+        let width = self.width as usize * per_pixel;
+        assert_eq!(out.len(), width * self.height as usize, "one entry per pixel value");
         // One band of tile rows at a time: the tiles of a band fill disjoint rows.
         let bands = out.par_chunks_mut((width * TILE as usize).max(1));
         bands.zip(self.tiles.par_chunks(self.tiles_x.max(1) as usize)).for_each(|(band, tiles)| {
             for tile in tiles {
                 for r in 0..tile.height as usize {
-                    let start = r * width + tile.x0 as usize;
-                    let row = &mut band[start..start + tile.width as usize];
-                    for (c, o) in row.iter_mut().enumerate() {
-                        *o = value(tile, r * tile.width as usize + c);
-                    }
+                    let start = r * width + tile.x0 as usize * per_pixel;
+                    fill(tile, r, &mut band[start..start + tile.width as usize * per_pixel]);
                 }
             }
         });
-        out
     }
 }
