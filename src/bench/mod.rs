@@ -3,8 +3,11 @@
 //!
 //! - [`scenes`]: the benchmark sphere (5k and 1M triangles), the Cornell box, a floor to
 //!   cast shadows on;
-//! - [`mod@shadow`]: what shadow maps cost per light.
+//! - [`mod@shadow`]: what shadow maps cost per light;
+//! - [`methods`]: the four methods' cost and error against the exact model on the true
+//!   surface.
 
+pub mod methods;
 pub mod scenes;
 pub mod shadow;
 

@@ -23,6 +23,10 @@ pub struct BenchArgs {
     /// stage; or BVH, trace, display stage), instead of the built-in workloads.
     #[arg(long, value_name = "FILE", conflicts_with = "filter")]
     pub scene: Option<std::path::PathBuf>,
+    /// The four methods' cost (SIMD and scalar paths, and the ratio to Gouraud) and error
+    /// against the exact model on the true sphere, at several tessellations and n_s.
+    #[arg(long, conflicts_with_all = ["filter", "scene"])]
+    pub methods: bool,
 }
 
 /// `--frames`: 1 to 10,000 (0 would time nothing; a huge count would run for days).
@@ -88,6 +92,10 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     if let Some(path) = &args.scene {
         return super::bench_scene::run(path, args.size, args.frames);
     }
+    if args.methods {
+        let (width, height) = args.size.unwrap_or((1920, 1080));
+        return bench_methods(width, height, args.frames);
+    }
     let (width, height) = args.size.unwrap_or((1920, 1080));
     let frames = args.frames;
     println!(
@@ -121,6 +129,50 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     }
     if args.filter.as_ref().is_none_or(|f| "trace/cornell-original".contains(f.as_str())) {
         bench_trace(width, height, frames.min(3))?;
+    }
+    Ok(())
+}
+
+/// `--methods`: one line per method and workload.
+fn bench_methods(width: u32, height: u32, frames: usize) -> anyhow::Result<()> {
+    println!(
+        "illum bench --methods: {width}x{height}, median of {frames} frames, {} threads, SIMD {} x {}; \
+         error against the exact model on the true sphere (N·V ≥ {}), in 1/255",
+        rayon::current_num_threads(),
+        illum::simd::LANES,
+        illum::simd::BACKEND,
+        illum::bench::methods::MIN_N_DOT_V
+    );
+    println!(
+        "{:<24} {:<11} {:>8} {:>9} {:>9} {:>9} {:>8} {:>8} {:>7}",
+        "workload",
+        "method",
+        "SIMD ms",
+        "scalar ms",
+        "/Gouraud",
+        "scalar/G",
+        "max",
+        "mean",
+        ">2/255"
+    );
+    let rows = illum::bench::methods::measure(width, height, frames)?;
+    for row in &rows {
+        let gouraud =
+            rows.iter().find(|r| r.workload == row.workload && r.method == Shading::Gouraud);
+        let g = gouraud.expect("every workload has Gouraud");
+        let e = row.error;
+        println!(
+            "{:<24} {:<11} {:>8.2} {:>9.2} {:>9.2} {:>9.2} {:>8.2} {:>8.3} {:>6.1}%",
+            row.workload,
+            row.method.name(),
+            row.simd_ms,
+            row.scalar_ms,
+            row.simd_ms / g.simd_ms,
+            row.scalar_ms / g.scalar_ms,
+            e.max,
+            e.mean,
+            e.over_2 * 100.0
+        );
     }
     Ok(())
 }

@@ -20,6 +20,7 @@ mod light_region;
 mod lighting;
 mod memory;
 mod mesh;
+mod methods;
 mod plot;
 mod raster;
 mod scene;
