@@ -1,11 +1,15 @@
 //! What the explorer keeps between two states, so that a change rebuilds only what it
 //! touches: the parsed scene of each recent document (an inspector click after a render
 //! parses nothing), each object's world-space mesh while its geometry and transform keys
-//! stay ([`MeshCache`]: a material edit re-tessellates nothing), and the shadow maps, keyed by what they are made of — the lights and
-//! the objects — so a material, camera, method or display change reuses them.
+//! stay ([`MeshCache`]: a material edit re-tessellates nothing), the shadow maps, keyed
+//! by what they are made of — the lights and the objects — so a material, camera, method
+//! or display change reuses them, and the image's linear intensities, keyed by everything
+//! but the display stage, so a display change (gamma, levels, halftone, dither) only
+//! applies the stage again.
 
 use super::document::Document;
 use super::ApiError;
+use crate::lighting::Rgb;
 use crate::scene::{MeshCache, Scene};
 use crate::shadow::ShadowMaps;
 use serde_json::Value;
@@ -15,6 +19,11 @@ use std::sync::{Arc, Mutex};
 const SCENES: usize = 4;
 /// Shadow-map sets kept.
 const MAPS: usize = 2;
+/// Linear images kept.
+const FRAMES: usize = 2;
+/// The largest linear image kept, in pixels (12 bytes each): larger ones are rendered
+/// for every state.
+pub const KEPT_LINEAR_PIXELS: u64 = 1 << 21;
 
 /// The caches, each a short most-recent-first list (a state is one of a few recent ones).
 #[derive(Default)]
@@ -22,6 +31,7 @@ pub struct Cache {
     meshes: MeshCache,
     scenes: Recent<Arc<Scene>>,
     maps: Recent<Arc<ShadowMaps>>,
+    frames: Recent<Arc<Vec<Rgb>>>,
 }
 
 /// How often each cache answered without building, for tests and the benchmark.
@@ -31,6 +41,8 @@ pub struct Counts {
     pub scenes_built: u64,
     /// Shadow-map sets built.
     pub maps_built: u64,
+    /// Linear images rendered (into the cache).
+    pub frames_built: u64,
 }
 
 impl Cache {
@@ -52,6 +64,25 @@ impl Cache {
         built.unwrap_or_default()
     }
 
+    /// The linear image of `doc` at `1/scale` of its size (`pixels` pixels), from `build`
+    /// the first time: every key but the `[display]` table's is part of what it is made of.
+    pub fn linear(
+        &self,
+        doc: &Document,
+        (scale, pixels): (u32, u64),
+        build: impl FnOnce() -> Result<Vec<Rgb>, ApiError>,
+    ) -> Result<Arc<Vec<Rgb>>, ApiError> {
+        if pixels > KEPT_LINEAR_PIXELS {
+            return build().map(Arc::new);
+        }
+        let mut scene = doc.scene.clone();
+        if let Some(table) = scene.as_object_mut() {
+            table.remove("display");
+        }
+        let key = format!("{}\n{scene}\n{scale}", doc.origin);
+        self.frames.get_or(key, FRAMES, || build().map(Arc::new))
+    }
+
     /// Objects' world-space meshes, kept while their geometry keys stay.
     pub fn meshes(&self) -> &MeshCache {
         &self.meshes
@@ -59,7 +90,11 @@ impl Cache {
 
     /// How many times each cache has built.
     pub fn counts(&self) -> Counts {
-        Counts { scenes_built: self.scenes.built(), maps_built: self.maps.built() }
+        Counts {
+            scenes_built: self.scenes.built(),
+            maps_built: self.maps.built(),
+            frames_built: self.frames.built(),
+        }
     }
 }
 

@@ -221,7 +221,7 @@ fn draw(
         false => Default::default(),
     };
     let (image, diff) = match kind {
-        ViewKind::Image => (views::image(&scene, &maps, scale)?, None),
+        ViewKind::Image => (app.image(doc, &scene, &maps, scale)?, None),
         ViewKind::Methods => (views::methods(&scene, &maps)?, None),
         ViewKind::Diff => {
             let (image, max, mean) = views::diff(&scene, &maps, pair, gain)?;

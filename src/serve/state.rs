@@ -138,6 +138,21 @@ impl App {
         self.cache.scene(doc, || doc.to_scene((&folder, &root), &self.limits, meshes))
     }
 
+    /// `doc`'s image at `1/scale` of its size, its linear intensities rendered once while
+    /// every key but the display stage's stays ([`super::cache::Cache::linear`]).
+    pub fn image(
+        &self,
+        doc: &Document,
+        scene: &Scene,
+        maps: &ShadowMaps,
+        scale: u32,
+    ) -> Result<super::views::Rgba, ApiError> {
+        super::views::image_from(scene, scale, |s| {
+            let pixels = s.image.width as u64 * s.image.height as u64;
+            self.cache.linear(doc, (scale, pixels), || super::views::linear(s, maps))
+        })
+    }
+
     /// The shadow maps of `scene`, built once while `doc`'s lights and objects stay.
     pub fn maps(&self, doc: &Document, scene: &Scene) -> Arc<ShadowMaps> {
         self.cache.maps(doc, || ShadowMaps::build(scene))

@@ -111,13 +111,22 @@ pub fn displayed(scene: &Scene, pixels: &[Rgb]) -> Result<Image8, ApiError> {
 
 /// The scene as `illum render` draws it, at `1/scale` of its size in each direction.
 pub fn image(scene: &Scene, maps: &ShadowMaps, scale: u32) -> Result<Rgba, ApiError> {
+    image_from(scene, scale, |s| linear(s, maps).map(std::sync::Arc::new))
+}
+
+/// As [`image`], the linear intensities shared (kept by the explorer's cache).
+pub fn image_from(
+    scene: &Scene,
+    scale: u32,
+    linear: impl FnOnce(&Scene) -> Result<std::sync::Arc<Vec<Rgb>>, ApiError>,
+) -> Result<Rgba, ApiError> {
     if scale <= 1 {
-        return Ok(Rgba::from_image(&displayed(scene, &linear(scene, maps)?)?));
+        return Ok(Rgba::from_image(&displayed(scene, &linear(scene)?)?));
     }
     let mut small = scene.clone();
     small.image.width = scene.image.width.div_ceil(scale);
     small.image.height = scene.image.height.div_ceil(scale);
-    Ok(Rgba::from_image(&displayed(&small, &linear(&small, maps)?)?))
+    Ok(Rgba::from_image(&displayed(&small, &linear(&small)?)?))
 }
 
 /// One method's displayed image (the rasterizer, whatever the scene's renderer).

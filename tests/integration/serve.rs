@@ -337,3 +337,31 @@ fn an_upload_renders_with_its_own_mesh() {
         assert_eq!(post(&server, "/api/upload", &bad).status, 400);
     }
 }
+
+/// A display-stage change (gamma, levels, halftone) applies the stage again to the kept
+/// linear image: nothing is rendered, and the page shows what a fresh render of the same
+/// state shows.
+#[test]
+fn a_display_change_renders_nothing_again() {
+    let server = start();
+    let mut doc = small_default(&server);
+    let view = json!({"kind": "image"});
+    assert_eq!(post(&server, "/api/render", &render_request(&doc, view.clone())).status, 200);
+    let first = server.app.cache.counts();
+    let displays = [
+        json!({"transfer": "gamma", "gamma": 2.2}),
+        json!({"transfer": "srgb", "method": "halftone", "pattern": 2}),
+    ];
+    for display in displays {
+        doc["scene"]["display"] = display;
+        let cached = post(&server, "/api/render", &render_request(&doc, view.clone()));
+        assert_eq!(cached.status, 200, "{}", cached.text());
+        assert_eq!(server.app.cache.counts().frames_built, first.frames_built, "rendered again");
+        let fresh = post(&start(), "/api/render", &render_request(&doc, view.clone()));
+        assert_eq!(cached.body, fresh.body, "the kept image's display differs from a fresh one");
+    }
+    // A material change renders again.
+    doc["scene"]["materials"]["porcelain"]["ns"] = json!(7);
+    assert_eq!(post(&server, "/api/render", &render_request(&doc, view)).status, 200);
+    assert_eq!(server.app.cache.counts().frames_built, first.frames_built + 1);
+}
