@@ -53,6 +53,11 @@ cp "$sweeps/sweep-ns.png" "$sweeps/sweep-kd.png" "$out/"
 "$illum" render --size 320x240 -o "$sweeps/photo.png"
 "$illum" display "$sweeps/photo.png" --halftone 3 --grey -o docs/images/display-photo-halftone.png
 
+# Intensity attenuation with the min(1, ·) clamp, and without it on the warm light.
+"$illum" render scenes/attenuation.toml --size 480x200 -o "$out/attenuation.png"
+"$illum" render scenes/attenuation.toml --size 480x200 --set 'lights[0].attenuation_clamp=false' \
+  -o "$out/attenuation-unclamped.png"
+
 # w(θ) in the specular term: the grazing highlight with w constant, then weighted.
 "$illum" render scenes/fresnel-highlight.toml --specular-fresnel off -o "$out/fresnel-off.png"
 "$illum" render scenes/fresnel-highlight.toml -o "$out/fresnel-on.png"
