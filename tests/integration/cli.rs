@@ -16,10 +16,7 @@ use std::sync::OnceLock;
 
 /// A fresh, empty directory for one test.
 fn test_dir(test: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli").join(test);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    crate::common::test_dir("cli", test)
 }
 
 fn illum(args: &[&str]) -> Output {

@@ -2,21 +2,12 @@
 //! plot is parsed with its defaults and options (read back from the SVG it writes: its
 //! size, its legend), and bad values exit with code 2 naming the flag, writing nothing.
 
+use crate::common::illum_in;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 /// A fresh, empty directory for one test.
 fn test_dir(test: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_plot").join(test);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-/// `illum ARGS` run in `dir` (where a default output name lands).
-fn illum_in(dir: &Path, args: &[&str]) -> Output {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_illum"));
-    command.current_dir(dir).args(args).output().expect("illum runs")
+    crate::common::test_dir("cli_plot", test)
 }
 
 /// `illum plot ARGS -o NAME` in `dir`: the SVG it wrote, after checking it exited 0.

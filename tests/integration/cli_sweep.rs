@@ -4,20 +4,12 @@
 //! those images; `illum display` gives a ramp exactly the lecture's levels. Bad input
 //! exits 2 with a message and writes nothing.
 
+use crate::common::illum_in;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 /// A fresh, empty directory for one test.
 fn test_dir(test: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_sweep").join(test);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn illum_in(dir: &Path, args: &[&str]) -> Output {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_illum"));
-    command.current_dir(dir).args(args).output().expect("illum runs")
+    crate::common::test_dir("cli_sweep", test)
 }
 
 /// Runs `illum ARGS` in `dir`, requiring success.

@@ -3,21 +3,13 @@
 //! flag, and no file left behind (neither the output nor a temporary file). Large files
 //! are sparse and devices stand in for endless ones, so every case is quick.
 
+use crate::common::illum_in as illum;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
 /// A fresh, empty directory for one test.
 fn test_dir(test: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("hostile").join(test);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-/// `illum ARGS…` run in `dir`.
-fn illum(dir: &Path, args: &[&str]) -> Output {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_illum"));
-    command.current_dir(dir).args(args).output().expect("illum runs")
+    crate::common::test_dir("hostile", test)
 }
 
 /// The names in `dir` other than `keep`.

@@ -3,10 +3,11 @@
 //! of a scene over `--memory-limit`, saying what to lower, with nothing written; and
 //! `illum bench --scene`, which times the same render stage by stage.
 
+use crate::common::illum_in as illum;
 use illum::memory::{self, Estimate};
 use illum::scene::{self, Format, Renderer, Scene};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 /// A sphere of `segments × rings` (2·segments·(rings−1) triangles), one point light.
 fn sphere_scene(renderer: &str, segments: u32, rings: u32, shadows: bool) -> String {
@@ -23,16 +24,9 @@ fn toml(text: &str) -> Result<Scene, scene::SceneError> {
     scene::parse(text, Path::new("test.toml"), Format::Toml)
 }
 
+/// A fresh, empty directory for one test.
 fn test_dir(test: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("memory").join(test);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn illum(dir: &Path, args: &[&str]) -> Output {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_illum"));
-    command.current_dir(dir).args(args).output().expect("illum runs")
+    crate::common::test_dir("memory", test)
 }
 
 fn stderr(o: &Output) -> String {

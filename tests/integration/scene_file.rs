@@ -13,10 +13,7 @@ use std::path::{Path, PathBuf};
 
 /// A fresh, empty directory for one test.
 fn test_dir(test: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("scene_file").join(test);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    crate::common::test_dir("scene_file", test)
 }
 
 fn write(path: &Path, text: &str) -> PathBuf {

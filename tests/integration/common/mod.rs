@@ -3,6 +3,23 @@
 
 use glam::Vec3;
 use illum::scene::Scene;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// A fresh, empty directory `area/test` for one test, under the target's test folder.
+pub fn test_dir(area: &str, test: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(area).join(test);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The `illum` binary run with `args` in `dir` (where relative paths and a default
+/// output name land).
+pub fn illum_in(dir: &Path, args: &[&str]) -> Output {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_illum"));
+    command.current_dir(dir).args(args).output().expect("illum runs")
+}
 
 /// The primary ray through pixel centre `(col + ½, row + ½)`, as gluPerspective defines it.
 pub fn ray(scene: &Scene, col: u32, row: u32) -> (Vec3, Vec3) {
