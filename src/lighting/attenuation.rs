@@ -21,6 +21,10 @@ impl Attenuation {
     /// No attenuation: `f(d) = 1`.
     pub const NONE: Attenuation = Attenuation { a0: 1.0, a1: 0.0, a2: 0.0, clamp: true };
 
+    /// The physical inverse square law, `f(d) = 1/d²` with no `min(1, ·)`: an area
+    /// light's samples ([`super::area`]), whose intensity is radiance times area.
+    pub const INVERSE_SQUARE: Attenuation = Attenuation { a0: 0.0, a1: 0.0, a2: 1.0, clamp: false };
+
     /// The denominator `a0 + a1 d + a2 d²`, increasing in `d ≥ 0`.
     #[inline(always)]
     pub fn denominator<T: Real>(&self, d: T) -> T {

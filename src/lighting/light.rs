@@ -1,6 +1,8 @@
 //! Light sources: point, directional and Warn spotlights, each with its intensity `I_l`
-//! and whether (and how) it casts shadows.
+//! and whether (and how) it casts shadows. An area light ([`super::area`]) enters the
+//! model as `n²` of these, its samples.
 
+use super::area::AreaSample;
 use super::attenuation::Attenuation;
 use super::real::{Real, Vector};
 use super::spot::WarnSpot;
@@ -18,6 +20,9 @@ pub struct Light {
     /// Whether it casts shadows, and the shadow map's settings. Both renderers read it:
     /// the rasterizer builds a map for it, the ray tracer sends shadow rays toward it.
     pub shadow: ShadowSettings,
+    /// The area light's cell this light samples, if it is one of an area light's `n²`
+    /// point lights ([`super::area::AreaLight::lights`]); `None` for a light of its own.
+    pub area: Option<AreaSample>,
 }
 
 /// The kind of a light source and its geometry.
@@ -139,7 +144,7 @@ impl Light {
     }
 
     fn new(source: Source, intensity: Rgb) -> Self {
-        Light { source, intensity, shadow: ShadowSettings::default() }
+        Light { source, intensity, shadow: ShadowSettings::default(), area: None }
     }
 
     /// The same light with these shadow settings.

@@ -12,6 +12,7 @@
 //! | [`fresnel`] | Phong model: `w(θ)` | Fresnel reflectance of dielectrics and conductors |
 //! | [`spot`] | Warn model | `I_l cos^p γ`, cone, flaps |
 //! | [`light`] | Light sources | point, directional, spot |
+//! | [`area`] | Light sources: distributed | `∫ L cos θ_l cos θ_s / d² dA` by `n²` stratified point lights |
 //! | [`colour`] | Colour consideration | per-channel `k`, or scalar `k` with `S_d`, `S_s` |
 //! | [`model`] | Multiple light sources | `I = k_a I_a + Σ f(d_i) I_li [k_d (N·L_i) + k_s (N·H_i)^n_s]` |
 //! | [`tabled`] | (the same, per pixel) | the model with its powers read from tables |
@@ -21,6 +22,7 @@
 //! through [`Surface::sum`].
 
 pub mod ambient;
+pub mod area;
 pub mod attenuation;
 pub mod colour;
 pub mod diffuse;

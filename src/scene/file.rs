@@ -182,6 +182,7 @@ pub(crate) enum LightKind {
     Point,
     Directional,
     Spot,
+    Area,
 }
 
 /// One `[[lights]]` entry; which keys a kind allows is checked in `lights`.
@@ -203,6 +204,10 @@ pub(crate) struct LightFile {
     pub exponent: Option<f32>,
     pub cone: Option<f32>,
     pub flaps: Option<FlapsFile>,
+    #[serde(default, deserialize_with = "exactly")]
+    pub size: Option<[f32; 2]>,
+    pub radius: Option<f32>,
+    pub samples: Option<u32>,
     pub shadows: Option<bool>,
     pub shadow_map_size: Option<u32>,
     pub shadow_bias: Option<f32>,

@@ -130,6 +130,10 @@ fn light_spectra(ctx: &Ctx, file: &SceneFile, sampling: &Sampling) -> Checked<Sp
     let mut lights = Vec::with_capacity(file.lights.len());
     for (i, f) in file.lights.iter().enumerate() {
         let path = root.key("lights").index(i);
+        if f.kind == super::file::LightKind::Area {
+            let why = "area lights are not available in spectral scenes (yet)";
+            return Err(ctx.error(&path.key("type"), why));
+        }
         let why = "give the colour as `spectrum`";
         let i_l = grey(ctx, &path.key("intensity"), f.intensity, 1.0, why)?;
         lights.push(light(&path.key("spectrum"), &f.spectrum, i_l)?);

@@ -55,9 +55,10 @@ fn terms(scene: &Scene, inspector: &Inspector, probe: &Probe) -> Value {
     })
 }
 
-/// One light's factors.
+/// One light's factors (an area light's sample is a spot of `p = 1`, typed "area").
 fn light_json(index: usize, light: &Light, l: &LightProbe) -> Value {
     let kind = match light.source {
+        _ if light.area.is_some() => "area",
         Source::Point { .. } => "point",
         Source::Directional { .. } => "directional",
         Source::Spot { .. } => "spot",

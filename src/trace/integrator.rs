@@ -53,7 +53,7 @@ use super::ray::Ray;
 use super::refract;
 use super::sampling::{stratified, Pcg32};
 use super::world::{Interface, World};
-use crate::lighting::{fresnel, specular, Material, Rgb, Surface};
+use crate::lighting::{fresnel, specular, Light, Material, Rgb, Surface};
 use crate::scene::{Scene, TraceSettings};
 use crate::spectral::SpectralError;
 use glam::Vec3;
@@ -115,6 +115,8 @@ pub struct Tracer<'s> {
     /// `B`, what one surface can show at most ([`local_bound`]): adaptive depth control
     /// weighs a ray by it.
     bound: f32,
+    /// Whether some light is an area light's sample (then jittered per shading point).
+    area: bool,
 }
 
 impl<'s> Tracer<'s> {
@@ -138,7 +140,8 @@ impl<'s> Tracer<'s> {
         let surfaces =
             (0..scene.materials.len()).map(|m| scene.surface(m)).collect::<Result<_, _>>()?;
         let bound = local_bound(scene);
-        Ok(Tracer { scene, world, surfaces, shadow_pass, settings: scene.trace, bound })
+        let area = scene.illumination.lights.iter().any(|l| l.area.is_some());
+        Ok(Tracer { scene, world, surfaces, shadow_pass, settings: scene.trace, bound, area })
     }
 
     /// `n` of the `n × n` samples per pixel.
@@ -199,22 +202,36 @@ impl<'s> Tracer<'s> {
 
     /// The local model at the hit with shadow rays as the visibility, for the lights whose
     /// shadows are on ([`crate::lighting::ShadowSettings::enabled`], as in the rasterizer).
-    fn local(&self, s: &Interface, v: Vec3, ctx: &Ctx) -> Rgb {
+    /// An area light's samples are first jittered within their cells, so that each
+    /// shading point takes its own stratified sample of the light ([`crate::lighting::area`]).
+    fn local(&self, s: &Interface, v: Vec3, ctx: &mut Ctx) -> Rgb {
+        let surface = &self.surfaces[s.material];
+        if !self.area {
+            return self.local_with(surface, s, v, ctx);
+        }
+        let mut jitter = |l: &Light| match l.area {
+            Some(_) => l.jittered(ctx.rng.next_f32(), ctx.rng.next_f32()),
+            None => l.clone(),
+        };
+        let lights: Vec<Light> = surface.lights.iter().map(&mut jitter).collect();
+        self.local_with(&Surface { lights: &lights, ..surface.clone() }, s, v, ctx)
+    }
+
+    /// [`Tracer::local`] with the lights of `surface` where they are.
+    fn local_with(&self, surface: &Surface, s: &Interface, v: Vec3, ctx: &Ctx) -> Rgb {
         let receives = self.scene.objects[s.object].receive_shadows;
-        let lights = &self.scene.illumination.lights;
-        let casts = |i: usize| lights[i].shadow.enabled;
-        self.surfaces[s.material].eval_with(s.p, s.n, v, |i, _| {
-            if receives && casts(i) {
-                self.visibility(i, s.p_shadow, s.n_g, ctx)
+        let lights = surface.lights;
+        surface.eval_with(s.p, s.n, v, |i, _| {
+            if receives && lights[i].shadow.enabled {
+                self.visibility(&lights[i], s.p_shadow, s.n_g, ctx)
             } else {
                 1.0
             }
         })
     }
 
-    /// The fraction of light `i` reaching `p` (geometric normal `n_g`) along a shadow ray.
-    fn visibility(&self, i: usize, p: Vec3, n_g: Vec3, ctx: &Ctx) -> f32 {
-        let light = &self.scene.illumination.lights[i];
+    /// The fraction of `light` reaching `p` (geometric normal `n_g`) along a shadow ray.
+    fn visibility(&self, light: &Light, p: Vec3, n_g: Vec3, ctx: &Ctx) -> f32 {
         let Some(inc) = light.incident(p) else { return 0.0 };
         let side = if inc.l.dot(n_g) >= 0.0 { n_g } else { -n_g };
         let origin = super::ray::offset_origin(p, side);

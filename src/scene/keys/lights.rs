@@ -1,11 +1,15 @@
-//! `[[lights]]`: point, directional and Warn spot lights, with their shadow settings.
+//! `[[lights]]`: point, directional, Warn spot and area lights, with their shadow settings.
 
-use super::{choice, int, real, Key, Kind, Value, COLOUR, NON_NEGATIVE, VEC3};
+use super::{choice, int, real, Key, Kind, Value, COLOUR, NON_NEGATIVE, POSITIVE, VEC3};
+use crate::lighting::area::AreaLight;
 use crate::lighting::ShadowSettings;
 
-const POSITIONED: &[&str] = &["point", "spot"];
-const AIMED: &[&str] = &["directional", "spot"];
+const POSITIONED: &[&str] = &["point", "spot", "area"];
+const ATTENUATED: &[&str] = &["point", "spot"];
+const AIMED: &[&str] = &["directional", "spot", "area"];
+const FACING: &[&str] = &["spot", "area"];
 const SPOT: &[&str] = &["spot"];
+const AREA: &[&str] = &["area"];
 
 /// The code's own shadow defaults.
 const SHADOW: ShadowSettings = ShadowSettings::DEFAULT;
@@ -16,22 +20,32 @@ const fn light(name: &'static str, kind: Kind, default: Value, doc: &'static str
 
 /// `[[lights]]`.
 pub(super) const LIGHTS: &[Key] = &[
-    light("type", choice(&["point", "directional", "spot"]), Value::Required, "the kind of source"),
-    light("position", VEC3, Value::Required, "where the light is")
+    light(
+        "type",
+        choice(&["point", "directional", "spot", "area"]),
+        Value::Required,
+        "the kind of source",
+    ),
+    light("position", VEC3, Value::Required, "where the light is (an area light's centre)")
         .unit("world")
         .applies(POSITIONED),
     light(
         "direction",
         VEC3,
         Value::Required,
-        "directional: the way the light travels; spot: the axis (or give target)",
+        "directional: the way the light travels; spot: the axis; area: the normal, the way it faces (or give target)",
     )
     .unit("direction")
     .applies(AIMED),
-    light("target", VEC3, Value::Absent, "instead of direction: the spot axis points to it")
+    light("target", VEC3, Value::Absent, "instead of direction: the axis points to it")
         .unit("world")
-        .applies(SPOT),
-    light("intensity", COLOUR, Value::Number(1.0), "the source intensity (a spot's, on its axis)")
+        .applies(FACING),
+    light(
+        "intensity",
+        COLOUR,
+        Value::Number(1.0),
+        "the source intensity (a spot's, on its axis; an area light's total power Φ)",
+    )
         .symbol("I_l")
         .unit("intensity"),
     light(
@@ -42,7 +56,7 @@ pub(super) const LIGHTS: &[Key] = &[
         "f(d) = min(1, 1/(a₀ + a₁ d + a₂ d²)), d the distance to the light",
     )
     .symbol("a₀ a₁ a₂")
-    .applies(POSITIONED),
+    .applies(ATTENUATED),
     light(
         "attenuation_clamp",
         Kind::Bool,
@@ -50,7 +64,7 @@ pub(super) const LIGHTS: &[Key] = &[
         "false drops the min(1, ·) (OpenGL's form)",
     )
     .symbol("min(1, ·)")
-    .applies(POSITIONED),
+    .applies(ATTENUATED),
     light(
         "exponent",
         NON_NEGATIVE,
@@ -76,6 +90,26 @@ pub(super) const LIGHTS: &[Key] = &[
     )
     .unit("world")
     .applies(SPOT),
+    light(
+        "size",
+        // Each > 0, which a vector's bounds cannot say; the validator checks it.
+        Kind::Vector { len: 2, min: None, max: None },
+        Value::Required,
+        "a rectangle's [width, height] along the light's frame x and y (or give radius)",
+    )
+    .unit("world")
+    .applies(AREA),
+    light("radius", POSITIVE, Value::Required, "a disc's radius (instead of size)")
+        .unit("world")
+        .applies(AREA),
+    light(
+        "samples",
+        int(AreaLight::SAMPLES),
+        Value::Number(4.0),
+        "n: the light is sampled by n × n stratified points, each a point light with its own shadow",
+    )
+    .symbol("n")
+    .applies(AREA),
     light("shadows", Kind::Bool, Value::Bool(SHADOW.enabled), "whether the light casts shadows"),
     light(
         "shadow_map_size",
