@@ -2,9 +2,9 @@
 # Regenerates the README gallery (docs/images/gallery/) from the shipped scenes with the
 # release binary: the ray tracer's scenes, the same transparent scene in both renderers,
 # the Mach-band scene under Gouraud and Phong with its scanline profile, the shadow scene
-# in both renderers, two sweeps (n_s, k_d), docs/images/display-photo-halftone.png and the
-# grazing highlight without and with w(θ). Takes a few minutes on two cores (frosted glass
-# is the slow one).
+# and the area-light scene in both renderers, two sweeps (n_s, k_d),
+# docs/images/display-photo-halftone.png and the grazing highlight without and with w(θ).
+# Takes a few minutes on two cores (frosted glass is the slow one).
 #   scripts/gallery.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -39,6 +39,12 @@ if [ -f scenes/shadows.toml ]; then
   "$illum" render scenes/shadows.toml --size 480x360 --renderer raytrace --samples 2 \
     -o "$out/shadows-raytrace.png"
 fi
+
+# An area light: its samples' shadow maps in the rasterizer, jittered shadow rays in the
+# ray tracer; the same umbra and penumbra.
+"$illum" render scenes/area-light.toml --renderer raster -o "$out/area-light-raster.png"
+"$illum" render scenes/area-light.toml --renderer raytrace --samples 2 \
+  -o "$out/area-light-raytrace.png"
 
 # Varying n_s and k_d on the default scene (illum sweep: one render per value, labelled);
 # the single renders go to a scratch directory, the contact sheets to the gallery.

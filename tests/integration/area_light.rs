@@ -202,7 +202,10 @@ fn bad_area_light_keys_are_errors_naming_the_key() {
         ("direction = [0, -1, 0]\nsize = [1, 1]\nradius = 1\n", "lights[0].radius"),
         ("direction = [0, -1, 0]\nsize = [1, 1]\nsamples = 0\n", "lights[0].samples"),
         ("direction = [0, -1, 0]\nsize = [1, 1]\nsamples = 9\n", "lights[0].samples"),
-        ("direction = [0, -1, 0]\nsize = [1, 1]\nattenuation = [1, 0, 0]\n", "lights[0].attenuation"),
+        (
+            "direction = [0, -1, 0]\nsize = [1, 1]\nattenuation = [1, 0, 0]\n",
+            "lights[0].attenuation",
+        ),
         ("direction = [0, -1, 0]\nsize = [1, 1]\nexponent = 2\n", "lights[0].exponent"),
     ];
     for (keys, named) in cases {

@@ -183,3 +183,17 @@ fn attenuation_scene_clamp_acts_on_the_surfaces_near_the_left_light() {
     assert!((f(light.y) - 1.64).abs() < 0.005, "floor below the light");
     assert!((d_star - 3f32.sqrt()).abs() < 1e-4, "d* = {d_star}");
 }
+
+#[test]
+fn area_light_scene_renders_alike_in_both_renderers() {
+    let (scene, rastered) = draw_named("area-light.toml", Renderer::Raster);
+    assert_not_blank("area-light rastered", &scene, &rastered, 0.6);
+    let traced = draw(&scene, Renderer::Raytrace);
+    assert_not_blank("area-light traced", &scene, &traced, 0.6);
+    // The same lights and model: the mean difference is the tracer's noise and the
+    // rasterizer's steps in the penumbra (measured 0.005 at 64 × 48).
+    let mean = traced.iter().zip(&rastered).map(|(t, r)| t.distance(*r)).sum::<f32>()
+        / traced.len() as f32;
+    eprintln!("area-light: mean difference {mean:.4}");
+    assert!(mean < 0.02, "area-light: mean difference {mean:.4} between the renderers");
+}

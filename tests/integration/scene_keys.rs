@@ -452,6 +452,8 @@ fn sample(key: &Key) -> String {
         ("lights", "target") => "[0, 0, 0]",
         ("lights", "cone") => "30",
         ("lights", "flaps") => "{ x = [-1, 1] }",
+        ("lights", "size") => "[2, 0.5]",
+        ("lights", "radius") => "0.5",
         ("materials", "ka") => "0.5",
         ("materials", "illum") => "1",
         ("objects", "name") => "\"n\"",
@@ -503,6 +505,10 @@ fn scene(key: &Key, on: Option<&str>, value: Option<&str>) -> String {
             }
             if ty != "point" && name != "direction" && name != "target" {
                 s += "direction = [0, -1, 0]\n";
+            }
+            // An area light needs its shape: a rectangle, unless the key is its size or radius.
+            if ty == "area" && name != "size" && name != "radius" {
+                s += "size = [1, 1]\n";
             }
             s + &set
         }

@@ -53,6 +53,7 @@ const SUBGROUPS = {
     ['Source', ['type', 'position', 'direction', 'target', 'intensity', 'spectrum']],
     ['Attenuation f(d)', ['attenuation', 'attenuation_clamp']],
     ['Warn spotlight', ['exponent', 'cone', 'flaps']],
+    ['Area light', ['size', 'radius', 'samples']],
     ['Shadows', ['shadows', 'shadow_map_size', 'shadow_bias', 'shadow_slope_bias', 'pcf']],
   ],
   materials: [
@@ -78,6 +79,7 @@ const LIGHT_TEMPLATES = {
   point: { type: 'point', position: [2, 4, 3], intensity: 0.8 },
   directional: { type: 'directional', direction: [-1, -1, -1], intensity: 0.5 },
   spot: { type: 'spot', position: [0, 5, 2], target: [0, 0, 0], intensity: 1, exponent: 10, cone: 30 },
+  area: { type: 'area', position: [0, 4, 0], direction: [0, -1, 0], size: [1, 1], intensity: 30, samples: 4 },
 };
 const FILL = { gamma: 2.2, levels: 8, i0: 0.01 };
 // Structured editors for tables the schema gives no fields for.
@@ -229,6 +231,8 @@ function choiceChanged(path) {
     if (dirKey && visible(dirKey, path) && t.direction === undefined && t.target === undefined) {
       t.direction = clone(tpl.direction || [0, -1, 0]);
     }
+    // An area light is a rectangle or a disc: `size` unless it has a `radius`.
+    if (t.type === 'area' && t.size === undefined && t.radius === undefined) t.size = clone(tpl.size);
   }
   for (const k of keysOf(section)) {
     if (k.applies && visible(k, path) && !(k.name in t) && (k.example !== undefined || FILL[k.name] !== undefined) && k.default === null) {
