@@ -43,7 +43,8 @@ fn light(ctx: &Ctx, path: &KeyPath, f: &LightFile) -> Checked<Light> {
             let position = position(ctx, path, f)?;
             Light::point(position, intensity, attenuation(ctx, path, f)?)
         }
-        LightKind::Spot | LightKind::Area => spot(ctx, path, f, intensity)?, // area: see `lights`
+        // An area light never comes here: `lights` expands it into its samples.
+        LightKind::Spot | LightKind::Area => spot(ctx, path, f, intensity)?,
     })
 }
 
