@@ -15,6 +15,9 @@ pub struct Limits {
     pub max_output_pixels: u64,
     /// The most `[[lights]]`.
     pub max_lights: usize,
+    /// The most lights once each area light counts as its `samples²` point lights (each
+    /// with its own shadow map, all evaluated at every pixel).
+    pub max_light_samples: usize,
     /// The most `[[objects]]` entries.
     pub max_objects: usize,
     /// The most triangles over all objects.
@@ -37,6 +40,7 @@ impl Default for Limits {
             max_pixels: 2048 * 2048,
             max_output_pixels: 4096 * 4096,
             max_lights: 16,
+            max_light_samples: 64,
             max_objects: 64,
             max_triangles: 4_000_000,
             max_samples: 4,
@@ -69,7 +73,13 @@ impl Limits {
         let (w, h) = (scene.image.width as u64, scene.image.height as u64);
         let t = &scene.trace;
         let map = scene.illumination.lights.iter().map(|l| l.shadow.map_size).max();
-        let checks: [(&str, u64, u64); 6] = [
+        let samples = scene.illumination.lights.len() as u64;
+        let checks: [(&str, u64, u64); 7] = [
+            (
+                "lights, each area light counted by its samples²",
+                samples,
+                self.max_light_samples as u64,
+            ),
             ("image: width × height", w * h, self.max_pixels),
             (
                 "image and display.pattern: output pixels",

@@ -365,3 +365,22 @@ fn a_display_change_renders_nothing_again() {
     assert_eq!(post(&server, "/api/render", &render_request(&doc, view)).status, 200);
     assert_eq!(server.app.cache.counts().frames_built, first.frames_built + 1);
 }
+
+/// An area light counts as its samples² point lights, each with a shadow map: over the
+/// explorer's limit of 64 the request is refused naming the limit.
+#[test]
+fn area_light_samples_count_against_the_explorers_light_limit() {
+    let server = start();
+    let mut doc = small_default(&server);
+    let area = |samples: u32| {
+        json!({"type": "area", "position": [0, 3, 0], "direction": [0, -1, 0],
+               "size": [1, 1], "samples": samples})
+    };
+    doc["scene"]["lights"] = json!([area(8)]);
+    let ok = post(&server, "/api/render", &render_request(&doc, json!({"kind": "image"})));
+    assert_eq!(ok.status, 200, "{}", ok.text());
+    doc["scene"]["lights"] = json!([area(8), area(1)]);
+    let over = post(&server, "/api/render", &render_request(&doc, json!({"kind": "image"})));
+    assert_eq!(over.status, 400);
+    assert!(over.text().contains("65 is more than the explorer's limit of 64"), "{}", over.text());
+}
