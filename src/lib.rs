@@ -18,6 +18,7 @@
 //! | 5 | [`shadow`], [`trace`] | shadow maps; the ray tracer |
 //! | 6 | [`shade`] | the surface-rendering methods on the rasterizer |
 //! | 7 | [`bench`](mod@bench), [`memory`] | benchmark workloads; a render's memory, estimated before it starts |
+//! | 7 | [`figures`] | every figure of the lecture: plots, diagrams, renders |
 //! | 8 | [`serve`] | the explorer: the HTTP server of `illum serve` |
 
 // The only unsafe code is the x86 SIMD intrinsics, in `simd` (allowed there alone).
@@ -25,6 +26,7 @@
 
 pub mod bench;
 pub mod display;
+pub mod figures;
 pub mod input;
 pub mod lighting;
 pub mod memory;

@@ -29,6 +29,8 @@ enum Command {
     Levels(cli::levels::LevelsArgs),
     /// Plot the lecture's curves (cos^n_s φ, w(θ), f(d), Warn's spot, levels, a scanline).
     Plot(cli::plot::PlotArgs),
+    /// Write every figure of the lecture (plots, diagrams, renders) into a folder.
+    Figures(cli::figures::FiguresArgs),
     /// Time every shading method on the benchmark workloads.
     Bench(cli::bench::BenchArgs),
     /// The explorer: every parameter of a scene live in a browser, with a pixel inspector.
@@ -46,6 +48,7 @@ fn main() {
         Command::Display(a) => cli::display::run(a),
         Command::Levels(a) => cli::levels::run(a),
         Command::Plot(a) => cli::plot::run(a),
+        Command::Figures(a) => cli::figures::run(a),
         Command::Bench(a) => cli::bench::run(a),
         Command::Serve(a) => cli::serve::run(a),
     };

@@ -109,22 +109,4 @@ fn cell(scene: &Scene, method: Shading) -> Result<Image8> {
     Ok(to_rgb(image))
 }
 
-/// `image` as RGB: a grey image's value in all three channels.
-pub fn to_rgb(image: Image8) -> Image8 {
-    match image.channels {
-        1 => {
-            Image8 { channels: 3, data: image.data.iter().flat_map(|&g| [g; 3]).collect(), ..image }
-        }
-        _ => image,
-    }
-}
-
-/// Copies `src` into `dst` with its top-left corner at `(x0, y0)`.
-pub fn blit(dst: &mut Image8, src: &Image8, x0: u32, y0: u32) {
-    let row_bytes = (src.width * 3) as usize;
-    for r in 0..src.height {
-        let s = (r * src.width * 3) as usize;
-        let d = (((y0 + r) * dst.width + x0) * 3) as usize;
-        dst.data[d..d + row_bytes].copy_from_slice(&src.data[s..s + row_bytes]);
-    }
-}
+pub use illum::output::{blit, to_rgb};

@@ -4,6 +4,7 @@ pub mod bench;
 pub mod bench_scene;
 pub mod compare;
 pub mod display;
+pub mod figures;
 pub mod levels;
 pub mod memory;
 pub mod plot;

@@ -33,6 +33,27 @@ impl Image8 {
     }
 }
 
+/// `image` as RGB: a grey image's value in all three channels.
+pub fn to_rgb(image: Image8) -> Image8 {
+    match image.channels {
+        1 => {
+            Image8 { channels: 3, data: image.data.iter().flat_map(|&g| [g; 3]).collect(), ..image }
+        }
+        _ => image,
+    }
+}
+
+/// Copies the RGB image `src` into the RGB image `dst` with its top-left corner at
+/// `(x0, y0)`; it must fit.
+pub fn blit(dst: &mut Image8, src: &Image8, x0: u32, y0: u32) {
+    let row_bytes = (src.width * 3) as usize;
+    for r in 0..src.height {
+        let s = (r * src.width * 3) as usize;
+        let d = (((y0 + r) * dst.width + x0) * 3) as usize;
+        dst.data[d..d + row_bytes].copy_from_slice(&src.data[s..s + row_bytes]);
+    }
+}
+
 /// `round(clamp(i, 0, 1) · 255)`; NaN maps to 0.
 #[inline]
 pub fn quantize(i: f32) -> u8 {
@@ -160,7 +181,8 @@ fn temp_path(path: &Path) -> PathBuf {
     path.with_file_name(format!(".illum-{}-{n}.tmp", std::process::id()))
 }
 
-fn write_png(w: &mut dyn Write, image: &Image8) -> Result<()> {
+/// Encodes `image` as PNG into `w`.
+pub fn write_png(w: &mut dyn Write, image: &Image8) -> Result<()> {
     let mut encoder = png::Encoder::new(w, image.width, image.height);
     encoder.set_color(if image.channels == 1 {
         png::ColorType::Grayscale

@@ -38,7 +38,7 @@ pub fn svg(fig: &Figure, size: (u32, u32)) -> anyhow::Result<Vec<u8>> {
 }
 
 /// The mean of each `s × s` block of an RGB image `s` times the size `(w, h)`.
-fn downsample(big: &[u8], (w, h): (u32, u32), s: u32) -> Vec<u8> {
+pub(crate) fn downsample(big: &[u8], (w, h): (u32, u32), s: u32) -> Vec<u8> {
     let (w, h, s) = (w as usize, h as usize, s as usize);
     let mut out = Vec::with_capacity(w * h * 3);
     for y in 0..h {
@@ -54,7 +54,8 @@ fn downsample(big: &[u8], (w, h): (u32, u32), s: u32) -> Vec<u8> {
     out
 }
 
-fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> anyhow::Result<Vec<u8>> {
+/// The PNG file of an RGB image.
+pub(crate) fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> anyhow::Result<Vec<u8>> {
     let mut out = Vec::new();
     let mut encoder = png::Encoder::new(&mut out, w, h);
     encoder.set_color(png::ColorType::Rgb);

@@ -23,6 +23,7 @@ pub mod scanline;
 pub mod spot;
 
 pub use draw::clip_runs;
+pub(crate) use draw::{downsample, encode_png, SUPERSAMPLE};
 
 use anyhow::bail;
 use std::path::Path;

@@ -21,7 +21,8 @@ pub enum Channel {
 }
 
 impl Channel {
-    fn of(self, rgb: [f64; 3]) -> f64 {
+    /// This intensity of a pixel's stored values `rgb` (each 0–1).
+    pub fn of(self, rgb: [f64; 3]) -> f64 {
         match self {
             Channel::Luma => 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2],
             Channel::R => rgb[0],

@@ -81,7 +81,7 @@ impl<'a> ScreenPolygons<'a> {
 
 /// Where scan line `y` crosses the edge from `a` (at `pa`) to `b` (at `pb`), the edge's
 /// lower end included and its upper end not, so a vertex is met once.
-fn crossing(a: u32, b: u32, pa: Vec2, pb: Vec2, y: f32) -> Option<Crossing> {
+pub fn crossing(a: u32, b: u32, pa: Vec2, pb: Vec2, y: f32) -> Option<Crossing> {
     let (lo, hi) = if pa.y <= pb.y { (pa.y, pb.y) } else { (pb.y, pa.y) };
     if !(lo <= y && y < hi) {
         return None;

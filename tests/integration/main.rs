@@ -9,6 +9,7 @@ mod common;
 mod display;
 mod display_units;
 mod fast_surface;
+mod figures;
 mod fresnel_highlight;
 mod gallery_scenes;
 mod golden;
