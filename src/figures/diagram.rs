@@ -107,7 +107,7 @@ pub struct Diagram {
 }
 
 impl Diagram {
-    /// The head of the arrow labelled `label`, if there is one (for tests).
+    /// The tail and head of the first arrow whose label starts with `label` (for tests).
     pub fn arrow(&self, label: &str) -> Option<(Point, Point)> {
         self.shapes.iter().find_map(|s| match s {
             Shape::Arrow { from, to, label: l, .. } if l.starts_with(label) => Some((*from, *to)),

@@ -49,24 +49,96 @@ pub struct Entry {
 
 /// Every figure, in the lecture's order.
 pub const ENTRIES: [Entry; 18] = [
-    Entry { name: "vectors", section: "Specular Reflection; Phong Model (contd...)", caption: "L (to the light source), N (the unit surface normal), R (the direction of specular reflection, R = (2N·L)N − L), V (to the viewer) and the halfway vector H = (L + V)/|L + V|; V coplanar with L and R, so α = φ/2." },
-    Entry { name: "specular-highlights", section: "Phong Model", caption: "The intensity of specular reflection is proportional to cos^n_s φ: the same sphere for several specular reflection parameters n_s; the larger n_s, the smaller and sharper the highlight." },
-    Entry { name: "cos-power", section: "Plot For cos^n_s φ and Specular Reflection Coefficient For Various Materials", caption: "cos^n_s φ against φ for several n_s." },
-    Entry { name: "fresnel", section: "Plot For cos^n_s φ and Specular Reflection Coefficient For Various Materials", caption: "The specular-reflection coefficient w(θ) against the angle of incidence θ for dielectrics and metals; at θ = 90°, w(θ) = 1." },
-    Entry { name: "attenuation", section: "Intensity Attenuation", caption: "f(d) = min(1, 1/(a_0 + a_1 d + a_2 d²)) against the 1/d² attenuation: the inverse quadratic limited to 1." },
-    Entry { name: "warn-curves", section: "Warn Model", caption: "Warn's spotlight: the intensity in direction γ from the light's axis, I_l cos^p γ for several exponents p, cut off at the cone δ." },
-    Entry { name: "warn-floor", section: "Warn Model", caption: "Studio lighting effects simulated by Warn's model on a lit floor: left, the exponent p alone; middle, a cone δ; right, flaps (barn doors)." },
-    Entry { name: "snell", section: "Transparency (contd...)", caption: "Snell's law, sin θ_r = (η_i/η_r) sin θ_i, and the unit vector along the transmitted light path T = ((η_i/η_r) cos θ_i − cos θ_r) N − (η_i/η_r) L (the slide prints sin θ_i in the coefficient of N; cos θ_i is what makes T a unit vector obeying Snell's law)." },
-    Entry { name: "transparency", section: "Transparency (contd...)", caption: "I = (1 − k_t) I_refl + k_t I_trans for several transparency coefficients k_t; (1 − k_t) is the opacity factor." },
-    Entry { name: "shadows", section: "Shadow", caption: "Shadows by the hidden-surface method with the light source at the view position (a shadow map per light), against the same scene without them." },
-    Entry { name: "levels", section: "Displaying Light Intensities", caption: "The intensity levels of a monitor spaced so that the ratio of successive intensities is constant: I_k = I_0^((n−k)/n)." },
-    Entry { name: "halftone-patterns", section: "Displaying Light Intensities", caption: "For a bilevel system, intensities are converted into halftone patterns: every level of the 2 × 2 and 3 × 3 cells." },
-    Entry { name: "dithered-ramp", section: "Displaying Light Intensities", caption: "An intensity ramp on 256 levels and on a bilevel display: ordered dither, error diffusion and 3 × 3 halftone cells." },
-    Entry { name: "methods", section: "Polygon Rendering Methods", caption: "Constant intensity, Gouraud, Phong and fast Phong shading of the same scene, side by side." },
-    Entry { name: "gouraud-scanline", section: "Gouraud Shading (contd...)", caption: "Intensity interpolation: along the polygon edges at the edge points 4 and 5 from the vertices 1, 2 and 3, then along the scan line at p." },
-    Entry { name: "mach-bands", section: "Gouraud Shading", caption: "Mach bands: bright and dark intensity streaks caused by the linear interpolation of intensities (Gouraud), gone under Phong shading." },
-    Entry { name: "mach-profile", section: "Gouraud Shading", caption: "The intensity along the marked scan line of the Mach-band images and its derivative: Gouraud's slope jumps at every polygon edge, Phong's does not." },
-    Entry { name: "phong-normals", section: "Phong Shading", caption: "Linearly interpolate the vertex normals over the surface of the polygon: along an edge, N = (y − y_2)/(y_1 − y_2) N_1 + (y_1 − y)/(y_1 − y_2) N_2, then along the scan line." },
+    Entry {
+        name: "vectors",
+        section: "Specular Reflection; Phong Model (contd...)",
+        caption: "L (to the light source), N (the unit surface normal), R (the direction of specular reflection, R = (2N·L)N − L), V (to the viewer) and the halfway vector H = (L + V)/|L + V|; V coplanar with L and R, so α = φ/2.",
+    },
+    Entry {
+        name: "specular-highlights",
+        section: "Phong Model",
+        caption: "The intensity of specular reflection is proportional to cos^n_s φ: the same sphere for several specular reflection parameters n_s; the larger n_s, the smaller and sharper the highlight.",
+    },
+    Entry {
+        name: "cos-power",
+        section: "Plot For cos^n_s φ and Specular Reflection Coefficient For Various Materials",
+        caption: "cos^n_s φ against φ for several n_s.",
+    },
+    Entry {
+        name: "fresnel",
+        section: "Plot For cos^n_s φ and Specular Reflection Coefficient For Various Materials",
+        caption: "The specular-reflection coefficient w(θ) against the angle of incidence θ for dielectrics and metals; at θ = 90°, w(θ) = 1.",
+    },
+    Entry {
+        name: "attenuation",
+        section: "Intensity Attenuation",
+        caption: "f(d) = min(1, 1/(a_0 + a_1 d + a_2 d²)) against the 1/d² attenuation: the inverse quadratic limited to 1.",
+    },
+    Entry {
+        name: "warn-curves",
+        section: "Warn Model",
+        caption: "Warn's spotlight: the intensity in direction γ from the light's axis, I_l cos^p γ for several exponents p, cut off at the cone δ.",
+    },
+    Entry {
+        name: "warn-floor",
+        section: "Warn Model",
+        caption: "Studio lighting effects simulated by Warn's model on a lit floor: left, the exponent p alone; middle, a cone δ; right, flaps (barn doors).",
+    },
+    Entry {
+        name: "snell",
+        section: "Transparency (contd...)",
+        caption: "Snell's law, sin θ_r = (η_i/η_r) sin θ_i, and the unit vector along the transmitted light path T = ((η_i/η_r) cos θ_i − cos θ_r) N − (η_i/η_r) L (the slide prints sin θ_i in the coefficient of N; cos θ_i is what makes T a unit vector obeying Snell's law).",
+    },
+    Entry {
+        name: "transparency",
+        section: "Transparency (contd...)",
+        caption: "I = (1 − k_t) I_refl + k_t I_trans for several transparency coefficients k_t; (1 − k_t) is the opacity factor.",
+    },
+    Entry {
+        name: "shadows",
+        section: "Shadow",
+        caption: "Shadows by the hidden-surface method with the light source at the view position (a shadow map per light), against the same scene without them.",
+    },
+    Entry {
+        name: "levels",
+        section: "Displaying Light Intensities",
+        caption: "The intensity levels of a monitor spaced so that the ratio of successive intensities is constant: I_k = I_0^((n−k)/n).",
+    },
+    Entry {
+        name: "halftone-patterns",
+        section: "Displaying Light Intensities",
+        caption: "For a bilevel system, intensities are converted into halftone patterns: every level of the 2 × 2 and 3 × 3 cells.",
+    },
+    Entry {
+        name: "dithered-ramp",
+        section: "Displaying Light Intensities",
+        caption: "An intensity ramp on 256 levels and on a bilevel display: ordered dither, error diffusion and 3 × 3 halftone cells.",
+    },
+    Entry {
+        name: "methods",
+        section: "Polygon Rendering Methods",
+        caption: "Constant intensity, Gouraud, Phong and fast Phong shading of the same scene, side by side.",
+    },
+    Entry {
+        name: "gouraud-scanline",
+        section: "Gouraud Shading (contd...)",
+        caption: "Intensity interpolation: along the polygon edges at the edge points 4 and 5 from the vertices 1, 2 and 3, then along the scan line at p.",
+    },
+    Entry {
+        name: "mach-bands",
+        section: "Gouraud Shading",
+        caption: "Mach bands: bright and dark intensity streaks caused by the linear interpolation of intensities (Gouraud), gone under Phong shading.",
+    },
+    Entry {
+        name: "mach-profile",
+        section: "Gouraud Shading",
+        caption: "The intensity along the marked scan line of the Mach-band images and its derivative: Gouraud's slope jumps at every polygon edge, Phong's does not.",
+    },
+    Entry {
+        name: "phong-normals",
+        section: "Phong Shading",
+        caption: "Linearly interpolate the vertex normals over the surface of the polygon: along an edge, N = (y − y_2)/(y_1 − y_2) N_1 + (y_1 − y)/(y_1 − y_2) N_2, then along the scan line.",
+    },
 ];
 
 /// How large the figures are: 1 for the committed set, less for quick checks.
