@@ -48,7 +48,12 @@ pub struct Entry {
 }
 
 /// Every figure, in the lecture's order.
-pub const ENTRIES: [Entry; 18] = [
+pub const ENTRIES: [Entry; 19] = [
+    Entry {
+        name: "diffuse",
+        section: "Basic Illumination Model",
+        caption: "I_diff = k_a I_a + k_d I_l (N·L): a sphere illuminated with different intensity ambient light (I_a alone), then illuminated from varying directions by a light source.",
+    },
     Entry {
         name: "vectors",
         section: "Specular Reflection; Phong Model (contd...)",
@@ -170,6 +175,7 @@ pub fn drawings(options: Options) -> anyhow::Result<Vec<Drawing>> {
     let clamped = Attenuation { clamp: true, ..attenuation::DEFAULT };
     let mach = renders::mach_images(s)?;
     Ok(vec![
+        Drawing::Image(renders::diffuse_panels(s)?),
         diagram(vectors::specular_vectors()),
         Drawing::Image(renders::specular_panels(s)?),
         plot(cos_power::cos_power_figure(&cos_power::DEFAULT_N_S))?,

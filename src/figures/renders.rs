@@ -104,6 +104,37 @@ pub fn specular_panels(scale: f32) -> anyhow::Result<Image8> {
     Ok(row("Specular highlights for several n_s (Phong model)", &panels))
 }
 
+/// The ambient levels and the light directions of the diffuse-reflection panels.
+pub const AMBIENT: [f32; 3] = [0.3, 0.6, 1.0];
+/// Directions towards which the light shines, for the diffuse-reflection panels.
+pub const DIRECTIONS: [[f32; 3]; 3] = [[1.0, -0.3, -0.5], [0.0, -0.4, -1.0], [-1.0, 0.6, -0.4]];
+
+/// `I_diff = k_a I_a + k_d I_l (N·L)` on a matte sphere: ambient light alone at several
+/// `I_a`, then a light from several directions.
+pub fn diffuse_panels(scale: f32) -> anyhow::Result<Image8> {
+    let mut panels = Vec::new();
+    let matte = |keys: &mut Vec<String>| {
+        keys.extend(size_keys((150, 150), scale));
+        keys.extend(["materials.shiny.ks=0".into(), "materials.shiny.ka=[0.15, 0.3, 0.65]".into()]);
+    };
+    for i_a in AMBIENT {
+        let mut keys = vec![format!("ambient.intensity={i_a}"), "lights[0].intensity=0".into()];
+        matte(&mut keys);
+        panels.push((format!("I_a = {i_a}"), image(&sphere(&keys)?)?));
+    }
+    for [x, y, z] in DIRECTIONS {
+        let mut keys = vec![format!("lights[0].direction=[{x}, {y}, {z}]")];
+        matte(&mut keys);
+        // L points to the light, against the direction it shines (+ 0.0: no "-0").
+        let l = [-x, -y, -z].map(|c| c + 0.0);
+        panels.push((format!("L ∝ ({}, {}, {})", l[0], l[1], l[2]), image(&sphere(&keys)?)?));
+    }
+    Ok(row(
+        "Diffuse reflection: ambient light alone, then a light from several directions",
+        &panels,
+    ))
+}
+
 /// Warn's three controls on a lit floor (`scenes/spotlight.toml`).
 pub fn warn(scale: f32) -> anyhow::Result<Image8> {
     let scene = shipped("spotlight.toml", &size_keys((640, 360), scale))?;
