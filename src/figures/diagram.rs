@@ -8,17 +8,8 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-/// Diagram colours (Okabe–Ito, as the plots use; black last).
-pub const PALETTE: [RGBColor; 8] = [
-    RGBColor(0, 114, 178),
-    RGBColor(213, 94, 0),
-    RGBColor(0, 158, 115),
-    RGBColor(204, 121, 167),
-    RGBColor(230, 159, 0),
-    RGBColor(86, 180, 233),
-    RGBColor(120, 120, 120),
-    RGBColor(0, 0, 0),
-];
+/// Diagram colours: the plots' (Okabe–Ito, black last).
+pub use crate::plot::draw::PALETTE;
 
 /// A point in the diagram's coordinates.
 pub type Point = (f64, f64);
@@ -116,21 +107,29 @@ impl Diagram {
     }
 }
 
-/// The PNG of `d` at `size`, supersampled like the plots.
-pub fn png(d: &Diagram, (w, h): (u32, u32)) -> anyhow::Result<Vec<u8>> {
+/// The PNG file of `d` at `size`.
+pub fn png(d: &Diagram, size: (u32, u32)) -> anyhow::Result<Vec<u8>> {
     font::register()?;
-    let s = plot::SUPERSAMPLE;
-    let mut big = vec![0u8; (w * s) as usize * (h * s) as usize * 3];
-    draw(BitMapBackend::with_buffer(&mut big, (w * s, h * s)).into_drawing_area(), d, s)?;
-    plot::encode_png(&plot::downsample(&big, (w, h), s), (w, h))
+    plot::draw::png(d, size)
 }
 
 /// The SVG document of `d` at `size`.
 pub fn svg(d: &Diagram, size: (u32, u32)) -> anyhow::Result<Vec<u8>> {
     font::register()?;
-    let mut svg = String::new();
-    draw(SVGBackend::with_string(&mut svg, size).into_drawing_area(), d, 1)?;
-    Ok(svg.into_bytes())
+    plot::draw::svg(d, size)
+}
+
+impl plot::draw::Drawable for Diagram {
+    fn draw_on<DB: DrawingBackend>(
+        &self,
+        root: DrawingArea<DB, Shift>,
+        s: u32,
+    ) -> anyhow::Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        draw(root, self, s)
+    }
 }
 
 /// Maps diagram coordinates to backend pixels: the view box fitted, centred, below the title.

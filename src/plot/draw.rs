@@ -10,8 +10,9 @@ use std::ops::Range;
 /// Linear supersampling factor of PNG output.
 pub const SUPERSAMPLE: u32 = 3;
 
-/// Curve colours, distinct for common colour-vision deficiencies (Okabe–Ito, black last).
-const PALETTE: [RGBColor; 8] = [
+/// Curve colours, distinct for common colour-vision deficiencies (Okabe–Ito, black last);
+/// the diagrams of `illum figures` use them too.
+pub const PALETTE: [RGBColor; 8] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
     RGBColor(0, 158, 115),
@@ -22,23 +23,48 @@ const PALETTE: [RGBColor; 8] = [
     RGBColor(0, 0, 0),
 ];
 
-/// The PNG file of `fig` at `size`.
-pub fn png(fig: &Figure, (w, h): (u32, u32)) -> anyhow::Result<Vec<u8>> {
+/// Something drawn with plotters on any backend: a plot ([`Figure`]) or a diagram.
+pub trait Drawable {
+    /// Draws on `root`, lines and text `s` times their nominal size (the supersampling).
+    fn draw_on<DB: DrawingBackend>(
+        &self,
+        root: DrawingArea<DB, Shift>,
+        s: u32,
+    ) -> anyhow::Result<()>
+    where
+        DB::ErrorType: 'static;
+}
+
+impl Drawable for Figure {
+    fn draw_on<DB: DrawingBackend>(
+        &self,
+        root: DrawingArea<DB, Shift>,
+        s: u32,
+    ) -> anyhow::Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        draw(root, self, s)
+    }
+}
+
+/// The PNG file of `d` at `size`: drawn at [`SUPERSAMPLE`]× and box-filtered down.
+pub fn png(d: &impl Drawable, (w, h): (u32, u32)) -> anyhow::Result<Vec<u8>> {
     let s = SUPERSAMPLE;
     let mut big = vec![0u8; (w * s) as usize * (h * s) as usize * 3];
-    draw(BitMapBackend::with_buffer(&mut big, (w * s, h * s)).into_drawing_area(), fig, s)?;
+    d.draw_on(BitMapBackend::with_buffer(&mut big, (w * s, h * s)).into_drawing_area(), s)?;
     encode_png(&downsample(&big, (w, h), s), (w, h))
 }
 
-/// The SVG document of `fig` at `size`.
-pub fn svg(fig: &Figure, size: (u32, u32)) -> anyhow::Result<Vec<u8>> {
+/// The SVG document of `d` at `size`.
+pub fn svg(d: &impl Drawable, size: (u32, u32)) -> anyhow::Result<Vec<u8>> {
     let mut svg = String::new();
-    draw(SVGBackend::with_string(&mut svg, size).into_drawing_area(), fig, 1)?;
+    d.draw_on(SVGBackend::with_string(&mut svg, size).into_drawing_area(), 1)?;
     Ok(svg.into_bytes())
 }
 
 /// The mean of each `s × s` block of an RGB image `s` times the size `(w, h)`.
-pub(crate) fn downsample(big: &[u8], (w, h): (u32, u32), s: u32) -> Vec<u8> {
+fn downsample(big: &[u8], (w, h): (u32, u32), s: u32) -> Vec<u8> {
     let (w, h, s) = (w as usize, h as usize, s as usize);
     let mut out = Vec::with_capacity(w * h * 3);
     for y in 0..h {
@@ -55,7 +81,7 @@ pub(crate) fn downsample(big: &[u8], (w, h): (u32, u32), s: u32) -> Vec<u8> {
 }
 
 /// The PNG file of an RGB image.
-pub(crate) fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> anyhow::Result<Vec<u8>> {
+fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> anyhow::Result<Vec<u8>> {
     let mut out = Vec::new();
     let mut encoder = png::Encoder::new(&mut out, w, h);
     encoder.set_color(png::ColorType::Rgb);

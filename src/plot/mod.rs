@@ -15,7 +15,7 @@
 
 pub mod attenuation;
 pub mod cos_power;
-mod draw;
+pub(crate) mod draw;
 pub mod font;
 pub mod fresnel;
 pub mod levels;
@@ -23,7 +23,6 @@ pub mod scanline;
 pub mod spot;
 
 pub use draw::clip_runs;
-pub(crate) use draw::{downsample, encode_png, SUPERSAMPLE};
 
 use anyhow::bail;
 use std::path::Path;
