@@ -464,12 +464,13 @@ fn duration(seconds: f64) -> String {
 
 /// `--stats`: the memory estimated before rendering, part by part, and the peak measured.
 fn print_memory(estimate: &Estimate) {
-    let peak = super::memory::peak_resident().map_or("unknown".into(), illum::memory::gib);
+    let peak = super::memory::peak_resident();
     eprintln!(
-        "memory: estimated {} ({} bytes), peak resident {peak} ({} bytes)",
+        "memory: estimated {} ({} bytes), peak resident {} ({} bytes)",
         illum::memory::gib(estimate.total()),
         estimate.total(),
-        super::memory::peak_resident().unwrap_or(0)
+        peak.map_or("unknown".into(), illum::memory::gib),
+        peak.unwrap_or(0)
     );
     for part in &estimate.parts {
         eprintln!("  {}: {}", part.what, illum::memory::gib(part.bytes));

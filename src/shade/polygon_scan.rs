@@ -37,6 +37,8 @@ pub struct ScreenPolygons<'a> {
     mesh: &'a Mesh,
     /// Each vertex's position in pixels, as the rasterizer snaps it; `None` behind the eye.
     xy: Vec<Option<Vec2>>,
+    /// Whether each polygon is scanned whole (decided once a polygon, not per triangle).
+    scanned: Vec<bool>,
 }
 
 impl<'a> ScreenPolygons<'a> {
@@ -52,16 +54,22 @@ impl<'a> ScreenPolygons<'a> {
                 let y = snap((0.5 - c.y * inv_w * 0.5) * h) as f32 * q;
                 (c.w > 0.0).then_some(Vec2::new(x, y))
             })
+            .collect::<Vec<_>>();
+        let scanned = (0..mesh.polygons.len())
+            .into_par_iter()
+            .map(|p| {
+                let corners = mesh.polygon(p);
+                let screen: Option<Vec<Vec2>> = corners.iter().map(|&v| xy[v as usize]).collect();
+                corners.len() > 3 && screen.is_some_and(|s| convex(&s))
+            })
             .collect();
-        ScreenPolygons { mesh, xy }
+        ScreenPolygons { mesh, xy, scanned }
     }
 
     /// The polygon triangle `id` was cut from, if it is scanned as a polygon.
     pub fn scanned(&self, id: u32) -> Option<u32> {
         let p = self.mesh.triangle_polygon[id as usize];
-        let corners = self.mesh.polygon(p as usize);
-        let xy: Option<Vec<Vec2>> = corners.iter().map(|&v| self.xy[v as usize]).collect();
-        (corners.len() > 3 && xy.is_some_and(|xy| convex(&xy))).then_some(p)
+        self.scanned[p as usize].then_some(p)
     }
 
     /// The two crossings of scan line `y` with polygon `p`'s edges, leftmost first; `None`
