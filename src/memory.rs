@@ -13,7 +13,7 @@
 //! |---|---|---|
 //! | rasterizer, a triangle (mesh, clip positions, setup, bins) | 84 B (16.8M-triangle sphere at 64 × 64) to 125 B (1M at 1000 × 1000: larger triangles touch more bins) | [`RASTER_TRIANGLE_BYTES`] |
 //! | rasterizer with shadow maps, a triangle (the maps' draw buffers, which the allocator keeps while the image is drawn) | 93–105 B more | [`SHADOW_TRIANGLE_BYTES`] |
-//! | ray tracer, a triangle (mesh, triangles, BVH) | 236 B | [`TRACE_TRIANGLE_BYTES`] |
+//! | ray tracer, a triangle (mesh, triangles, BVH; the build's records while it runs) | 168 B (1M-triangle sphere) to 185 B (4.2M) | [`TRACE_TRIANGLE_BYTES`] |
 //! | rasterizer, a pixel (tiles, resolved image) | 22–23 B (4M to 25M pixels) | [`RASTER_PIXEL_BYTES`] |
 //! | ray tracer, a pixel | 18–19 B | [`TRACE_PIXEL_BYTES`] |
 //! | a shadow-map texel kept, and the frame a face is drawn in | 3.3 B + 16 B | 4 B and [`MAP_FRAME_BYTES`] |
@@ -37,7 +37,7 @@ pub const RASTER_TRIANGLE_BYTES: u64 = 128;
 /// A triangle's share of the shadow maps' draw buffers, when any light has a map.
 pub const SHADOW_TRIANGLE_BYTES: u64 = 112;
 /// A triangle in the ray tracer's world.
-pub const TRACE_TRIANGLE_BYTES: u64 = 256;
+pub const TRACE_TRIANGLE_BYTES: u64 = 192;
 /// A pixel of the rasterizer's frame.
 pub const RASTER_PIXEL_BYTES: u64 = 24;
 /// A pixel of the ray tracer's image.

@@ -9,7 +9,8 @@
 //! | [`camera`] | primary rays of the gluLookAt/gluPerspective camera |
 //! | [`ray`] | rays; offsetting secondary-ray origins off the surface |
 //! | [`triangle`] | watertight ray–triangle test (Woop, Benthin & Wald 2013) |
-//! | [`bvh`] | binned-SAH bounding-volume hierarchy |
+//! | [`bvh`] | bounding-volume hierarchy: nodes, traversal, the triangle hierarchy |
+//! | [`bvh_build`] | its binned-SAH build, in parallel |
 //! | [`world`] | the scene's triangles; the surface at a hit (normals, entering/leaving) |
 //! | [`refract`] | Snell's law, `T = ((η_i/η_r) cos θ_i − cos θ_r) N − (η_i/η_r) L` |
 //! | [`frosted`] | diffuse refraction: directions spread over a cone |
@@ -21,6 +22,7 @@
 //! mesh), whatever the rasterizer's back-face rule.
 
 pub mod bvh;
+pub mod bvh_build;
 pub mod camera;
 pub mod frosted;
 pub mod integrator;
@@ -81,6 +83,10 @@ pub struct BenchResult {
     pub build_seconds: f64,
     /// Rays traced.
     pub rays: RayCounts,
+    /// Bytes the BVH keeps (nodes, triangles in leaf order, their references).
+    pub bvh_bytes: usize,
+    /// Triangles in the BVH.
+    pub triangles: usize,
 }
 
 impl BenchResult {
@@ -106,5 +112,6 @@ pub fn bench_image(scene: &Scene) -> Result<(Vec<Rgb>, BenchResult), InvalidScen
     let (width, height) = (scene.image.width, scene.image.height);
     let (pixels, rays) = render::render_image(&tracer, width, height, false);
     let seconds = start.elapsed().as_secs_f64();
-    Ok((pixels, BenchResult { seconds, build_seconds, rays }))
+    let (bvh_bytes, triangles) = (tracer.world.bytes(), tracer.world.bvh.len());
+    Ok((pixels, BenchResult { seconds, build_seconds, rays, bvh_bytes, triangles }))
 }

@@ -1,11 +1,12 @@
 //! The scene's triangles in one BVH, and the local geometry at a hit.
 
-use super::bvh::{Bvh, Hit};
+use super::bvh::{Aabb, Bvh, Hit, Tree};
 use super::ray::{offset_origin, Ray};
 use super::triangle::Triangle;
 use crate::mesh::Mesh;
 use crate::scene::Scene;
 use glam::Vec3;
+use rayon::prelude::*;
 
 /// Which object and which of its triangles a BVH primitive is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -26,19 +27,32 @@ pub struct World {
 }
 
 impl World {
-    /// Collects the triangles of every object (indices already validated) and builds the BVH.
+    /// Builds the hierarchy over every object's triangles (indices already validated):
+    /// their boxes are read from the meshes, and the triangles are then gathered from the
+    /// meshes in leaf order, in parallel — no intermediate copy to reorder.
     pub fn new(scene: &Scene) -> World {
-        let mut tris = Vec::new();
-        let mut refs = Vec::new();
-        for (o, object) in scene.objects.iter().enumerate() {
-            let mesh = &object.mesh;
-            for (t, corners) in mesh.triangles.iter().enumerate() {
-                let [a, b, c] = corners.map(|i| mesh.positions[i as usize]);
-                tris.push(Triangle::new(a, b, c));
-                refs.push(TriRef { object: o as u32, triangle: t as u32 });
-            }
-        }
-        World { bvh: Bvh::build(&tris), refs }
+        let refs: Vec<TriRef> = (scene.objects.iter().enumerate())
+            .flat_map(|(o, object)| {
+                (0..object.mesh.triangles.len() as u32)
+                    .map(move |t| TriRef { object: o as u32, triangle: t })
+            })
+            .collect();
+        let triangle = |r: &TriRef| {
+            let mesh = &scene.objects[r.object as usize].mesh;
+            let [a, b, c] = mesh.triangles[r.triangle as usize].map(|i| mesh.positions[i as usize]);
+            Triangle::new(a, b, c)
+        };
+        let tree = Tree::build(refs.iter().map(|r| {
+            let (min, max) = triangle(r).bounds();
+            Aabb { min, max }
+        }));
+        let tris = tree.order().par_iter().map(|&i| triangle(&refs[i as usize])).collect();
+        World { bvh: Bvh::from_leaf_order(tree, tris), refs }
+    }
+
+    /// The bytes the world keeps: the hierarchy, its triangles and their references.
+    pub fn bytes(&self) -> usize {
+        self.bvh.bytes() + self.refs.capacity() * size_of::<TriRef>()
     }
 
     /// The nearest hit with `t_min < t < t_max`.

@@ -257,6 +257,53 @@ proptest! {
     }
 }
 
+/// A soup large enough for every part of the build: planes chosen from a sample of a
+/// large node's boxes (over 4096), children built in parallel and spliced (over 16384),
+/// serial SAH below. Nearest hits and all-hit counts equal brute force for rays in every
+/// direction, and the hierarchy keeps under 92 bytes a triangle (the world adds 8 for
+/// each triangle's reference: under 100 in all).
+#[test]
+fn a_large_bvh_built_in_parallel_finds_what_brute_force_finds() {
+    let mut rng = trace::sampling::Pcg32::new(7, 11);
+    let mut unit = || rng.next_f32() * 2.0 - 1.0;
+    let tris: Vec<Triangle> = (0..40_000)
+        .map(|_| {
+            let a = Vec3::new(unit(), unit(), unit()) * 4.0;
+            let e1 = Vec3::new(unit(), unit(), unit()) * 0.2;
+            let e2 = Vec3::new(unit(), unit(), unit()) * 0.2;
+            Triangle::new(a, a + e1, a + e2)
+        })
+        .collect();
+    let bvh = Bvh::build(&tris);
+    assert_eq!(bvh.len(), tris.len());
+    assert!(bvh.bytes() < 92 * tris.len(), "{} bytes a triangle", bvh.bytes() / tris.len());
+    let mut hits = 0;
+    for k in 0..96 {
+        let origin = Vec3::new(unit(), unit(), unit()) * 5.0;
+        // Every third ray aims into the soup's middle, so most rays cross many boxes.
+        let dir = if k % 3 == 0 { -origin } else { Vec3::new(unit(), unit(), unit()) };
+        if dir.length() < 1e-3 {
+            continue;
+        }
+        let ray = Ray::new(origin, dir);
+        let got = bvh.nearest(&ray, 0.0, f32::INFINITY);
+        assert_eq!(got.map(|h| h.tri.t), brute_nearest(&tris, &ray), "ray {k}");
+        if let Some(h) = got {
+            assert_eq!(bvh.triangle(h.slot), &tris[h.prim as usize], "slot and prim agree");
+            hits += 1;
+        }
+        let mut count = 0;
+        bvh.for_each_hit(&ray, 0.0, f32::INFINITY, |_, _| {
+            count += 1;
+            false
+        });
+        let (o, d) = (origin.into(), ray.dir.into());
+        let brute = tris.iter().filter(|t| t.intersect(o, d, 0.0, f32::INFINITY).is_some());
+        assert_eq!(count, brute.count(), "ray {k}");
+    }
+    assert!(hits > 20, "only {hits} rays hit: the test would prove little");
+}
+
 // ---------------------------------------------------------------- images
 
 /// The primary ray through pixel (col, row), computed independently of the tracer by

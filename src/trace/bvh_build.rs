@@ -1,0 +1,330 @@
+//! The BVH build: binned surface-area heuristic (Wald, "On fast Construction of SAH-based
+//! Bounding Volume Hierarchies", 2007), the two halves of a large node built in parallel.
+//!
+//! SAH cost of splitting a node of area `A` into `(A_L, N_L)`, `(A_R, N_R)`:
+//! `C = C_trav + (A_L N_L + A_R N_R)/A` with `C_trav = 1` and one unit per primitive test;
+//! a node becomes a leaf when no split beats `N`, unless it holds more than
+//! [`MAX_LEAF`] primitives.
+//!
+//! Speed and memory: the build partitions the primitives' own 32-byte records (box and
+//! index) rather than an index array into boxes kept elsewhere, so every pass over a node
+//! reads memory in order, and one pass bins all three axes. A node of at least
+//! [`PARALLEL_MIN`] primitives builds its two children by `rayon::join`, each into its own
+//! node array, and splices them after its own. A node of more than [`SAH_SAMPLE`]
+//! primitives chooses its plane from an even sample of them.
+//!
+//! Measured (`illum bench --scene`, 2 cores, 1,046,528-triangle UV sphere, median of 5;
+//! the build before this one alternated with it): 850–970 ms → 405–600 ms, the world
+//! 91 bytes a triangle (nodes 31, triangles 48, order 4, references 8); peak resident
+//! memory of `illum render` on it 264 → 188 MB. Tracing `scenes/glass-sphere.toml` and
+//! `scenes/cornell.toml` took the same time with either tree (1.61–1.81 s, 0.31–0.36 s).
+
+use super::bvh::{pad, Aabb, Node};
+use glam::{Vec3A, Vec4};
+
+/// SAH bins per axis.
+const BINS: usize = 12;
+/// Nodes of this many primitives or fewer are leaves. Splitting two triangles into two
+/// leaves of one often lowers the SAH cost a little, but costs two nodes (64 bytes) each
+/// time: with this floor the tree has fewer nodes than primitives, so the hierarchy keeps
+/// under 100 bytes a triangle, and tracing was no slower (see the module doc).
+const MIN_SPLIT: usize = 2;
+/// Largest leaf the build keeps when SAH would rather not split.
+pub const MAX_LEAF: usize = 8;
+/// Below this depth SAH splits; deeper, median splits bound the depth of the tree.
+const SAH_DEPTH: u32 = 48;
+/// The most primitives binned to choose a node's split plane.
+const SAH_SAMPLE: usize = 4096;
+/// Nodes with at least this many primitives build their two children in parallel.
+const PARALLEL_MIN: usize = 16_384;
+
+/// A primitive as the build moves it: its box, with its index in the caller's slice in
+/// the `w` lane of `min` (bits), so that a box is two aligned loads.
+#[derive(Clone, Copy, Debug)]
+struct Prim {
+    min: Vec4,
+    max: Vec4,
+}
+
+impl Prim {
+    fn new(b: Aabb, index: u32) -> Prim {
+        Prim { min: b.min.extend(f32::from_bits(index)), max: b.max.extend(0.0) }
+    }
+
+    #[inline]
+    fn aabb(&self) -> Aabb {
+        Aabb { min: Vec3A::from_vec4(self.min), max: Vec3A::from_vec4(self.max) }
+    }
+
+    /// Twice the centroid (the factor ½ cancels in every comparison).
+    #[inline]
+    fn centre2(&self) -> Vec3A {
+        Vec3A::from_vec4(self.min + self.max)
+    }
+
+    #[inline]
+    fn index(&self) -> u32 {
+        self.min.w.to_bits()
+    }
+}
+
+/// A node's primitives' boxes: their union and the box of their (doubled) centroids.
+#[derive(Clone, Copy, Debug)]
+struct Extent {
+    bounds: Aabb,
+    centres: Aabb,
+}
+
+impl Extent {
+    const EMPTY: Extent = Extent { bounds: Aabb::EMPTY, centres: Aabb::EMPTY };
+
+    fn of(prims: &[Prim]) -> Extent {
+        prims.iter().fold(Extent::EMPTY, |e, p| e.grow(p))
+    }
+
+    #[inline]
+    fn grow(self, p: &Prim) -> Extent {
+        let c = p.centre2();
+        Extent {
+            bounds: self.bounds.union(p.aabb()),
+            centres: self.centres.union(Aabb { min: c, max: c }),
+        }
+    }
+}
+
+/// The nodes of a finished build and the permutation of the primitives into leaf order.
+pub struct Built {
+    /// Node 0 is the root.
+    pub nodes: Vec<Node>,
+    /// `order[slot]` is the caller's index of the primitive in leaf slot `slot`.
+    pub order: Vec<u32>,
+}
+
+/// Builds the hierarchy over `bounds` (their indices are the primitive numbers).
+pub fn build(bounds: impl ExactSizeIterator<Item = Aabb>) -> Built {
+    let mut prims: Vec<Prim> = bounds.enumerate().map(|(i, b)| Prim::new(b, i as u32)).collect();
+    if prims.is_empty() {
+        return Built { nodes: Vec::new(), order: Vec::new() };
+    }
+    let extent = Extent::of(&prims);
+    let mut nodes = subtree(&mut prims, extent, 0);
+    nodes.shrink_to_fit();
+    Built { nodes, order: prims.iter().map(Prim::index).collect() }
+}
+
+/// The nodes of the subtree over `prims` (node 0 its root; leaves' `first` relative to
+/// `prims`), built in parallel while nodes are large.
+fn subtree(prims: &mut [Prim], extent: Extent, depth: u32) -> Vec<Node> {
+    if prims.len() < PARALLEL_MIN {
+        let mut nodes = vec![Node::default()];
+        serial(prims, extent, 0, &mut nodes, 0, depth);
+        return nodes;
+    }
+    let (mid, l_ext, r_ext) = split(prims, &extent, depth).expect("a large node always splits");
+    let (left, right) = prims.split_at_mut(mid);
+    let (l, r) =
+        rayon::join(|| subtree(left, l_ext, depth + 1), || subtree(right, r_ext, depth + 1));
+    splice(interior(&extent.bounds, 1), l, r, mid as u32)
+}
+
+/// `[root, l[0], r[0], l[1..], r[1..]]`, each child's indices moved to its new place:
+/// interior links past their subtree's start, the right subtree's leaves by `mid` slots.
+fn splice(root: Node, l: Vec<Node>, r: Vec<Node>, mid: u32) -> Vec<Node> {
+    let (l_len, r_len) = (l.len() as u32, r.len() as u32);
+    let mut nodes = Vec::with_capacity((1 + l_len + r_len) as usize);
+    let relink = |n: Node, from: u32, slots: u32| -> Node {
+        if n.count > 0 {
+            Node { first: n.first + slots, ..n }
+        } else {
+            // Local children sit at index ≥ 1; local index i moves to i + from − 1.
+            Node { first: n.first + from - 1, ..n }
+        }
+    };
+    nodes.push(root);
+    nodes.push(relink(l[0], 3, 0));
+    nodes.push(relink(r[0], 2 + l_len, mid));
+    nodes.extend(l[1..].iter().map(|&n| relink(n, 3, 0)));
+    nodes.extend(r[1..].iter().map(|&n| relink(n, 2 + l_len, mid)));
+    debug_assert_eq!(nodes.len(), (1 + l_len + r_len) as usize);
+    nodes
+}
+
+/// Builds node `node` over `prims` (which start at leaf slot `base`) into `nodes`.
+fn serial(
+    prims: &mut [Prim],
+    extent: Extent,
+    base: usize,
+    nodes: &mut Vec<Node>,
+    node: usize,
+    depth: u32,
+) {
+    let Some((mid, l_ext, r_ext)) = split(prims, &extent, depth) else {
+        nodes[node] = leaf(&extent.bounds, base, prims.len());
+        return;
+    };
+    let first = nodes.len();
+    nodes[node] = interior(&extent.bounds, first as u32);
+    nodes.extend([Node::default(); 2]);
+    let (left, right) = prims.split_at_mut(mid);
+    serial(left, l_ext, base, nodes, first, depth + 1);
+    serial(right, r_ext, base + mid, nodes, first + 1, depth + 1);
+}
+
+fn leaf(bounds: &Aabb, first: usize, count: usize) -> Node {
+    let b = pad(*bounds);
+    Node { min: b.min.into(), first: first as u32, max: b.max.into(), count: count as u32 }
+}
+
+fn interior(bounds: &Aabb, first: u32) -> Node {
+    let b = pad(*bounds);
+    Node { min: b.min.into(), first, max: b.max.into(), count: 0 }
+}
+
+/// Where `prims` split (after partitioning them) and the two sides' extents, or `None`
+/// for a leaf.
+fn split(prims: &mut [Prim], extent: &Extent, depth: u32) -> Option<(usize, Extent, Extent)> {
+    let count = prims.len();
+    if count <= MIN_SPLIT {
+        return None;
+    }
+    if depth >= SAH_DEPTH {
+        return Some(median(prims, &extent.bounds));
+    }
+    sah_split(prims, extent)
+        .filter(|s| s.cost < count as f32 || count > MAX_LEAF)
+        .map(|s| partition(prims, s))
+        .filter(|&(m, _, _)| m > 0 && m < count)
+        .or_else(|| (count > MAX_LEAF).then(|| median(prims, &extent.bounds)))
+}
+
+/// A chosen split: axis, the first bin on the right, its cost and the binning.
+#[derive(Clone, Copy)]
+struct Split {
+    axis: usize,
+    bin: usize,
+    cost: f32,
+    lo: f32,
+    scale: f32,
+}
+
+/// Boxes and counts of the bins of one axis.
+#[derive(Clone, Copy)]
+struct Bins {
+    boxes: [Aabb; BINS],
+    counts: [u32; BINS],
+}
+
+/// The cheapest binned SAH split of `prims`: all three axes binned in one pass.
+fn sah_split(prims: &[Prim], extent: &Extent) -> Option<Split> {
+    let (c_lo, bounds) = (extent.centres.min, &extent.bounds);
+    let extent = extent.centres.max - c_lo;
+    // Axes without extent get scale 0: every primitive lands in bin 0 and no plane is tried.
+    let scale = Vec3A::select(extent.cmpgt(Vec3A::ZERO), BINS as f32 / extent, Vec3A::ZERO);
+    // A large node's plane is chosen from an even sample of its primitives: the SAH
+    // costs of 12 planes are estimated as well from a few thousand boxes as from a
+    // million, and the partition still reads every primitive (and their exact extents).
+    let stride = prims.len().div_ceil(SAH_SAMPLE);
+    let bins = bin(prims.iter().step_by(stride), c_lo, scale);
+    let mut best: Option<Split> = None;
+    for axis in 0..3 {
+        if scale[axis] == 0.0 {
+            continue;
+        }
+        let (bin, cost) = cheapest_plane(&bins[axis], bounds);
+        if best.is_none_or(|s| cost < s.cost) {
+            best = Some(Split { axis, bin, cost, lo: c_lo[axis], scale: scale[axis] });
+        }
+    }
+    best
+}
+
+/// Bins the primitives along all three axes in one pass. Two sets of bins take alternate
+/// primitives: neighbours in a mesh mostly fall in the same bin, and one set would chain
+/// each bin's update on the previous one's store.
+fn bin<'p>(mut prims: impl Iterator<Item = &'p Prim>, c_lo: Vec3A, scale: Vec3A) -> [Bins; 3] {
+    let mut sets = [[Bins { boxes: [Aabb::EMPTY; BINS], counts: [0; BINS] }; 3]; 2];
+    let top = Vec3A::splat(BINS as f32 - 1.0);
+    let add = |set: &mut [Bins; 3], p: &Prim| {
+        let b = ((p.centre2() - c_lo) * scale).min(top).to_array();
+        for (axis, bins) in set.iter_mut().enumerate() {
+            let i = b[axis] as usize;
+            bins.boxes[i] = bins.boxes[i].union(p.aabb());
+            bins.counts[i] += 1;
+        }
+    };
+    let [even, odd] = &mut sets;
+    while let Some(p) = prims.next() {
+        add(even, p);
+        let Some(p) = prims.next() else { break };
+        add(odd, p);
+    }
+    for (e, o) in even.iter_mut().zip(odd.iter()) {
+        for i in 0..BINS {
+            e.boxes[i] = e.boxes[i].union(o.boxes[i]);
+            e.counts[i] += o.counts[i];
+        }
+    }
+    *even
+}
+
+/// The plane between bins (first bin on the right) of least SAH cost, and that cost.
+fn cheapest_plane(bins: &Bins, bounds: &Aabb) -> (usize, f32) {
+    // Suffix sweep: area·count of bins b.. ; then a prefix sweep evaluates each plane.
+    let mut right = [0f32; BINS];
+    let (mut acc, mut n) = (Aabb::EMPTY, 0);
+    for b in (1..BINS).rev() {
+        acc = acc.union(bins.boxes[b]);
+        n += bins.counts[b];
+        right[b] = acc.half_area() * n as f32;
+    }
+    let (mut acc, mut n) = (Aabb::EMPTY, 0);
+    let mut best = (1, f32::INFINITY);
+    for (b, right_b) in right.iter().enumerate().skip(1) {
+        acc = acc.union(bins.boxes[b - 1]);
+        n += bins.counts[b - 1];
+        let cost = 1.0 + (acc.half_area() * n as f32 + right_b) / bounds.half_area();
+        if cost < best.1 {
+            best = (b, cost);
+        }
+    }
+    best
+}
+
+#[inline]
+fn bin_of(c: f32, lo: f32, scale: f32) -> usize {
+    (((c - lo) * scale) as usize).min(BINS - 1)
+}
+
+/// Moves the primitives left of the split before the others; returns the boundary and
+/// the two sides' extents.
+fn partition(prims: &mut [Prim], s: Split) -> (usize, Extent, Extent) {
+    let (mut i, mut j) = (0, prims.len());
+    let (mut left, mut right) = (Extent::EMPTY, Extent::EMPTY);
+    while i < j {
+        let p = prims[i];
+        if bin_of(p.centre2()[s.axis], s.lo, s.scale) < s.bin {
+            left = left.grow(&p);
+            i += 1;
+        } else {
+            right = right.grow(&p);
+            j -= 1;
+            prims.swap(i, j);
+        }
+    }
+    (i, left, right)
+}
+
+/// Splits at the median centroid along the box's longest axis.
+fn median(prims: &mut [Prim], bounds: &Aabb) -> (usize, Extent, Extent) {
+    let e = bounds.max - bounds.min;
+    let axis = if e.x >= e.y && e.x >= e.z {
+        0
+    } else if e.y >= e.z {
+        1
+    } else {
+        2
+    };
+    let mid = prims.len() / 2;
+    prims.select_nth_unstable_by(mid, |a, b| a.centre2()[axis].total_cmp(&b.centre2()[axis]));
+    (mid, Extent::of(&prims[..mid]), Extent::of(&prims[mid..]))
+}
