@@ -17,10 +17,11 @@
 //! colour buffer is allocated but never written, so never faulted in) and copied out as
 //! linear depth (4 bytes a texel), with the bounds of its blocks ([`super::blocks`]); one
 //! frame is reused for every face of a size ([`Scratch`]), so the peak is one frame's
-//! depth plus the maps kept — for an 8192² cube map 256 MiB + 1.5 GiB.
+//! depth plus the maps kept (and both are kept for the next build: [`super::spare`]) — for an 8192² cube map 256 MiB + 1.5 GiB.
 
 use super::blocks::Blocks;
 use super::frustum::{self, Projection, View};
+use super::spare;
 use crate::lighting::{Light, Rgb, ShadowSettings, Source};
 use crate::mesh::Mesh;
 use crate::raster::{draw_depth, Cull, Frame, Gradients, ScreenTriangle, TriangleShader, TILE};
@@ -100,13 +101,30 @@ impl TriangleShader for DepthOnly {
 pub struct Scratch(Option<Frame>);
 
 impl Scratch {
-    /// A cleared `size × size` frame.
+    /// A cleared `size × size` frame: this build's, or the last build's ([`spare`]).
     fn frame(&mut self, size: u32) -> &mut Frame {
+        if !matches!(&self.0, Some(f) if f.width == size && f.height == size) {
+            self.0 = spare::frame(size);
+        }
         match &mut self.0 {
-            Some(f) if f.width == size && f.height == size => f.clear(Rgb::ZERO),
+            Some(f) => f.clear(Rgb::ZERO),
             slot => *slot = Some(Frame::new(size, size, Rgb::ZERO)),
         }
         self.0.as_mut().expect("set above")
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        if let Some(frame) = self.0.take() {
+            spare::give_frame(frame);
+        }
+    }
+}
+
+impl Drop for Face {
+    fn drop(&mut self) {
+        spare::give_depths(std::mem::take(&mut self.depth));
     }
 }
 
@@ -138,7 +156,8 @@ impl Face {
 /// The frame's depths row-major, as linear depth along the view.
 fn linear_depths(frame: &Frame, view: &View) -> Vec<f32> {
     let width = frame.width as usize;
-    let mut depth = vec![0.0; width * frame.height as usize];
+    let mut depth = spare::depths(width * frame.height as usize);
+    depth.resize(width * frame.height as usize, 0.0);
     // One band of tile rows at a time: the tiles of a band fill disjoint rows.
     let bands = depth.par_chunks_mut(width * TILE as usize);
     let linear = view.linear_depth_fn();
@@ -256,9 +275,9 @@ impl LightMap {
         let (kind, views, origin) = views(light, &geometry, settings)?;
         let size = settings.map_size;
         let render = |v| {
-            let face = Face::render_with(v, size, &geometry.casters, scratch);
-            let blocks = Blocks::of(&face.depth, size, settings.pcf);
-            Face { blocks: Some(blocks), ..face }
+            let mut face = Face::render_with(v, size, &geometry.casters, scratch);
+            face.blocks = Some(Blocks::of(&face.depth, size, settings.pcf));
+            face
         };
         let faces = views.into_iter().map(render).collect();
         Some(LightMap { kind, faces, origin, settings, extent: geometry.extent() })

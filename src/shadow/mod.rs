@@ -14,6 +14,7 @@
 //!   percentage-closer filtering;
 //! - [`blocks`]: depth bounds per block of a map, with which a lookup far from a shadow
 //!   edge is decided without reading its taps;
+//! - [`spare`]: the buffers of dropped maps, kept for the next build (no fresh pages);
 //! - [`dump`]: each map as a PNG (`illum render --dump-shadow-maps DIR`).
 //!
 //! What shadows cost per light is measured by `illum bench` ([`crate::bench::shadow`]).
@@ -36,6 +37,7 @@ pub mod dump;
 pub mod frustum;
 pub mod lookup;
 pub mod map;
+pub mod spare;
 
 pub use map::{Face, LightMap, MapKind};
 

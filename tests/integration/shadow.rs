@@ -508,3 +508,30 @@ fn the_default_scenes_contact_shadow_is_dark() {
     let leaks = contact_leaks(&biased);
     assert!(leaks.iter().any(|&(_, _, k, v)| k == 1 && v == 1.0), "{leaks:?}");
 }
+
+/// Every depth of every face of `maps`, copied (into fresh memory).
+fn depths(maps: &ShadowMaps) -> Vec<Vec<f32>> {
+    let faces = maps.get(0).map(|m| m.faces.as_slice()).unwrap_or_default();
+    faces.iter().map(|f| f.depth.clone()).collect()
+}
+
+/// Maps are built in the buffers of maps dropped before ([`illum::shadow::spare`]): built
+/// again after other maps used (and dirtied) those buffers, a scene's cube map is the same
+/// bit for bit as the first time.
+#[test]
+fn maps_built_in_reused_buffers_equal_maps_built_in_fresh_ones() {
+    let settings = shadows_on();
+    let first = scene(point(Vec3::new(0.3, 2.0, -0.2)), settings, floating_block(), 64);
+    let fresh = depths(&ShadowMaps::build(&first));
+    assert_eq!(fresh.len(), 6, "a cube map");
+    let other = scene(point(Vec3::new(-1.0, 3.0, 1.5)), settings, floating_block(), 64);
+    let dirtied = depths(&ShadowMaps::build(&other));
+    let differing = |a: &[Vec<f32>], b: &[Vec<f32>]| {
+        let texels = a.iter().zip(b).flat_map(|(x, y)| x.iter().zip(y));
+        texels.filter(|(x, y)| x.to_bits() != y.to_bits()).count()
+    };
+    assert!(differing(&dirtied, &fresh) > 1000, "the other light's map must differ");
+    let again = depths(&ShadowMaps::build(&first));
+    assert_eq!(again.len(), fresh.len());
+    assert_eq!(differing(&again, &fresh), 0, "texels differing from the first build");
+}
