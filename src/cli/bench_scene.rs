@@ -49,7 +49,10 @@ pub fn run(path: &Path, size: Option<(u32, u32)>, frames: usize) -> anyhow::Resu
 fn raster(scene: &Scene, frames: usize) -> anyhow::Result<()> {
     let mut frame = render(scene, &Request::default())?;
     let mut stages = Stages::default();
-    for _ in 0..=frames {
+    let mut faults = 0;
+    for n in 0..=frames {
+        // The warm-up frame (n = 0) is left out, as in the times.
+        let faults_before = super::memory::minor_faults().filter(|_| n > 0);
         let start = Instant::now();
         let maps = ShadowMaps::build(scene);
         let drawn = Instant::now();
@@ -58,12 +61,15 @@ fn raster(scene: &Scene, frames: usize) -> anyhow::Result<()> {
         let displayed = Instant::now();
         std::hint::black_box(display::apply_frame(&scene.display, &frame)?);
         let end = Instant::now();
+        let faults_after = super::memory::minor_faults();
+        faults += faults_before.zip(faults_after).map_or(0, |(a, b)| b - a);
         stages.maps.push(ms(drawn - start));
         stages.draw.push(ms(displayed - drawn));
         stages.display.push(ms(end - displayed));
         stages.total.push(ms(end - start));
     }
     print_stages(&mut stages, "draw");
+    println!("page faults/frame {}", faults / frames.max(1) as u64);
     Ok(())
 }
 

@@ -83,6 +83,16 @@ pub fn peak_resident() -> Option<u64> {
     field_kib(&status, "VmHWM").map(|k| k * 1024)
 }
 
+/// The page faults this process has taken that did not read a disk (`minflt` in
+/// `/proc/self/stat`): each one a fresh page the kernel found and zeroed.
+pub fn minor_faults() -> Option<u64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // After the command name (in parentheses, which may hold spaces): state is field 3,
+    // minflt field 10.
+    let rest = &stat[stat.rfind(')')? + 1..];
+    rest.split_whitespace().nth(7)?.parse().ok()
+}
+
 fn meminfo_kib(key: &str) -> Option<u64> {
     field_kib(&std::fs::read_to_string("/proc/meminfo").ok()?, key)
 }

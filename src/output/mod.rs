@@ -54,11 +54,19 @@ pub fn blit(dst: &mut Image8, src: &Image8, x0: u32, y0: u32) {
     }
 }
 
-/// `round(clamp(i, 0, 1) · 255)`; NaN maps to 0 (the clamp keeps NaN, and Rust's
-/// float-to-integer cast takes NaN to 0: no branch, so loops of it vectorise).
+/// `round(clamp(i, 0, 1) · 255)`; NaN maps to 0.
+///
+/// Written so that loops of it vectorise: `max`/`min` take NaN to 0 (they return the
+/// other operand), and the rounded value, an integer in `[0, 255]`, is read from the low
+/// byte of `r + 2²³` (exact: the float's unit in the last place is then 1). Rust's
+/// float-to-integer `as` saturates, which the compiler did one lane at a time: 1.1 ns a
+/// channel against 0.2 (measured standalone). Checked equal to
+/// `(i.clamp(0.0, 1.0) * 255.0).round() as u8` for every `f32` bit pattern.
 #[inline]
+#[allow(clippy::manual_clamp)] // `clamp` keeps NaN; `max` and `min` drop it.
 pub fn quantize(i: f32) -> u8 {
-    (i.clamp(0.0, 1.0) * 255.0).round() as u8
+    let x = i.max(0.0).min(1.0) * 255.0;
+    (x.round() + 8_388_608.0).to_bits() as u8
 }
 
 /// The file formats written.

@@ -694,3 +694,27 @@ fn the_stage_on_a_frame_is_the_stage_on_its_pixels() {
         assert_eq!(illum::display::apply_frame(&spec, &frame).unwrap(), from_pixels, "{spec:?}");
     }
 }
+
+/// The branch-free `quantize` is `round(clamp(i, 0, 1) · 255)` with NaN to 0, as written
+/// plainly, on every 4099th `f32` bit pattern (both signs, every exponent) and on the
+/// values where it could slip: the ties `(k + ½)/255`, NaNs with payloads, ±0, ±∞.
+#[test]
+fn quantize_equals_the_plain_formula() {
+    let plain = |i: f32| -> u8 {
+        if i.is_nan() {
+            0
+        } else {
+            (i.clamp(0.0, 1.0) * 255.0).round() as u8
+        }
+    };
+    let ties = (0..256).map(|k| (k as f32 + 0.5) / 255.0);
+    let specials = [0.0, -0.0, f32::INFINITY, f32::NEG_INFINITY, f32::from_bits(0x7fc0_00ff)];
+    let specials = specials.into_iter().chain([f32::from_bits(0xffc0_0001), f32::MIN_POSITIVE]);
+    let sampled = (0..=u32::MAX).step_by(4099).map(f32::from_bits);
+    let mut checked = 0;
+    for i in sampled.chain(ties).chain(specials) {
+        assert_eq!(illum::output::quantize(i), plain(i), "{i} ({:#x})", i.to_bits());
+        checked += 1;
+    }
+    assert!(checked > 1_000_000);
+}
