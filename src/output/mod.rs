@@ -196,9 +196,10 @@ pub fn write_png(w: &mut dyn Write, image: &Image8) -> Result<()> {
         png::ColorType::Rgb
     });
     encoder.set_depth(png::BitDepth::Eight);
-    // Per-row filter choice and the best zlib level roughly halve rendered images. (`High`
-    // is zlib level 9; it also picks the adaptive filter, stated here so it stays chosen.)
-    encoder.set_compression(png::Compression::High);
+    // Per-row filter choice roughly halves rendered images. zlib's best level (`High`)
+    // made them 3–11% smaller still but took 0.2 s more at 1920×1080, as long as tracing
+    // half the Cornell box, so the balanced level.
+    encoder.set_compression(png::Compression::Balanced);
     encoder.set_filter(png::Filter::Adaptive);
     let mut writer = encoder.write_header()?;
     writer.write_image_data(&image.data)?;
