@@ -17,6 +17,7 @@
 //! | rasterizer, a pixel (tiles, resolved image) | 22–23 B (4M to 25M pixels) | [`RASTER_PIXEL_BYTES`] |
 //! | ray tracer, a pixel | 18–19 B | [`TRACE_PIXEL_BYTES`] |
 //! | a shadow-map texel kept, and the frame a face is drawn in | 3.3 B + 16 B | 4 B and [`MAP_FRAME_BYTES`] |
+//! | an environment-map texel kept (RGB), and the frame a face is drawn in | 12 B + a frame's pixel | [`ENV_TEXEL_BYTES`] and [`RASTER_PIXEL_BYTES`] |
 //! | an object (its record, mesh allocations, its share of the parsed file) | 1,007 B (250,000 cubes) | [`OBJECT_BYTES`] |
 //! | an output pixel after the display stage (halftoning enlarges the image) | 5.3–5.8 B | [`OUTPUT_PIXEL_BYTES`] |
 //!
@@ -47,6 +48,8 @@ pub const MAP_FRAME_BYTES: u64 = 16;
 /// A texel of a shadow map kept for the image (its linear depth; the block bounds add
 /// an eighth of a byte).
 pub const MAP_TEXEL_BYTES: u64 = 4;
+/// A texel of a mirror's environment map kept for the image (its RGB intensity).
+pub const ENV_TEXEL_BYTES: u64 = 12;
 /// A pixel of the output image.
 pub const OUTPUT_PIXEL_BYTES: u64 = 6;
 
@@ -146,6 +149,10 @@ fn raster_parts(scene: &Scene, triangles: u64, pixels: u64) -> Vec<Part> {
         .map(|l| (LightMap::face_count(scene, l) as u64, l.shadow.map_size as u64))
         .filter(|&(faces, _)| faces > 0)
         .collect();
+    let mirrors = crate::shade::environment::mirror_count(scene) as u64;
+    if mirrors > 0 {
+        parts.push(env_part(mirrors, scene.render.env_map_size as u64));
+    }
     if !maps.is_empty() {
         parts.push(shadow_part(&maps));
         parts.push(triangle_part(
@@ -195,6 +202,17 @@ fn shadow_part(maps: &[(u64, u64)]) -> Part {
         what: format!("the shadow maps of {} light(s), {kept} texels", maps.len()),
         bytes: kept * MAP_TEXEL_BYTES + frame * MAP_FRAME_BYTES,
         lower: "`shadow_map_size`, or set `shadows = false` on some lights",
+    }
+}
+
+/// The environment maps of `mirrors` objects, six `size²` faces each, and the frame a
+/// face is drawn in (one, reused).
+fn env_part(mirrors: u64, size: u64) -> Part {
+    let kept = 6 * size * size * mirrors;
+    Part {
+        what: format!("the environment maps of {mirrors} mirror(s), {kept} texels"),
+        bytes: kept * ENV_TEXEL_BYTES + size * size * RASTER_PIXEL_BYTES,
+        lower: "`[render] env_map_size` (0: no maps), or `kr` on some materials",
     }
 }
 

@@ -362,6 +362,9 @@ fn print_stats(o: &ObjectStats) {
                 ": exact Phong throughout ({n} lights; the Taylor path takes at most {MAX_LIGHTS})"
             )
         }
+        Some(FastPhongPath::ExactForMirror) => {
+            ": exact Phong throughout (a mirror: W_R E(R) needs the per-pixel normal)".into()
+        }
         Some(FastPhongPath::Counted(c)) => format!(
             ": {} triangles by Taylor series, {} by exact Phong ({} diverging normals, \
              {} smaller than {} px², {} cut by a spot's edge, {} by the attenuation's clamp)",
@@ -418,6 +421,15 @@ pub fn image_of(args: &RenderArgs, scene: &Scene) -> Result<Image8> {
             let request = Request { maps: Some(&maps), path, stats: args.stats };
             let (frame, stats) = with_spinner("rasterizing", || rasterize(scene, &request))?;
             stats.objects.iter().for_each(print_stats);
+            if let Some(e) = &stats.environment {
+                eprintln!(
+                    "environment maps: {} mirror(s), 6 faces of {}² each, {} texels, built in {:.1} ms",
+                    e.maps,
+                    e.size,
+                    e.texels,
+                    e.seconds * 1e3
+                );
+            }
             display::apply_frame(&scene.display, &frame)?
         }
         Renderer::Raytrace => {

@@ -13,6 +13,7 @@
 //! | [`spot`] | Warn model | `I_l cos^p γ`, cone, flaps |
 //! | [`light`] | Light sources | point, directional, spot |
 //! | [`area`] | Light sources: distributed | `∫ L cos θ_l cos θ_s / d² dA` by `n²` stratified point lights |
+//! | [`mirror`] | Light sources: reflecting surfaces | `I_refl = I_local + k_r w(θ_i) I(R)`, `R = 2(N·V)N − V` |
 //! | [`colour`] | Colour consideration | per-channel `k`, or scalar `k` with `S_d`, `S_s` |
 //! | [`model`] | Multiple light sources | `I = k_a I_a + Σ f(d_i) I_li [k_d (N·L_i) + k_s (N·H_i)^n_s]` |
 //! | [`tabled`] | (the same, per pixel) | the model with its powers read from tables |
@@ -29,6 +30,7 @@ pub mod diffuse;
 pub mod fresnel;
 pub mod light;
 pub mod material;
+pub mod mirror;
 pub mod model;
 pub mod pow_table;
 pub mod real;

@@ -25,6 +25,9 @@ pub(crate) fn scene(ctx: &Ctx, file: SceneFile) -> Checked<Scene> {
     budget::check_shadow_budget(&lights).map_err(|m| ctx.error(&root.key("lights"), m))?;
     let mut materials = materials::materials(ctx, &root.key("materials"), &file.materials)?;
     let objects = objects::objects(ctx, &root.key("objects"), &file.objects, &mut materials)?;
+    let mirrors = budget::mirrors(&objects, &materials);
+    budget::check_env_budget(&render, mirrors)
+        .map_err(|m| ctx.error(&root.key("render").key("env_map_size"), m))?;
     if objects.is_empty() {
         let message = "the scene has no objects: the image shows only the background";
         ctx.warnings.borrow_mut().push(format!("{}: {message}", ctx.file.display()));
@@ -104,11 +107,14 @@ fn render(ctx: &Ctx, path: &KeyPath, f: &RenderFile) -> Checked<RenderSettings> 
     let max_angle = f.fast_phong_max_angle.unwrap_or(d.fast_phong_max_angle);
     let angles = RenderSettings::MAX_ANGLES;
     ctx.within(&key, max_angle, "[0, 180] degrees", |v| angles.contains(&v))?;
+    let env_map_size = f.env_map_size.unwrap_or(d.env_map_size);
+    ctx.int_within(&path.key("env_map_size"), env_map_size, RenderSettings::ENV_MAP_SIZES)?;
     Ok(RenderSettings {
         shading: f.shading.unwrap_or(d.shading),
         interpolation: f.interpolation.unwrap_or(d.interpolation),
         back_faces: f.back_faces.unwrap_or(d.back_faces),
         fast_phong_max_angle: max_angle,
         renderer: f.renderer.unwrap_or(d.renderer),
+        env_map_size,
     })
 }

@@ -166,6 +166,7 @@ pub(crate) struct RenderFile {
     pub back_faces: Option<BackFaces>,
     pub fast_phong_max_angle: Option<f32>,
     pub renderer: Option<Renderer>,
+    pub env_map_size: Option<u32>,
 }
 
 /// `[ambient]`.

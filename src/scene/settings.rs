@@ -93,11 +93,19 @@ pub struct RenderSettings {
     pub fast_phong_max_angle: f32,
     /// The rasterizer or the ray tracer.
     pub renderer: Renderer,
+    /// The width and height in texels of each face of a mirror's environment map in the
+    /// rasterizer (`shade::environment`), in [`RenderSettings::ENV_MAP_SIZES`]; 0: no
+    /// maps (mirrors show their local model only).
+    pub env_map_size: u32,
 }
 
 impl RenderSettings {
     /// The range of `fast_phong_max_angle`, degrees.
     pub const MAX_ANGLES: RangeInclusive<f32> = 0.0..=180.0;
+    /// The range of `env_map_size`, texels.
+    pub const ENV_MAP_SIZES: RangeInclusive<u32> = 0..=4096;
+    /// `env_map_size` by default: six 256² faces (1.5 MiB of intensities) a mirror.
+    pub const DEFAULT_ENV_MAP_SIZE: u32 = 256;
 }
 
 impl Default for RenderSettings {
@@ -108,6 +116,7 @@ impl Default for RenderSettings {
             back_faces: BackFaces::default(),
             fast_phong_max_angle: 30.0,
             renderer: Renderer::default(),
+            env_map_size: RenderSettings::DEFAULT_ENV_MAP_SIZE,
         }
     }
 }

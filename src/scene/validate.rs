@@ -8,7 +8,7 @@
 //! [`ShadowSettings::check`]: crate::lighting::ShadowSettings::check
 
 use super::{check_size, Scene};
-use crate::range::{within, SettingError};
+use crate::range::{int_within, within, SettingError};
 use crate::spectral::SpectralError;
 
 /// Why a scene cannot be rendered.
@@ -72,6 +72,13 @@ impl Scene {
         let angles = super::RenderSettings::MAX_ANGLES;
         within("fast_phong_max_angle", angle, "[0, 180] degrees", |v| angles.contains(&v))
             .map_err(setting("render"))?;
+        let size = self.render.env_map_size;
+        int_within("env_map_size", size, super::RenderSettings::ENV_MAP_SIZES)
+            .map_err(setting("render"))?;
+        let mirrors = super::budget::mirrors(&self.objects, &self.materials);
+        super::budget::check_env_budget(&self.render, mirrors).map_err(|m| {
+            InvalidScene::Setting { section: "render", error: SettingError::new("env_map_size", m) }
+        })?;
         for (light, l) in self.illumination.lights.iter().enumerate() {
             l.shadow.check().map_err(|error| InvalidScene::Light { light, error })?;
         }

@@ -10,8 +10,8 @@
 //! `I(x, y) = I₀(x, y) + Σ_j v_j(P(x, y)) I_j(x, y)`,
 //!
 //! `I_j` light `j`'s term `f(d) I_l [k_d (N·L) + k_s (N·H)^n_s]` at the vertices,
-//! interpolated like Gouraud's `I`; `I₀` the rest (ambient, emission and the lights
-//! without maps); `v_j` the light's shadow-map visibility at the pixel's surface point
+//! interpolated like Gouraud's `I`; `I₀` the rest (ambient, emission, the lights
+//! without maps and a mirror's `W_R E(R)`); `v_j` the light's shadow-map visibility at the pixel's surface point
 //! `P = (P/w)/(1/w)`. Where every `v_j = 1` this is exactly plain Gouraud (the terms sum to
 //! the vertex intensity). Beyond [`MAX_SHADOWED`] lights with maps, the further lights'
 //! visibility is tested at the vertices and folded into `I₀`.
@@ -79,6 +79,7 @@ impl<'a, const PERSPECTIVE: bool, const S: usize> GouraudShadowed<'a, PERSPECTIV
                 maps.visibility(k, p, n)
             }
         });
+        let base = base + view.mirror_term(n, v); // unshadowed: its map holds its shadows
         (base, self.lights.map(|k| view.model.light_term(k, p, n, v)))
     }
 

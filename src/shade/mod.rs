@@ -6,7 +6,11 @@
 //! polygon, as its one intensity); Gouraud per pixel on the intensities interpolated from
 //! the vertices, light by light ([`gouraud_shadowed`] says why); Phong and fast Phong per
 //! pixel ([`shadowing`]).
+//!
+//! Mirrors (`k_r > 0`) add what they reflect from an environment map rendered at their
+//! centre ([`environment`]).
 
+pub mod environment;
 pub mod fast_phong;
 pub mod flat;
 pub mod gouraud;
@@ -21,6 +25,7 @@ pub mod shadowing;
 pub mod view;
 
 pub use render::{
-    render, render_into, FastPhongPath, ObjectStats, PixelPath, RenderStats, Request,
+    render, render_into, EnvironmentStats, FastPhongPath, ObjectStats, PixelPath, RenderStats,
+    Request,
 };
 pub use view::ObjectView;

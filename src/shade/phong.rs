@@ -2,7 +2,8 @@
 //! normal linearly in screen space with `interpolation = "screen"`, the lecture's
 //! recurrences), the normal renormalised, and the full illumination model evaluated at
 //! every pixel — shadows too: each light's term is scaled by its visibility at the
-//! pixel's own point.
+//! pixel's own point. A mirror adds `W_R E(R)` per pixel with the interpolated normal
+//! ([`super::environment`]).
 
 use super::shadowing::{Shadowing, Unshadowed};
 use super::ObjectView;
@@ -114,12 +115,17 @@ impl<S: Shadowing> TriangleShader for Phong<'_, S> {
         let p = Vec3s::ramp(c.position, s.position.a).scale(w);
         let v = (Vec3s::splat(self.view.eye) - p).normalize_or_zero();
         let fast = &self.view.model;
-        if !S::ENABLED {
-            return fast.eval_with_wide(p, n, v, mask, |_, _, _| F32s::splat(1.0));
+        let local = if !S::ENABLED {
+            fast.eval_with_wide(p, n, v, mask, |_, _, _| F32s::splat(1.0))
+        } else {
+            fast.eval_with_wide(p, n, v, mask, |i, p, lit| {
+                self.shadow.visibility_wide(&s.face, i, p, lit)
+            })
+        };
+        match &self.view.mirror {
+            None => local,
+            Some(m) => local + m.term_wide(p, n, self.view.eye, mask),
         }
-        fast.eval_with_wide(p, n, v, mask, |i, p, lit| {
-            self.shadow.visibility_wide(&s.face, i, p, lit)
-        })
     }
 
     #[inline]

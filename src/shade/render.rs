@@ -22,6 +22,7 @@
 //! [`crate::trace`]) refracts by Snell's law with the lecture's transmission vector `T`;
 //! `docs/transparency.md` compares the two.
 
+use super::environment::{self, EnvMaps, Mirror};
 use super::fast_phong::{FastPhong, FastPhongCounts, Tally};
 use super::flat::Flat;
 use super::gouraud::Gouraud;
@@ -33,9 +34,11 @@ use super::ObjectView;
 use crate::lighting::TabledSurface;
 use crate::raster::{draw, draw_transparent, Cull, Frame, TriangleShader};
 use crate::scene::{BackFaces, Interpolation, InvalidScene, Object, Scene, Shading};
+use crate::shadow::frustum::View;
 use crate::shadow::ShadowMaps;
-use glam::{Mat4, Vec4};
+use glam::{Mat4, Vec3, Vec4};
 use rayon::prelude::*;
+use std::time::Instant;
 
 /// How a frame is rendered, beyond what the scene says (the scene says everything else:
 /// to render with another method, set it on the scene, e.g. [`Scene::set_shading`]).
@@ -56,6 +59,21 @@ pub struct Request<'a> {
 pub struct RenderStats {
     /// One entry per object drawn, in drawing order (opaque, then transparent).
     pub objects: Vec<ObjectStats>,
+    /// The mirrors' environment maps, if the frame had any.
+    pub environment: Option<EnvironmentStats>,
+}
+
+/// What a frame's environment maps cost ([`super::environment`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct EnvironmentStats {
+    /// How many maps (one per mirror object).
+    pub maps: usize,
+    /// Each face's width and height in texels.
+    pub size: u32,
+    /// Their texels over all faces.
+    pub texels: u64,
+    /// The time building them took, seconds.
+    pub seconds: f64,
 }
 
 /// What one object's method did.
@@ -76,6 +94,9 @@ pub enum FastPhongPath {
     Counted(FastPhongCounts),
     /// Exact Phong for the whole object: more lights than the fast path handles.
     ExactForLights(usize),
+    /// Exact Phong for the whole object: a mirror with an environment map, whose
+    /// `W_R E(R)` needs Phong's per-pixel normal and point ([`super::environment`]).
+    ExactForMirror,
 }
 
 /// The per-pixel path of the rasterizer's shaders.
@@ -143,39 +164,85 @@ fn render_in_pool(
         PixelPath::Wide | PixelPath::Scalar => TabledSurface::new(s),
     };
     let models: Vec<TabledSurface> = surfaces.iter().map(tabled).collect();
+    let started = Instant::now();
+    let envs = environment::build(scene, maps, &models, request.path);
+    let environment = (request.stats && !envs.is_empty()).then(|| EnvironmentStats {
+        maps: envs.len(),
+        size: scene.render.env_map_size,
+        texels: envs.texel_count(),
+        seconds: started.elapsed().as_secs_f64(),
+    });
     frame.pixel_by_pixel = request.path != PixelPath::Wide;
-    let frame_ctx = FrameCtx { scene, maps, models: &models, stats: request.stats };
-    Ok(RenderStats { objects: frame_ctx.draw(frame) })
+    let frame_ctx = FrameCtx { envs: Some(&envs), ..FrameCtx::camera(scene, maps, &models) };
+    let frame_ctx = FrameCtx { stats: request.stats, ..frame_ctx };
+    Ok(RenderStats { objects: frame_ctx.draw(frame), environment })
 }
 
 /// What every object of a frame shares: the scene, its shadow maps, each material's
-/// prepared model with its tables, and whether to count what the methods did.
-struct FrameCtx<'a> {
+/// prepared model with its tables, the point it is seen from and its projection, the
+/// object left out (an environment map's own mirror), the mirrors' environment maps
+/// (none inside those maps: one level of reflection) and whether to count what the
+/// methods did.
+pub(super) struct FrameCtx<'a> {
     scene: &'a Scene,
     maps: &'a ShadowMaps,
     models: &'a [TabledSurface<'a>],
+    /// The viewer position `V` points to.
+    eye: Vec3,
+    /// World → clip space.
+    view_projection: Mat4,
+    /// The object not drawn, if any.
+    skip: Option<usize>,
+    /// The environment maps whose mirror terms are added, if any.
+    envs: Option<&'a EnvMaps>,
     stats: bool,
+}
+
+impl<'a> FrameCtx<'a> {
+    /// The scene seen by its camera, without mirror terms or stats.
+    fn camera(scene: &'a Scene, maps: &'a ShadowMaps, models: &'a [TabledSurface<'a>]) -> Self {
+        let image = &scene.image;
+        let aspect = image.width as f32 / image.height as f32;
+        let view_projection = scene.camera.view_projection(aspect);
+        let (eye, skip, envs, stats) = (scene.camera.eye, None, None, false);
+        FrameCtx { scene, maps, models, eye, view_projection, skip, envs, stats }
+    }
+
+    /// The scene seen from `view`'s origin through its projection, without object `skip`
+    /// and without mirror terms: one face of an environment map.
+    pub(super) fn from_point(
+        scene: &'a Scene,
+        maps: &'a ShadowMaps,
+        models: &'a [TabledSurface<'a>],
+        view: &View,
+        skip: usize,
+    ) -> Self {
+        let view_projection = view.clip_matrix();
+        FrameCtx {
+            eye: view.origin,
+            view_projection,
+            skip: Some(skip),
+            ..Self::camera(scene, maps, models)
+        }
+    }
 }
 
 impl FrameCtx<'_> {
     /// Every object into `frame`: the opaque ones, then the transparent ones, then the
     /// blend; what each did, if asked.
-    fn draw(&self, frame: &mut Frame) -> Vec<ObjectStats> {
+    pub(super) fn draw(&self, frame: &mut Frame) -> Vec<ObjectStats> {
         let mut stats = Vec::new();
         let scene = self.scene;
-        let image = &scene.image;
-        let view_projection =
-            scene.camera.view_projection(image.width as f32 / image.height as f32);
-        let k_t = |o: &Object| scene.materials[o.material].k_t;
-        let (transparent, opaque): (Vec<&Object>, Vec<&Object>) =
-            scene.objects.iter().partition(|o| k_t(o) > 0.0);
-        for object in opaque {
+        let k_t = |(_, o): &(usize, &Object)| scene.materials[o.material].k_t;
+        let drawn = scene.objects.iter().enumerate().filter(|(i, _)| Some(*i) != self.skip);
+        let (transparent, opaque): (Vec<_>, Vec<_>) = drawn.partition(|o| k_t(o) > 0.0);
+        for (i, object) in opaque {
             let pass = Pass::Opaque(back_face_rule(scene, object));
-            stats.extend(self.draw_object(frame, object, view_projection, pass));
+            stats.extend(self.draw_object(frame, i, object, pass));
         }
-        for object in &transparent {
-            let pass = Pass::Transparent { k_t: k_t(object) };
-            stats.extend(self.draw_object(frame, object, view_projection, pass));
+        for &(i, object) in &transparent {
+            let pass = Pass::Transparent { k_t: k_t(&(i, object)) };
+            stats.extend(self.draw_object(frame, i, object, pass));
         }
         if !transparent.is_empty() {
             frame.resolve_transparency();
@@ -187,8 +254,8 @@ impl FrameCtx<'_> {
     fn draw_object(
         &self,
         frame: &mut Frame,
+        index: usize,
         object: &Object,
-        vp: Mat4,
         pass: Pass,
     ) -> Option<ObjectStats> {
         let scene = self.scene;
@@ -200,14 +267,21 @@ impl FrameCtx<'_> {
         let model = &self.models[object.material];
         let maps = self.maps;
         let receives = object.receive_shadows && !maps.is_empty() && !model.is_constant();
+        let mirror = self.envs.and_then(|envs| envs.get(index)).map(|map| Mirror {
+            map,
+            material: &scene.materials[object.material],
+            schlick: scene.trace.schlick,
+        });
         let view = ObjectView {
             mesh: &object.mesh,
             model,
-            eye: scene.camera.eye,
+            eye: self.eye,
             two_sided,
             shadows: receives.then_some(maps),
             interpolation: scene.render.interpolation,
+            mirror,
         };
+        let vp = self.view_projection;
         let clip: Vec<Vec4> =
             object.mesh.positions.par_iter().map(|p| vp * p.extend(1.0)).collect();
         let batch = Batch { clip: &clip, tris: &object.mesh.triangles, pass };
@@ -237,9 +311,10 @@ impl FrameCtx<'_> {
                 fast = Some(fast_phong(frame, &view, a, s, &batch, counting))
             }
         }
-        let fast_phong = fast.map(|counted| match counted {
-            true => FastPhongPath::Counted(tally.counts()),
-            false => FastPhongPath::ExactForLights(view.surface().lights.len()),
+        let fast_phong = fast.map(|path| match path {
+            Fast::Taylor => FastPhongPath::Counted(tally.counts()),
+            Fast::ExactForLights => FastPhongPath::ExactForLights(view.surface().lights.len()),
+            Fast::ExactForMirror => FastPhongPath::ExactForMirror,
         });
         self.stats.then(|| ObjectStats { name: object.name.clone(), method, fast_phong })
     }
@@ -294,9 +369,19 @@ fn gouraud<const P: bool>(frame: &mut Frame, view: &ObjectView, s: Shadowed, bat
     }
 }
 
+/// Which path fast Phong took on an object.
+enum Fast {
+    /// The Taylor path, triangle by triangle.
+    Taylor,
+    /// Exact Phong: more lights than the Taylor path handles.
+    ExactForLights,
+    /// Exact Phong: a mirror, whose `E(R)` needs Phong's per-pixel normal and point.
+    ExactForMirror,
+}
+
 /// Fast Phong monomorphised over the number of lights (and whether shadows are tested),
-/// counting into `tally` if given; exact Phong beyond [`super::fast_phong::MAX_LIGHTS`].
-/// Whether the fast path ran.
+/// counting into `tally` if given; exact Phong beyond [`super::fast_phong::MAX_LIGHTS`]
+/// and on a mirror ([`super::environment`] says why). Which path ran.
 fn fast_phong<S: Shadowing + Copy>(
     frame: &mut Frame,
     view: &ObjectView,
@@ -304,7 +389,11 @@ fn fast_phong<S: Shadowing + Copy>(
     s: S,
     batch: &Batch,
     tally: Option<&Tally>,
-) -> bool {
+) -> Fast {
+    if view.mirror.is_some() {
+        batch.draw(frame, &Phong::with_shadows(view, s));
+        return Fast::ExactForMirror;
+    }
     match view.surface().lights.len() {
         0 => draw_fast::<0, S>(frame, view, (a, s), batch, tally),
         1 => draw_fast::<1, S>(frame, view, (a, s), batch, tally),
@@ -313,10 +402,10 @@ fn fast_phong<S: Shadowing + Copy>(
         4 => draw_fast::<4, S>(frame, view, (a, s), batch, tally),
         _ => {
             batch.draw(frame, &Phong::with_shadows(view, s));
-            return false;
+            return Fast::ExactForLights;
         }
     }
-    true
+    Fast::Taylor
 }
 
 /// [`FastPhong`] of `L` lights with angle limit `a` and shadow test `s`.

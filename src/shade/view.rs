@@ -1,6 +1,8 @@
 //! [`ObjectView`]: one object as every shader sees it in one frame — its mesh, its
-//! material's prepared model, the eye, its two-sidedness and the frame's shadow maps.
+//! material's prepared model, the eye, its two-sidedness, the frame's shadow maps and its
+//! mirror term.
 
+use super::environment::Mirror;
 use crate::lighting::{Rgb, Surface, TabledSurface};
 use crate::mesh::Mesh;
 use crate::scene::Interpolation;
@@ -25,6 +27,9 @@ pub struct ObjectView<'a> {
     /// lines). The surface point is perspective-correct either way: it is where the
     /// pixel's ray meets the triangle.
     pub interpolation: Interpolation,
+    /// The mirror term `W_R E(R)` from the object's environment map, if it is a mirror
+    /// and the frame has maps ([`super::environment`]); added by every method.
+    pub mirror: Option<Mirror<'a>>,
 }
 
 impl<'a> ObjectView<'a> {
@@ -62,16 +67,25 @@ impl<'a> ObjectView<'a> {
         self.mesh.triangles[id as usize].map(|v| self.mesh.positions[v as usize])
     }
 
-    /// The model at `p` with unit normal `n`, seen from the eye.
+    /// The model at `p` with unit normal `n`, seen from the eye, with the mirror term.
     #[inline(always)]
     pub fn intensity(&self, p: Vec3, n: Vec3) -> Rgb {
-        self.model.eval(p, n, (self.eye - p).normalize_or_zero())
+        let v = (self.eye - p).normalize_or_zero();
+        self.model.eval(p, n, v) + self.mirror_term(n, v)
     }
 
     /// As [`ObjectView::intensity`], each light `i`'s direct term scaled by
-    /// `visible(i, p)` (its shadow-map visibility).
+    /// `visible(i, p)` (its shadow-map visibility); the mirror term is not shadowed (its
+    /// map holds the shadows it sees).
     #[inline(always)]
     pub fn intensity_with(&self, p: Vec3, n: Vec3, visible: impl Fn(usize, Vec3) -> f32) -> Rgb {
-        self.model.eval_with(p, n, (self.eye - p).normalize_or_zero(), visible)
+        let v = (self.eye - p).normalize_or_zero();
+        self.model.eval_with(p, n, v, visible) + self.mirror_term(n, v)
+    }
+
+    /// `W_R E(R)` with unit normal `n` and unit view vector `v`; zero if not a mirror.
+    #[inline(always)]
+    pub fn mirror_term(&self, n: Vec3, v: Vec3) -> Rgb {
+        self.mirror.as_ref().map_or(Rgb::ZERO, |m| m.term(n, v))
     }
 }

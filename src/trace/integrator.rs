@@ -6,12 +6,13 @@
 //! - `I_local`: the core renderer's model ([`Surface::eval_with`]), each light's direct
 //!   term scaled by its visibility along a shadow ray (emission is part of it); with
 //!   `m.specular_fresnel` its `k_s` is weighted by `w(θ)/w(0)` there, as in every shading
-//!   method (always the exact [`fresnel::dielectric`] seen from air, `[trace] schlick`
+//!   method (always the exact [`fresnel::dielectric`](crate::lighting::fresnel::dielectric) seen from air, `[trace] schlick`
 //!   being the mirror term's).
 //! - `I_refl = I_local + k_r w(θ_i) I(R)`, `R = 2(N·V)N − V` — the lecture's reflecting
-//!   light sources: what the mirror direction sees lights the surface. `w = 1` unless
+//!   light sources ([`crate::lighting::mirror`], the law the rasterizer's environment maps
+//!   share): what the mirror direction sees lights the surface. `w = 1` unless
 //!   `m.fresnel`; then `w` is the Fresnel reflectance of the interface `(η_i, η_t)`
-//!   ([`fresnel::dielectric`], or [`fresnel::schlick`] with `[trace] schlick`). A
+//!   ([`fresnel::dielectric`](crate::lighting::fresnel::dielectric), or [`fresnel::schlick`](crate::lighting::fresnel::schlick) with `[trace] schlick`). A
 //!   Fresnel material with `η = 1` defines no dielectric interface (it would reflect
 //!   nothing); its mirror weight is Schlick's curve through `k_r` at normal incidence,
 //!   `k_r + (1 − k_r)(1 − cos θ_i)^5` — the MTL specification's `Fr(N·V, Ks)` for illum 5.
@@ -53,7 +54,7 @@ use super::ray::Ray;
 use super::refract;
 use super::sampling::{stratified, Pcg32};
 use super::world::{Interface, World};
-use crate::lighting::{fresnel, specular, Light, Material, Rgb, Surface};
+use crate::lighting::{mirror, specular, Light, Material, Rgb, Surface};
 use crate::scene::{Scene, TraceSettings};
 use crate::spectral::SpectralError;
 use glam::Vec3;
@@ -177,7 +178,7 @@ impl<'s> Tracer<'s> {
         let (eta_i, eta_t) = s.etas(m.eta);
         let f = self.fresnel(cos_i, eta_i, eta_t);
         let t = (m.k_t > 0.0).then(|| refract::transmit(n, v, eta_i, eta_t));
-        let (w_r, w_t) = branch_weights(m, mirror_weight(m, cos_i, f), f, t.map(|t| t.is_some()));
+        let (w_r, w_t) = branch_weights(m, mirror::weight(m, cos_i, f), f, t.map(|t| t.is_some()));
         let mut i = local;
         if w_r != Rgb::ZERO {
             i += w_r * self.reflected(&s, n, v, depth, ctx, w_r.max_element());
@@ -193,11 +194,7 @@ impl<'s> Tracer<'s> {
     /// `w(θ_i)` of the interface: exact Fresnel, or Schlick's approximation if asked.
     #[inline]
     fn fresnel(&self, cos_i: f32, eta_i: f32, eta_t: f32) -> f32 {
-        if self.settings.schlick {
-            fresnel::schlick(cos_i, eta_i, eta_t)
-        } else {
-            fresnel::dielectric(cos_i, eta_i, eta_t)
-        }
+        mirror::reflectance(cos_i, eta_i, eta_t, self.settings.schlick)
     }
 
     /// The local model at the hit with shadow rays as the visibility, for the lights whose
@@ -379,18 +376,4 @@ pub fn branch_weights(m: &Material, mirror: Rgb, f: f32, refracts: Option<bool>)
         Some(false) => (kept + Rgb::splat(m.k_t), Rgb::ZERO),
         Some(true) => (kept + Rgb::splat(m.k_t * split), m.k_t * (1.0 - split) * m.t_f),
     }
-}
-
-/// The weight of the mirror term: `k_r`, times `w(θ_i) = F` for a Fresnel material (see
-/// the module notes for `η = 1`).
-#[inline]
-pub fn mirror_weight(m: &Material, cos_i: f32, f: f32) -> Rgb {
-    if !m.fresnel || m.k_r == Rgb::ZERO {
-        return m.k_r;
-    }
-    if m.eta != 1.0 {
-        return m.k_r * f;
-    }
-    let g = (1.0 - cos_i).clamp(0.0, 1.0).powi(5);
-    m.k_r + (Rgb::ONE - m.k_r) * g
 }

@@ -9,6 +9,7 @@ mod cli_sweep;
 mod common;
 mod display;
 mod display_units;
+mod environment;
 mod fast_surface;
 mod figures;
 mod fresnel_highlight;

@@ -149,6 +149,14 @@ pub(super) const RENDER: &[Key] = &[
         Value::Text("raster"),
         "the polygon rasterizer, or the ray tracer ([trace])",
     ),
+    Key::new(
+        "render",
+        "env_map_size",
+        int(RenderSettings::ENV_MAP_SIZES),
+        Value::Number(RenderSettings::DEFAULT_ENV_MAP_SIZE as f32),
+        "the rasterizer's mirrors (kr > 0): each face of the cube map of what a mirror reflects, rendered at its centre; 0: none",
+    )
+    .unit("texels"),
 ];
 
 /// The per-object overrides of `[render]` share its options.
