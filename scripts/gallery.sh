@@ -2,7 +2,7 @@
 # Regenerates the README gallery (docs/images/gallery/) from the shipped scenes with the
 # release binary: the ray tracer's scenes, the same transparent scene in both renderers,
 # the Mach-band scene under Gouraud and Phong with its scanline profile, the shadow scene
-# and the area-light scene in both renderers, two sweeps (n_s, k_d),
+# and the area-light scene in both renderers, the mirror sphere in both, two sweeps (n_s, k_d),
 # docs/images/display-photo-halftone.png and the grazing highlight without and with w(θ).
 # Takes a few minutes on two cores (frosted glass is the slow one).
 #   scripts/gallery.sh
@@ -45,6 +45,11 @@ fi
 "$illum" render scenes/area-light.toml --renderer raster -o "$out/area-light-raster.png"
 "$illum" render scenes/area-light.toml --renderer raytrace --samples 2 \
   -o "$out/area-light-raytrace.png"
+
+# A mirror sphere: an environment map in the rasterizer, traced reflections in the ray
+# tracer.
+"$illum" render scenes/mirror.toml --renderer raster -o "$out/mirror-raster.png"
+"$illum" render scenes/mirror.toml --renderer raytrace --samples 2 -o "$out/mirror-raytrace.png"
 
 # Varying n_s and k_d on the default scene (illum sweep: one render per value, labelled);
 # the single renders go to a scratch directory, the contact sheets to the gallery.
