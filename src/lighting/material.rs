@@ -37,7 +37,8 @@ pub struct Material {
     pub k_t: f32,
     /// `η`, the index of refraction (> 0).
     pub eta: f32,
-    /// Mirror reflectivity for the ray tracer (per channel, 0: none).
+    /// `k_r`, the mirror reflectivity (per channel, 0: none): the weight of `I(R)` in both
+    /// renderers ([`super::mirror`]).
     pub k_r: Rgb,
     /// Transmission filter `Tf` applied to transmitted light.
     pub t_f: Rgb,

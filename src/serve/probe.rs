@@ -50,6 +50,7 @@ fn terms(scene: &Scene, inspector: &Inspector, probe: &Probe) -> Value {
         "point": vec3(probe.p), "N": vec3(probe.n), "V": vec3(probe.v),
         "ambient": {"ka": rgb(probe.k_a), "Ia": rgb(probe.i_a), "term": rgb(probe.ambient)},
         "lights": per_light,
+        "mirror": rgb(probe.mirror),
         "sum": rgb(probe.sum),
         "screen": {"point": inspector.project(probe.p), "N": end(probe.n), "V": end(probe.v), "lights": arrows},
     })

@@ -15,8 +15,11 @@
 //! normal is weighted as the rasterizer's plane of `N` weighs it). For flat and Gouraud shading the
 //! pixel's value is the method's interpolation of the model evaluated elsewhere (the
 //! polygon's centroid, its vertices); the probe still gives the model at the point, which
-//! is what those methods approximate.
+//! is what those methods approximate. A mirror's `W_R E(R)` ([`super::environment`]) is
+//! read from environment maps the inspector renders as the frame does.
 
+use super::environment::{self, EnvMaps, Mirror};
+use super::render::PixelPath;
 use crate::lighting::fresnel::HighlightFresnel;
 use crate::lighting::{specular, Light, Rgb, Source, Surface, TabledSurface};
 use crate::scene::{Interpolation, InvalidScene, Scene, Shading};
@@ -46,7 +49,10 @@ pub struct Probe {
     pub ambient: Rgb,
     /// One entry per light of the scene, in order.
     pub lights: Vec<LightProbe>,
-    /// `I`, the sum: [`Surface::sum`] at the point.
+    /// `W_R E(R)`, a mirror's reflection from its environment map
+    /// ([`super::environment`]); zero on other objects.
+    pub mirror: Rgb,
+    /// `I`, the sum: [`Surface::sum`] at the point, plus `mirror`.
     pub sum: Rgb,
 }
 
@@ -137,15 +143,22 @@ pub struct Inspector<'s> {
     maps: &'s ShadowMaps,
     world: World,
     rays: PrimaryRays,
+    /// The mirrors' environment maps, as the frame renders them.
+    envs: EnvMaps,
 }
 
 impl<'s> Inspector<'s> {
-    /// An inspector of `scene` rendered with the shadow maps `maps`.
+    /// An inspector of `scene` rendered with the shadow maps `maps` (and the mirrors'
+    /// environment maps, rendered here as the frame renders them).
     pub fn new(scene: &'s Scene, maps: &'s ShadowMaps) -> Result<Self, InvalidScene> {
         scene.validate()?;
         let (w, h) = (scene.image.width, scene.image.height);
         let rays = PrimaryRays::new(&scene.camera, w, h);
-        Ok(Inspector { scene, maps, world: World::new(scene), rays })
+        let surfaces = (0..scene.materials.len()).map(|m| scene.surface(m));
+        let surfaces = surfaces.collect::<Result<Vec<_>, _>>()?;
+        let models: Vec<TabledSurface> = surfaces.iter().map(TabledSurface::new).collect();
+        let envs = environment::build(scene, maps, &models, PixelPath::Wide);
+        Ok(Inspector { scene, maps, world: World::new(scene), rays, envs })
     }
 
     /// The terms at pixel `(col, row)`, or `None` where no surface covers its centre.
@@ -169,6 +182,9 @@ impl<'s> Inspector<'s> {
             .map(|k| light_probe(&tabled, k, (p, n, v), &visible))
             .collect();
         let material = &scene.materials[at.material];
+        let schlick = scene.trace.schlick;
+        let reflects = self.envs.get(at.object).map(|map| Mirror { map, material, schlick });
+        let mirror = reflects.map_or(Rgb::ZERO, |m| m.term(n, v));
         Ok(Some(Probe {
             object: at.object,
             method,
@@ -179,7 +195,8 @@ impl<'s> Inspector<'s> {
             i_a: scene.illumination.i_a,
             ambient: tabled.unlit(),
             lights,
-            sum: tabled.eval_with(p, n, v, visible),
+            mirror,
+            sum: tabled.eval_with(p, n, v, visible) + mirror,
         }))
     }
 

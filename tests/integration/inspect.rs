@@ -79,6 +79,21 @@ fn sum_is_the_pixel(scene: Scene) -> usize {
     checked
 }
 
+/// A mirror's sum holds its `W_R E(R)`, from maps the inspector renders as the frame does.
+#[test]
+fn inspector_sum_is_the_phong_pixel_on_a_mirror() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/mirror.toml");
+    let mut scene = scene::load(&root).unwrap();
+    (scene.image.width, scene.image.height) = (200, 150);
+    let checked = sum_is_the_pixel(scene.clone());
+    assert!(checked > 500, "only {checked} pixels checked");
+    let maps = ShadowMaps::build(&scene);
+    let inspector = Inspector::new(&scene, &maps).unwrap();
+    let centre = inspector.probe(100, 62).unwrap().unwrap();
+    assert_eq!(scene.objects[centre.object].name, "mirror sphere");
+    assert!(centre.mirror.max_element() > 0.1, "{}", centre.mirror);
+}
+
 #[test]
 fn inspector_terms_add_up_to_its_sum() {
     let scene = scene(Shading::Phong);
@@ -88,7 +103,7 @@ fn inspector_terms_add_up_to_its_sum() {
     for row in (0..150).step_by(10) {
         for col in (0..200).step_by(10) {
             let Some(p) = inspector.probe(col, row).unwrap() else { continue };
-            let mut total = p.ambient;
+            let mut total = p.ambient + p.mirror;
             for l in &p.lights {
                 assert!((l.diffuse + l.specular - l.term).abs().max_element() < 1e-5);
                 total += l.term;

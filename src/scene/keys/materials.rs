@@ -55,7 +55,13 @@ pub(super) const MATERIALS: &[Key] = &[
     )
     .symbol("k_t"),
     material("eta", POSITIVE, Value::Number(1.0), "index of refraction (Snell's law)").symbol("η"),
-    material("kr", UNIT_COLOUR, Value::Number(0.0), "mirror reflectivity for the ray tracer"),
+    material(
+        "kr",
+        UNIT_COLOUR,
+        Value::Number(0.0),
+        "mirror reflectivity: adds k_r w(θ) I(R), traced by the ray tracer, from an environment map in the rasterizer",
+    )
+    .symbol("k_r"),
     material(
         "tf",
         UNIT_COLOUR,
