@@ -17,7 +17,7 @@
 //! | rasterizer, a pixel (tiles, resolved image) | 22–23 B (4M to 25M pixels) | [`RASTER_PIXEL_BYTES`] |
 //! | ray tracer, a pixel | 18–19 B | [`TRACE_PIXEL_BYTES`] |
 //! | a shadow-map texel kept, and the frame a face is drawn in | 3.3 B + 16 B | 4 B and [`MAP_FRAME_BYTES`] |
-//! | an environment-map texel kept (RGB), and the frame a face is drawn in | 12 B + a frame's pixel | [`ENV_TEXEL_BYTES`] and [`RASTER_PIXEL_BYTES`] |
+//! | an environment-map texel kept (RGB), and the frame a face is drawn in (one mirror, 6 × 2048²: peak 388 MiB, counted 444 MiB) | 12 B + a frame's pixel | [`ENV_TEXEL_BYTES`] and [`RASTER_PIXEL_BYTES`] |
 //! | an object (its record, mesh allocations, its share of the parsed file) | 1,007 B (250,000 cubes) | [`OBJECT_BYTES`] |
 //! | an output pixel after the display stage (halftoning enlarges the image) | 5.3–5.8 B | [`OUTPUT_PIXEL_BYTES`] |
 //!

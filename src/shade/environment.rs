@@ -186,7 +186,7 @@ fn render_map<'a>(
         ctx(&view).draw(frame);
         EnvFace { view, texels: frame.pixels() }
     });
-    EnvMap { centre, size, faces: faces.to_vec() }
+    EnvMap { centre, size, faces: Vec::from(faces) }
 }
 
 /// The centre of the bounding box of the finite points (the origin if none).

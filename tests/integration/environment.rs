@@ -214,20 +214,28 @@ fn the_mirror_sphere_matches_the_ray_tracer_within_the_stated_error() {
     assert!(mean_off > 3.0 * 12.0, "without the term: mean {mean_off}/255");
 }
 
+/// Every method's wide path against the scalar one on the mirror scene, without and with
+/// shadow maps (with them Gouraud takes its wide per-pixel-shadow path); with maps a few
+/// pixels may flip a shadow-map comparison by the interpolants' ulps, as
+/// `wide::assert_wide_matches_scalar` allows (0.05%).
 #[test]
 fn the_wide_path_matches_the_scalar_one_on_a_mirror() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/mirror.toml");
     let mut scene = scene::load(&root).expect("scenes/mirror.toml");
     (scene.image.width, scene.image.height) = (160, 120);
-    for method in Shading::ALL {
-        let scene = scene.with_shading(method);
-        let maps = ShadowMaps::none();
-        let wide = common::frame_with(&scene, &maps, PixelPath::Wide).pixels();
-        let scalar = common::frame_with(&scene, &maps, PixelPath::Scalar).pixels();
-        let worst = (wide.iter().zip(&scalar)).map(|(a, b)| (*a - *b).abs().max_element());
-        let worst = worst.fold(0.0f32, f32::max);
-        eprintln!("mirror {method:?}: max |wide − scalar| = {worst:e}");
-        assert!(worst <= 1e-4, "{method:?}: {worst}");
+    let built = ShadowMaps::build(&scene);
+    for (maps, flips) in [(ShadowMaps::none(), 0), (built, 160 * 120 / 2000)] {
+        for method in Shading::ALL {
+            let scene = scene.with_shading(method);
+            let wide = common::frame_with(&scene, &maps, PixelPath::Wide).pixels();
+            let scalar = common::frame_with(&scene, &maps, PixelPath::Scalar).pixels();
+            let diff: Vec<f32> =
+                (wide.iter().zip(&scalar)).map(|(a, b)| (*a - *b).abs().max_element()).collect();
+            let beyond = diff.iter().filter(|d| **d > 1e-4).count();
+            let worst = diff.iter().filter(|d| **d <= 1e-4).fold(0.0f32, |m, d| m.max(*d));
+            eprintln!("mirror {method:?}: max |wide − scalar| = {worst:e}, {beyond} beyond 1e-4");
+            assert!(beyond <= flips, "{method:?}: {beyond} pixels beyond 1e-4");
+        }
     }
 }
 
@@ -272,4 +280,43 @@ fn the_command_line_refuses_a_bad_size_with_exit_2_and_writes_nothing() {
     assert_eq!(o.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("env_map_size"), "{stderr}");
     assert!(!dir.join("x.png").exists());
+}
+
+/// The memory estimate counts each mirror's six faces of RGB and the frame they are drawn
+/// in, for the rasterizer only; measured against the binary's own peak (`--stats`).
+#[test]
+fn the_memory_estimate_counts_the_maps() {
+    use illum::memory::{self, Estimate};
+    let mut s = lone_sphere("kr = 0.5", [0.2; 3], "[render]\nenv_map_size = 512");
+    let with = Estimate::of(&s).total();
+    s.render.env_map_size = 0;
+    let without = Estimate::of(&s).total();
+    let texels = 6 * 512 * 512;
+    let frame = 512 * 512 * memory::RASTER_PIXEL_BYTES;
+    assert_eq!(with - without, texels * memory::ENV_TEXEL_BYTES + frame);
+    s.render.env_map_size = 512;
+    s.render.renderer = Renderer::Raytrace;
+    let traced = Estimate::of(&s).total();
+    s.render.env_map_size = 0;
+    assert_eq!(traced, Estimate::of(&s).total(), "the ray tracer builds no maps");
+    if !Path::new("/proc/self/status").exists() {
+        return; // the peak is read from /proc (Linux)
+    }
+    let dir = common::test_dir("environment", "memory");
+    let args = ["render", "--set", "render.env_map_size=1024", "--size", "200x150", "--stats"];
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/mirror.toml");
+    let o =
+        common::illum_in(&dir, &[&args[..], &[scene.to_str().unwrap(), "-o", "m.png"]].concat());
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    let line = stderr.lines().find(|l| l.starts_with("memory: estimated")).expect(&stderr);
+    let bytes: Vec<f64> =
+        (line.split('(').skip(1)).map(|p| p.split(' ').next().unwrap().parse().unwrap()).collect();
+    let ratio = bytes[0] / bytes[1];
+    eprintln!(
+        "mirror, 6 × 1024² map: estimated {} against peak {}: {ratio:.2}",
+        bytes[0], bytes[1]
+    );
+    assert!((1.0 / 1.35..=1.35).contains(&ratio), "{line}");
+    assert!(stderr.contains("environment maps: 1 mirror(s), 6 faces of 1024²"), "{stderr}");
 }
