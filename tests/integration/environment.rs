@@ -98,14 +98,15 @@ fn the_edges_between_faces_lie_half_a_texel_inside_each() {
     assert!(close(at(Vec3::ONE), Vec3::new(0.0, n - 1.5, 0.5)));
 }
 
-/// A scene of one sphere of material `material` (TOML keys), nothing else, under a
-/// uniform `background`: its environment map is the background in every direction.
+/// A scene of one coarse sphere (its triangles wide enough for the SIMD spans) of
+/// material `material` (TOML keys), nothing else, under a uniform `background`: its
+/// environment map is the background in every direction.
 fn lone_sphere(material: &str, background: [f32; 3], extra: &str) -> Scene {
     let text = format!(
-        "[image]\nwidth = 96\nheight = 72\nbackground = {background:?}\n\
+        "[image]\nwidth = 192\nheight = 144\nbackground = {background:?}\n\
          [camera]\neye = [0, 0, 4]\ntarget = [0, 0, 0]\nfov_y = 40\n{extra}\n\
          [materials.m]\n{material}\n\
-         [[objects]]\nprimitive = \"sphere\"\nsegments = 48\nrings = 24\nmaterial = \"m\"\n"
+         [[objects]]\nprimitive = \"sphere\"\nsegments = 24\nrings = 12\nmaterial = \"m\"\n"
     );
     scene::parse(&text, Path::new("lone.toml"), Format::Toml).expect("the scene")
 }
@@ -151,11 +152,11 @@ fn a_uniform_environment_is_reflected_as_w_r_times_its_colour_by_every_method() 
 fn a_fresnel_mirror_weights_the_environment_by_f() {
     let scene = lone_sphere("ka = 0\nkd = 0\nkr = 1\nfresnel = true\neta = 1.5", [1.0; 3], "");
     let frame = common::frame(&scene);
-    let centre = frame.at(48, 36);
+    let centre = frame.at(96, 72);
     let f0 = illum::lighting::fresnel::dielectric(1.0, 1.0, 1.5);
     assert!((f0 - 0.04).abs() < 1e-6);
     assert!((centre - Vec3::splat(f0)).abs().max_element() < 2e-4, "{centre}");
-    let rim = frame.at(48, 36 + 23); // near the silhouette: grazing incidence
+    let rim = frame.at(96, 72 + 46); // near the silhouette: grazing incidence
     assert!(rim.x > 3.0 * f0, "{rim}");
 }
 
@@ -222,9 +223,11 @@ fn the_mirror_sphere_matches_the_ray_tracer_within_the_stated_error() {
 fn the_wide_path_matches_the_scalar_one_on_a_mirror() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/mirror.toml");
     let mut scene = scene::load(&root).expect("scenes/mirror.toml");
-    (scene.image.width, scene.image.height) = (160, 120);
+    // The scene's size: at 160 × 120 the sphere's triangles, a pixel or two across, are
+    // all shaded pixel by pixel (the rasterizer's `WIDE_MIN`), and nothing would be tested.
+    (scene.image.width, scene.image.height) = (480, 360);
     let built = ShadowMaps::build(&scene);
-    for (maps, flips) in [(ShadowMaps::none(), 0), (built, 160 * 120 / 2000)] {
+    for (maps, flips) in [(ShadowMaps::none(), 0), (built, 480 * 360 / 2000)] {
         for method in Shading::ALL {
             let scene = scene.with_shading(method);
             let wide = common::frame_with(&scene, &maps, PixelPath::Wide).pixels();
