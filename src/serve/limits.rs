@@ -30,6 +30,8 @@ pub struct Limits {
     pub max_depth: u32,
     /// The largest shadow map (`shadow_map_size`).
     pub max_shadow_map: u32,
+    /// The largest face of a mirror's environment map (`[render] env_map_size`).
+    pub max_env_map: u32,
     /// The largest request body in bytes (an upload's files in all).
     pub max_body_bytes: usize,
 }
@@ -47,6 +49,7 @@ impl Default for Limits {
             max_frosted_samples: 64,
             max_depth: 16,
             max_shadow_map: 4096,
+            max_env_map: 1024,
             max_body_bytes: 32 << 20,
         }
     }
@@ -74,7 +77,7 @@ impl Limits {
         let t = &scene.trace;
         let map = scene.illumination.lights.iter().map(|l| l.shadow.map_size).max();
         let samples = scene.illumination.lights.len() as u64;
-        let checks: [(&str, u64, u64); 7] = [
+        let checks: [(&str, u64, u64); 8] = [
             (
                 "lights, each area light counted by its samples²",
                 samples,
@@ -90,6 +93,7 @@ impl Limits {
             ("trace.frosted_samples", t.frosted_samples.into(), self.max_frosted_samples.into()),
             ("trace.max_depth", t.max_depth.into(), self.max_depth.into()),
             ("lights[].shadow_map_size", map.unwrap_or(0).into(), self.max_shadow_map.into()),
+            ("render.env_map_size", scene.render.env_map_size.into(), self.max_env_map.into()),
         ];
         for (what, value, max) in checks {
             if value > max {

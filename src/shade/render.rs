@@ -1,7 +1,10 @@
 //! A frame of a scene, in four passes:
 //!
 //! 1. **Shadow maps** ([`ShadowMaps::build`]): once per frame, before any shading, one
-//!    depth map per light with `shadows = true` (none otherwise; nothing is spent then).
+//!    depth map per light with `shadows = true` (none otherwise; nothing is spent then);
+//!    then an **environment map** per mirror (`k_r > 0`, [`super::environment`]): the
+//!    scene drawn by passes 2–4 from the mirror's centre into six faces, the mirror left
+//!    out and no mirror terms (none is spent without mirrors).
 //! 2. **Opaque objects** (`k_t = 0`), each by its surface-rendering method, depth-tested
 //!    into one frame.
 //! 3. **Transparent objects** (`k_t > 0`), after all opaque ones, with

@@ -91,7 +91,7 @@ fn the_edges_between_faces_lie_half_a_texel_inside_each() {
     // +X/+Y edge: ties go to +X (its top row), just past it +Y (its right column).
     assert!(close(at(Vec3::new(1.0, 1.0, 0.0)), Vec3::new(0.0, 3.5, 0.5)));
     assert!(close(at(Vec3::new(1.0, 1.0001, 0.0)), Vec3::new(2.0, n - 1.5, 3.5)));
-    // +Z/−X edge (+Z's right is −X): +Z's right column, −X's left... its right is −Z.
+    // +Z/−X edge: +Z's right is −X (its right column), −X's right is −Z (its left one).
     assert!(close(at(Vec3::new(-1.0, 0.0, 1.0001)), Vec3::new(4.0, n - 1.5, 3.5)));
     assert!(close(at(Vec3::new(-1.0001, 0.0, 1.0)), Vec3::new(1.0, 0.5, 3.5)));
     // A corner (1, 1, 1) goes to +X at its top-right margin boundary.
@@ -201,7 +201,7 @@ fn mirror_errors(edit: impl Fn(&mut Scene)) -> (f32, f32) {
 /// Measured (160 × 120, 1017 pixels of the disc): mean 11.0/255, p95 72/255. The error is
 /// the map's parallax, taken at the centre (`α ≤ r/D`: 0.17 rad for the walls 4 away, 0.5
 /// for the floor 1.4 below): the lines where the floor meets the walls, the box and the
-/// ring (2.3 away) shift by a few pixels in the reflection, and those edges make the 95th
+/// ring (2.5 away) shift by a few pixels in the reflection, and those edges make the 95th
 /// percentile; the sphere casts no shadow, which would show the floor's parallax most.
 /// Asserted: mean ≤ 12/255, p95 ≤ 80/255, and without the mirror term (or with `R` wrong)
 /// the mean is more than three times as large.
