@@ -9,7 +9,7 @@
 //!
 //! One law for both renderers: the ray tracer traces `I(R)` (`trace::integrator`), the
 //! rasterizer reads it from an environment map rendered at the object's centre
-//! ([`crate::envmap`]).
+//! ([`crate::shade::environment`]).
 
 use super::{fresnel, specular, Material, Rgb};
 use glam::Vec3;
