@@ -5,6 +5,7 @@
 use super::BadInput;
 use illum::bench::median;
 use illum::display;
+use illum::raster::phases;
 use illum::scene::{self, Renderer, Scene};
 use illum::shade::{render, render_into, Request};
 use illum::shadow::ShadowMaps;
@@ -18,6 +19,8 @@ struct Stages {
     draw: Vec<f64>,
     display: Vec<f64>,
     total: Vec<f64>,
+    /// The draw's pipeline phases ([`phases::PHASES`]), then what they leave out.
+    phases: [Vec<f64>; 6],
 }
 
 /// Loads `path`, applies `size`, and prints the medians of `frames` frames.
@@ -56,9 +59,15 @@ fn raster(scene: &Scene, frames: usize) -> anyhow::Result<()> {
         let start = Instant::now();
         let maps = ShadowMaps::build(scene);
         let drawn = Instant::now();
+        phases::take(); // the maps' draw calls: not the frame's
         let request = Request { maps: Some(&maps), ..Request::default() };
         render_into(&mut frame, scene, &request)?;
         let displayed = Instant::now();
+        let spent = phases::take().map(|d| d.as_secs_f64() * 1e3);
+        for (v, t) in stages.phases.iter_mut().zip(spent) {
+            v.push(t);
+        }
+        stages.phases[5].push(ms(displayed - drawn) - spent.iter().sum::<f64>());
         std::hint::black_box(display::apply_frame(&scene.display, &frame)?);
         let end = Instant::now();
         let faults_after = super::memory::minor_faults();
@@ -69,6 +78,7 @@ fn raster(scene: &Scene, frames: usize) -> anyhow::Result<()> {
         stages.total.push(ms(end - start));
     }
     print_stages(&mut stages, "draw");
+    print_phases(&mut stages.phases);
     println!("page faults/frame {}", faults / frames.max(1) as u64);
     Ok(())
 }
@@ -106,6 +116,17 @@ fn print_stages(s: &mut Stages, draw: &str) {
         println!("{name:<10} {:>10.2} ms", median(&mut v[1..]));
     }
     println!("ms/frame   {:>10.2}", median(&mut s.total[1..]));
+}
+
+/// The draw's phases, medians (so they need not add up to the draw's median exactly).
+fn print_phases(phases: &mut [Vec<f64>; 6]) {
+    let names = phases::PHASES.map(|p| p.name());
+    let names = names.iter().chain(&["vertices+other"]);
+    let line: Vec<String> = names
+        .zip(phases.iter_mut())
+        .map(|(n, v)| format!("{n} {:.2}", median(&mut v[1..])))
+        .collect();
+    println!("  draw phases ms: {}", line.join(", "));
 }
 
 fn ms(d: std::time::Duration) -> f64 {

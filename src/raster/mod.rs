@@ -18,6 +18,7 @@ pub mod attr;
 pub mod clip;
 pub mod edge;
 pub mod framebuffer;
+pub mod phases;
 pub mod pipeline;
 pub mod scratch;
 

@@ -4,10 +4,12 @@
 use super::clip::{clip_triangle, outcode, ClipVertex};
 use super::edge::{snap, Edges, HALF, ONE};
 use super::framebuffer::Fragment;
+use super::phases::{self, Phase};
 use super::{Frame, Gradients, Plane, ScreenTriangle, ScreenVertex, Tile, TriangleShader, TILE};
 use crate::simd::{F32s, Mask, LANES};
 use glam::{Vec2, Vec4};
 use rayon::prelude::*;
+use std::time::Instant;
 
 /// Which triangles are dropped by their facing.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -124,7 +126,9 @@ fn draw_into<S: TriangleShader>(
     // The buffers of the last draw call with this shader type, refilled in place.
     let mut scratch = std::mem::take(&mut frame.scratch);
     let mut projected: Vec<Projected> = scratch.take();
+    let start = Instant::now();
     project(clip, vp, &mut projected);
+    let start = phases::record(Phase::Project, start);
     let chunk_len = (triangles.len() / (rayon::current_num_threads() * 8)).clamp(256, 16384);
     let mut chunks: Vec<Chunk<S::Setup>> = scratch.take();
     chunks.resize_with(triangles.len().div_ceil(chunk_len), Chunk::default);
@@ -133,6 +137,7 @@ fn draw_into<S: TriangleShader>(
         let first = (c * chunk_len) as u32;
         prepare_chunk(chunk, shader, clip, &projected, (tris, first), cull, vp);
     });
+    let start = phases::record(Phase::Setup, start);
     let wide = S::WIDE && !frame.pixel_by_pixel;
     let tiles_x = frame.tiles_x as usize;
     let (first_row, end_row) = (chunks.iter().filter(|c| c.rows.0 < c.rows.1))
@@ -148,6 +153,7 @@ fn draw_into<S: TriangleShader>(
             }
         });
     }
+    phases::record(Phase::Raster, start);
     scratch.give(chunks);
     scratch.give(projected);
     frame.scratch = scratch;

@@ -7,44 +7,46 @@
 use super::ObjectView;
 use crate::lighting::Rgb;
 use crate::raster::{Gradients, ScreenTriangle, TriangleShader};
-use rayon::prelude::*;
 
 /// Flat shading of one object.
-pub struct Flat {
-    /// The intensity of each polygon.
-    polygon_intensity: Vec<Rgb>,
-    triangle_polygon: Vec<u32>,
+///
+/// The polygon's intensity is evaluated in the triangle setup, so only for the triangles
+/// that are drawn: back faces the rule culls and triangles outside the view cost nothing
+/// (half of a closed mesh's polygons face away). A polygon split into several triangles,
+/// or a triangle cut by clipping, evaluates it once for each, to the same value.
+pub struct Flat<'a> {
+    view: &'a ObjectView<'a>,
 }
 
-impl Flat {
-    /// Evaluates the model once per polygon: at the centroid `P_c`, with the face normal
-    /// `N` (flipped toward the eye under two-sided lighting), `V` from `P_c` to the eye and
-    /// each light's shadow visibility at `P_c`.
-    pub fn new(view: &ObjectView) -> Self {
-        let mesh = view.mesh;
-        let polygon_intensity = (0..mesh.polygons.len())
-            .into_par_iter()
-            .map(|p| {
-                let (c, mut n) = (mesh.polygon_centroids[p], mesh.polygon_normals[p]);
-                if view.two_sided && n.dot(view.eye - c) < 0.0 {
-                    n = -n;
-                }
-                match view.shadows {
-                    None => view.intensity(c, n),
-                    Some(maps) => view.intensity_with(c, n, |i, p| maps.visibility(i, p, n)),
-                }
-            })
-            .collect();
-        Flat { polygon_intensity, triangle_polygon: mesh.triangle_polygon.clone() }
+impl<'a> Flat<'a> {
+    /// Flat shading of `view`'s object.
+    pub fn new(view: &'a ObjectView<'a>) -> Self {
+        Flat { view }
+    }
+
+    /// The model evaluated once for polygon `p`: at the centroid `P_c`, with the face
+    /// normal `N` (flipped toward the eye under two-sided lighting), `V` from `P_c` to the
+    /// eye and each light's shadow visibility at `P_c`.
+    fn polygon_intensity(&self, p: usize) -> Rgb {
+        let (view, mesh) = (self.view, self.view.mesh);
+        let (c, mut n) = (mesh.polygon_centroids[p], mesh.polygon_normals[p]);
+        if view.two_sided && n.dot(view.eye - c) < 0.0 {
+            n = -n;
+        }
+        match view.shadows {
+            None => view.intensity(c, n),
+            Some(maps) => view.intensity_with(c, n, |i, p| maps.visibility(i, p, n)),
+        }
     }
 }
 
-impl TriangleShader for Flat {
+impl TriangleShader for Flat<'_> {
     type Setup = Rgb;
     type Cursor = ();
 
     fn setup(&self, tri: &ScreenTriangle, _: &Gradients) -> Option<Rgb> {
-        Some(self.polygon_intensity[self.triangle_polygon[tri.id as usize] as usize])
+        let polygon = self.view.mesh.triangle_polygon[tri.id as usize];
+        Some(self.polygon_intensity(polygon as usize))
     }
 
     #[inline]

@@ -15,8 +15,11 @@
 use super::polygon_scan::ScreenPolygons;
 use super::ObjectView;
 use crate::lighting::Rgb;
+use crate::mesh::Mesh;
 use crate::raster::{Gradients, Plane, ScreenTriangle, TriangleShader};
+use glam::Vec3;
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicU8, Ordering};
 
 /// Gouraud shading of one object; `PERSPECTIVE` selects perspective-correct interpolation.
 pub struct Gouraud<'a, const PERSPECTIVE: bool> {
@@ -47,8 +50,12 @@ impl<'a, const PERSPECTIVE: bool> Gouraud<'a, PERSPECTIVE> {
     /// Evaluates the model at every vertex.
     pub fn new(view: &'a ObjectView<'a>) -> Self {
         let mesh = view.mesh;
-        let vertex_intensity = (mesh.positions.par_iter().zip(&mesh.normals))
-            .map(|(&p, &n)| view.intensity(p, n))
+        let wanted = view.culls_back_faces.then(|| front_vertices(mesh, view.eye));
+        let vertex_intensity = (mesh.positions.par_iter().zip(&mesh.normals).enumerate())
+            .map(|(i, (&p, &n))| match &wanted {
+                Some(front) if front[i].load(Ordering::Relaxed) == 0 => Rgb::ZERO,
+                _ => view.intensity(p, n),
+            })
             .collect();
         Gouraud { view, vertex_intensity, polygons: None }
     }
@@ -126,4 +133,21 @@ impl<const PERSPECTIVE: bool> TriangleShader for Gouraud<'_, PERSPECTIVE> {
             c.i
         }
     }
+}
+
+/// Which vertices belong to a triangle that may face the eye: with back faces culled,
+/// the others' intensities are never drawn (half of a closed mesh's). A triangle counts
+/// as facing unless `(B − A) × (C − A) · (E − A)` is below `−10⁻⁴` of the product of
+/// their lengths, so that one the rasterizer might still find front-facing, edge-on
+/// within rounding, keeps its intensities.
+fn front_vertices(mesh: &Mesh, eye: Vec3) -> Vec<AtomicU8> {
+    let front: Vec<AtomicU8> = mesh.positions.iter().map(|_| AtomicU8::new(0)).collect();
+    mesh.triangles.par_iter().for_each(|t| {
+        let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
+        let (n, to_eye) = ((b - a).cross(c - a), eye - a);
+        if n.dot(to_eye) >= -1e-4 * n.length() * to_eye.length() {
+            t.iter().for_each(|&i| front[i as usize].store(1, Ordering::Relaxed));
+        }
+    });
+    front
 }

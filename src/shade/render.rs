@@ -35,6 +35,7 @@ use super::polygon_scan::ScreenPolygons;
 use super::shadowing::{Shadowed, Shadowing, Unshadowed};
 use super::ObjectView;
 use crate::lighting::TabledSurface;
+use crate::raster::phases::{self, Phase};
 use crate::raster::{draw, draw_transparent, Cull, Frame, TriangleShader};
 use crate::scene::{BackFaces, Interpolation, InvalidScene, Object, Scene, Shading};
 use crate::shadow::frustum::View;
@@ -147,11 +148,13 @@ fn render_in_pool(
     request: &Request,
 ) -> Result<RenderStats, InvalidScene> {
     let image = &scene.image;
+    let start = Instant::now();
     if (frame.width, frame.height) == (image.width, image.height) {
         frame.clear(image.background);
     } else {
         *frame = Frame::new(image.width, image.height, image.background);
     }
+    phases::record(Phase::Clear, start);
     let built;
     let maps = match request.maps {
         Some(maps) => maps,
@@ -248,7 +251,9 @@ impl FrameCtx<'_> {
             stats.extend(self.draw_object(frame, i, object, pass));
         }
         if !transparent.is_empty() {
+            let start = Instant::now();
             frame.resolve_transparency();
+            phases::record(Phase::Resolve, start);
         }
         stats
     }
@@ -263,9 +268,9 @@ impl FrameCtx<'_> {
     ) -> Option<ObjectStats> {
         let scene = self.scene;
         let method = object.method(scene.render.shading);
-        let two_sided = match pass {
-            Pass::Opaque((_, two_sided)) => two_sided,
-            Pass::Transparent { .. } => true,
+        let (two_sided, culls_back_faces) = match pass {
+            Pass::Opaque((cull, two_sided)) => (two_sided, cull == Cull::Back),
+            Pass::Transparent { .. } => (true, false),
         };
         let model = &self.models[object.material];
         let maps = self.maps;
@@ -283,6 +288,7 @@ impl FrameCtx<'_> {
             shadows: receives.then_some(maps),
             interpolation: scene.render.interpolation,
             mirror,
+            culls_back_faces,
         };
         let vp = self.view_projection;
         let clip: Vec<Vec4> =

@@ -30,6 +30,9 @@ pub struct ObjectView<'a> {
     /// The mirror term `W_R E(R)` from the object's environment map, if it is a mirror
     /// and the frame has maps ([`super::environment`]); added by every method.
     pub mirror: Option<Mirror<'a>>,
+    /// Whether the draw culls back faces (then what only back faces use need not be
+    /// computed).
+    pub culls_back_faces: bool,
 }
 
 impl<'a> ObjectView<'a> {

@@ -523,3 +523,48 @@ fn a_triangle_and_its_reversed_copy_shade_as_the_one_facing_the_eye() {
         }
     }
 }
+
+/// With back faces culled, flat shading lights only the polygons it draws and Gouraud
+/// only the vertices of triangles that may face the eye. Seen through a culled sphere's
+/// silhouette, no pixel may then fall below the ambient floor `k_a I_a` (a vertex left
+/// unlit would pull its triangles to black), and each method's image equals its image
+/// with the sphere drawn two-sided, whose every vertex and polygon is lit, inside the
+/// silhouette.
+#[test]
+fn culled_back_faces_leave_no_drawn_pixel_unlit() {
+    let dir = crate::common::test_dir("shading", "culled_back_faces");
+    let file = dir.join("sphere.toml");
+    let scene_text = |rule: &str| {
+        format!(
+            "[image]\nwidth = 96\nheight = 96\n[camera]\neye = [0.3, 0.4, 3]\ntarget = [0, 0, 0]\n\
+             fov_y = 50\n[render]\nback_faces = \"{rule}\"\n[ambient]\nintensity = 0.2\n\
+             [[lights]]\ntype = \"point\"\nposition = [-2, 1, 1]\nintensity = 1\n\
+             [materials.m]\nka = 0.5\nkd = 0.7\nks = 0.3\nns = 20\n\
+             [[objects]]\nprimitive = \"sphere\"\nsegments = 24\nrings = 12\nmaterial = \"m\"\n"
+        )
+    };
+    let load = |rule: &str| {
+        std::fs::write(&file, scene_text(rule)).unwrap();
+        illum::scene::load(&file).expect("the test scene loads")
+    };
+    let (culled, two_sided) = (load("cull"), load("two-sided"));
+    let floor = 0.5 * 0.2 - 1e-6;
+    for method in [Shading::Flat, Shading::Gouraud] {
+        let (a, b) = (common::frame_as(&culled, method), common::frame_as(&two_sided, method));
+        let (mut inside, mut differing) = (0, 0);
+        for row in 0..96 {
+            for col in 0..96 {
+                if a.depth_at(col, row).is_infinite() {
+                    continue;
+                }
+                let p = a.at(col, row);
+                assert!(p.min_element() >= floor, "{method:?} ({col}, {row}): {p} below k_a I_a");
+                inside += 1;
+                differing += usize::from(a.at(col, row) != b.at(col, row));
+            }
+        }
+        assert!(inside > 2000, "{method:?}: the sphere covers {inside} pixels");
+        // Two-sided, a back triangle may take a pixel exactly on the silhouette.
+        assert!(differing * 200 < inside, "{method:?}: {differing} of {inside} differ");
+    }
+}
