@@ -24,7 +24,7 @@
 //! surfaces overlap a pixel) and the transient memory of reading OBJ files (done before
 //! the estimate, bounded by the file-size limits).
 
-use crate::scene::{Renderer, Scene};
+use crate::scene::{Object, Renderer, Scene};
 use crate::shadow::LightMap;
 
 /// The process itself: code, tables, thread stacks.
@@ -38,6 +38,9 @@ pub const RASTER_TRIANGLE_BYTES: u64 = 128;
 pub const SHADOW_TRIANGLE_BYTES: u64 = 112;
 /// A triangle in the ray tracer's world.
 pub const TRACE_TRIANGLE_BYTES: u64 = 192;
+/// A triangle of a mesh the ray tracer does not trace (an exact shape's, kept for the
+/// rasterizer).
+pub const MESH_TRIANGLE_BYTES: u64 = 64;
 /// A pixel of the rasterizer's frame.
 pub const RASTER_PIXEL_BYTES: u64 = 24;
 /// A pixel of the ray tracer's image.
@@ -84,7 +87,7 @@ impl Estimate {
         ];
         match scene.render.renderer {
             Renderer::Raster => parts.extend(raster_parts(scene, triangles, pixels)),
-            Renderer::Raytrace => parts.extend(trace_parts(triangles, pixels)),
+            Renderer::Raytrace => parts.extend(trace_parts(scene, pixels)),
         }
         parts.push(output_part(scene));
         parts.sort_by_key(|p| std::cmp::Reverse(p.bytes));
@@ -157,16 +160,24 @@ fn raster_parts(scene: &Scene, triangles: u64, pixels: u64) -> Vec<Part> {
     parts
 }
 
-/// The ray tracer's parts: its world (triangles and BVH) and its image.
-fn trace_parts(triangles: u64, pixels: u64) -> Vec<Part> {
-    vec![
-        triangle_part("the ray tracer's world of", triangles, TRACE_TRIANGLE_BYTES),
-        Part {
-            what: format!("the ray tracer's image of {pixels} pixels"),
-            bytes: pixels * TRACE_PIXEL_BYTES,
-            lower: "the image size (`[image]` or --size)",
-        },
-    ]
+/// The ray tracer's parts: its world (triangles and BVH), the meshes of the objects it
+/// intersects exactly (built with the scene, the rasterizer's, not traced), and its image.
+fn trace_parts(scene: &Scene, pixels: u64) -> Vec<Part> {
+    let exact = |o: &&Object| scene.trace.analytic && o.analytic.is_some();
+    let count = |o: &Object| o.mesh.triangle_count() as u64;
+    let meshes: u64 = scene.objects.iter().filter(exact).map(count).sum();
+    let traced: u64 = scene.objects.iter().map(count).sum::<u64>() - meshes;
+    let mut parts = vec![triangle_part("the ray tracer's world of", traced, TRACE_TRIANGLE_BYTES)];
+    if meshes > 0 {
+        let whose = "the meshes of the exact spheres and cylinders (not traced),";
+        parts.push(triangle_part(whose, meshes, MESH_TRIANGLE_BYTES));
+    }
+    parts.push(Part {
+        what: format!("the ray tracer's image of {pixels} pixels"),
+        bytes: pixels * TRACE_PIXEL_BYTES,
+        lower: "the image size (`[image]` or --size)",
+    });
+    parts
 }
 
 fn triangle_part(whose: &str, triangles: u64, bytes: u64) -> Part {

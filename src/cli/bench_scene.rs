@@ -70,7 +70,7 @@ fn raster(scene: &Scene, frames: usize) -> anyhow::Result<()> {
 /// The ray tracer: the BVH built and the image traced, every frame.
 fn raytrace(scene: &Scene, frames: usize) -> anyhow::Result<()> {
     let mut stages = Stages::default();
-    let (mut rays, mut bytes) = (0, 0.0);
+    let (mut rays, mut bytes, mut counts) = (0, 0.0, (0, 0));
     for _ in 0..=frames {
         let start = Instant::now();
         let (pixels, r) = illum::trace::bench_image(scene)?;
@@ -84,10 +84,12 @@ fn raytrace(scene: &Scene, frames: usize) -> anyhow::Result<()> {
         stages.total.push(ms(end - start));
         rays = r.rays.primary + r.rays.shadow + r.rays.secondary;
         bytes = r.bvh_bytes as f64 / r.triangles.max(1) as f64;
+        counts = (r.triangles, r.shapes);
     }
     print_stages(&mut stages, "trace");
     let trace_s = median(&mut stages.draw) / 1e3;
     println!("rays/frame {rays}  Mrays/s {:.2}", rays as f64 / trace_s / 1e6);
+    println!("traced: {} triangles, {} exact shapes", counts.0, counts.1);
     println!("bvh bytes/triangle {bytes:.1}");
     Ok(())
 }

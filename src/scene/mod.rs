@@ -48,6 +48,7 @@ pub use validate::InvalidScene;
 
 use crate::lighting::{Illumination, Material, Rgb};
 use crate::mesh::Mesh;
+use glam::Mat4;
 use std::path::Path;
 
 /// The most triangles a scene may have, over all its objects (about 2.5 GB of meshes).
@@ -243,6 +244,41 @@ pub struct Object {
     pub cast_shadows: bool,
     /// Whether the object receives shadows.
     pub receive_shadows: bool,
+    /// The closed-form shape the ray tracer intersects instead of `mesh` (with
+    /// `[trace] analytic`), for a sphere, icosphere or cylinder primitive; `None` for
+    /// everything else (the rasterizer always draws `mesh`).
+    pub analytic: Option<Analytic>,
+}
+
+/// A primitive as its closed form: the unit shape and its placement in the world.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Analytic {
+    /// The unit shape, in object space.
+    pub shape: Exact,
+    /// `M`, object to world: the object's `T · R · S`.
+    pub to_world: Mat4,
+    /// `M⁻¹`, world to object.
+    pub to_object: Mat4,
+}
+
+impl Analytic {
+    /// `shape` placed by `to_world` (invertible: its scale factors are non-zero).
+    pub fn new(shape: Exact, to_world: Mat4) -> Self {
+        Analytic { shape, to_world, to_object: to_world.inverse() }
+    }
+}
+
+/// The unit shapes with a closed-form ray intersection: those of the `sphere` (and
+/// `icosphere`) and `cylinder` primitives, which their meshes tessellate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Exact {
+    /// `|x| = 1`.
+    Sphere,
+    /// `x² + z² = 1`, `|y| ≤ 1`, with the discs `y = ±1`, `x² + z² ≤ 1` if `capped`.
+    Cylinder {
+        /// Whether the discs close its ends.
+        capped: bool,
+    },
 }
 
 impl Object {
@@ -257,6 +293,7 @@ impl Object {
             back_faces: None,
             cast_shadows: true,
             receive_shadows: true,
+            analytic: None,
         }
     }
 

@@ -4,7 +4,7 @@
 use super::check::{show_triple, Checked, Ctx};
 use super::error::KeyPath;
 use super::file::{ObjectFile, PrimitiveKind, Triple};
-use super::Object;
+use super::{Analytic, Exact, Object};
 use crate::lighting::Material;
 use crate::mesh::obj::{self, ObjOptions};
 use crate::mesh::primitives::{self, MAX_ICO_SUBDIVISIONS, MAX_SEGMENTS};
@@ -92,6 +92,7 @@ fn object(
         }
         None => placed_parts(ctx, path, f)?,
     };
+    let analytic = analytic(ctx, path, f)?;
     let name = f.name.clone().unwrap_or_else(|| default_name(f));
     let several = parts.len() > 1;
     let mut objects = Vec::with_capacity(parts.len());
@@ -110,10 +111,27 @@ fn object(
             back_faces: f.back_faces,
             cast_shadows: f.cast_shadows.unwrap_or(true),
             receive_shadows: f.receive_shadows.unwrap_or(true),
+            analytic,
             ..Object::new(&name, mesh, material)
         });
     }
     Ok(objects)
+}
+
+/// The closed form of a sphere, icosphere or cylinder primitive, with its transform
+/// (checked again here: the mesh may come from the cache).
+fn analytic(ctx: &Ctx, path: &KeyPath, f: &ObjectFile) -> Checked<Option<Analytic>> {
+    let shape = match f.primitive {
+        Some(PrimitiveKind::Sphere | PrimitiveKind::Icosphere) => Exact::Sphere,
+        Some(PrimitiveKind::Cylinder) => Exact::Cylinder { capped: f.capped.unwrap_or(true) },
+        _ => return Ok(None),
+    };
+    let analytic = Analytic::new(shape, transform(ctx, path, f)?);
+    if !analytic.to_object.is_finite() {
+        let message = "too small: the transform cannot be inverted in 32-bit floats";
+        return Err(ctx.error(&path.key("scale"), message));
+    }
+    Ok(Some(analytic))
 }
 
 /// A mesh part: its name, its mesh and its file's material.

@@ -126,6 +126,9 @@ pub struct TraceSettings {
     pub frosted_samples: u32,
     /// Schlick's approximation instead of the exact Fresnel reflectance.
     pub schlick: bool,
+    /// Spheres and cylinders intersected in closed form ([`super::Analytic`]) rather
+    /// than as their tessellation (which the rasterizer draws either way).
+    pub analytic: bool,
     /// Adaptive depth control: a reflected or transmitted ray whose weight along its path
     /// (the product of the `k_r w(θ)`, `k_t t_f` factors it is scaled by) falls below
     /// this is not traced, as POV-Ray's `adc_bailout`; in [`TraceSettings::ADC_BAILOUT`],
@@ -166,6 +169,7 @@ impl TraceSettings {
         samples: 1,
         frosted_samples: 16,
         schlick: false,
+        analytic: true,
         adc_bailout: 1.0 / 255.0,
     };
 }

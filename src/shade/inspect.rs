@@ -145,7 +145,8 @@ impl<'s> Inspector<'s> {
         scene.validate()?;
         let (w, h) = (scene.image.width, scene.image.height);
         let rays = PrimaryRays::new(&scene.camera, w, h);
-        Ok(Inspector { scene, maps, world: World::new(scene), rays })
+        // The frame draws every object as its triangles; the probe meets those.
+        Ok(Inspector { scene, maps, world: World::tessellated(scene), rays })
     }
 
     /// The terms at pixel `(col, row)`, or `None` where no surface covers its centre.
@@ -192,8 +193,9 @@ impl<'s> Inspector<'s> {
         if !phong || self.scene.render.interpolation != Interpolation::Screen {
             return at.n;
         }
+        let Some(triangle) = at.triangle else { return at.n };
         let mesh = &self.scene.objects[at.object].mesh;
-        let corners = mesh.triangles[at.triangle];
+        let corners = mesh.triangles[triangle];
         let image = &self.scene.image;
         let vp = self.scene.camera.view_projection(image.width as f32 / image.height as f32);
         let w = corners.map(|v| (vp * mesh.positions[v as usize].extend(1.0)).w);

@@ -47,12 +47,11 @@
 //! because [`Surface::eval_with`] takes one; objects with `cast_shadows = false` are
 //! ignored by shadow rays and objects with `receive_shadows = false` see every light.
 
-use super::bvh::Hit;
 use super::frosted;
 use super::ray::Ray;
 use super::refract;
 use super::sampling::{stratified, Pcg32};
-use super::world::{Interface, World};
+use super::world::{Hit, Interface, World};
 use crate::lighting::{fresnel, specular, Light, Material, Rgb, Surface};
 use crate::scene::{Scene, TraceSettings};
 use crate::spectral::SpectralError;
@@ -109,8 +108,10 @@ pub struct Tracer<'s> {
     pub world: World,
     surfaces: Vec<Surface<'s>>,
     /// Per BVH primitive: the fraction of light a shadow ray keeps crossing it
-    /// (0 opaque, `k_t · mean(t_f)` transparent, 1 if its object casts no shadow).
+    /// ([`shadow_pass`]).
     shadow_pass: Vec<f32>,
+    /// Per object, the same (what exact shapes read).
+    object_pass: Vec<f32>,
     settings: TraceSettings,
     /// `B`, what one surface can show at most ([`local_bound`]): adaptive depth control
     /// weighs a ray by it.
@@ -124,24 +125,14 @@ impl<'s> Tracer<'s> {
     /// settings.
     pub fn new(scene: &'s Scene) -> Result<Self, SpectralError> {
         let world = World::new(scene);
-        let shadow_pass = world
-            .refs
-            .iter()
-            .map(|r| {
-                let object = &scene.objects[r.object as usize];
-                let m = &scene.materials[object.material];
-                if object.cast_shadows {
-                    m.k_t * (m.t_f.x + m.t_f.y + m.t_f.z) / 3.0
-                } else {
-                    1.0
-                }
-            })
-            .collect();
+        let object_pass: Vec<f32> = scene.objects.iter().map(|o| shadow_pass(scene, o)).collect();
+        let shadow_pass = world.refs.iter().map(|r| object_pass[r.object as usize]).collect();
         let surfaces =
             (0..scene.materials.len()).map(|m| scene.surface(m)).collect::<Result<_, _>>()?;
         let bound = local_bound(scene);
         let area = scene.illumination.lights.iter().any(|l| l.area.is_some());
-        Ok(Tracer { scene, world, surfaces, shadow_pass, settings: scene.trace, bound, area })
+        let settings = scene.trace;
+        Ok(Tracer { scene, world, surfaces, shadow_pass, object_pass, settings, bound, area })
     }
 
     /// `n` of the `n × n` samples per pixel.
@@ -244,11 +235,17 @@ impl<'s> Tracer<'s> {
             None => (inc.l, f32::INFINITY),
         };
         ctx.shadow.set(ctx.shadow.get() + 1);
-        let mut pass = 1.0f32;
-        self.world.bvh.for_each_hit(&Ray { origin, dir }, 0.0, t_max, |prim, _| {
+        let (ray, mut pass) = (Ray { origin, dir }, 1.0f32);
+        let opaque = self.world.bvh.for_each_hit(&ray, 0.0, t_max, |prim, _| {
             pass *= self.shadow_pass[prim as usize];
             pass <= 0.0
         });
+        if !opaque {
+            self.world.shapes.for_each_hit(&ray, 0.0, t_max, |object, _| {
+                pass *= self.object_pass[object as usize];
+                pass <= 0.0
+            });
+        }
         pass
     }
 
@@ -335,6 +332,17 @@ impl<'s> Tracer<'s> {
             path.push(ray);
         }
         path
+    }
+}
+
+/// The fraction of light a shadow ray keeps at each crossing of `object`'s surface: 0
+/// opaque, `k_t · mean(t_f)` transparent, 1 if the object casts no shadow.
+fn shadow_pass(scene: &Scene, object: &crate::scene::Object) -> f32 {
+    let m = &scene.materials[object.material];
+    if object.cast_shadows {
+        m.k_t * (m.t_f.x + m.t_f.y + m.t_f.z) / 3.0
+    } else {
+        1.0
     }
 }
 

@@ -9,9 +9,10 @@
 //! | [`camera`] | primary rays of the gluLookAt/gluPerspective camera |
 //! | [`ray`] | rays; offsetting secondary-ray origins off the surface |
 //! | [`triangle`] | watertight ray–triangle test (Woop, Benthin & Wald 2013) |
+//! | [`analytic`] | exact spheres and cylinders: closed-form intersection, exact normals |
 //! | [`bvh`] | bounding-volume hierarchy: nodes, traversal, the triangle hierarchy |
 //! | [`bvh_build`] | its binned-SAH build, in parallel |
-//! | [`world`] | the scene's triangles; the surface at a hit (normals, entering/leaving) |
+//! | [`world`] | the scene's triangles and exact shapes; the surface at a hit (normals, entering/leaving) |
 //! | [`refract`] | Snell's law, `T = ((η_i/η_r) cos θ_i − cos θ_r) N − (η_i/η_r) L` |
 //! | [`frosted`] | diffuse refraction: directions spread over a cone |
 //! | [`sampling`] | PCG32 per-pixel random numbers, stratified samples |
@@ -21,6 +22,7 @@
 //! All surfaces are two-sided for rays (a refracted ray must see the inside of a closed
 //! mesh), whatever the rasterizer's back-face rule.
 
+pub mod analytic;
 pub mod bvh;
 pub mod bvh_build;
 pub mod camera;
@@ -83,10 +85,13 @@ pub struct BenchResult {
     pub build_seconds: f64,
     /// Rays traced.
     pub rays: RayCounts,
-    /// Bytes the BVH keeps (nodes, triangles in leaf order, their references).
+    /// Bytes the world keeps (nodes, triangles in leaf order, their references, the
+    /// exact shapes).
     pub bvh_bytes: usize,
     /// Triangles in the BVH.
     pub triangles: usize,
+    /// Shapes intersected exactly.
+    pub shapes: usize,
 }
 
 impl BenchResult {
@@ -112,6 +117,7 @@ pub fn bench_image(scene: &Scene) -> Result<(Vec<Rgb>, BenchResult), InvalidScen
     let (width, height) = (scene.image.width, scene.image.height);
     let (pixels, rays) = render::render_image(&tracer, width, height, false);
     let seconds = start.elapsed().as_secs_f64();
-    let (bvh_bytes, triangles) = (tracer.world.bytes(), tracer.world.bvh.len());
-    Ok((pixels, BenchResult { seconds, build_seconds, rays, bvh_bytes, triangles }))
+    let world = &tracer.world;
+    let (bvh_bytes, triangles, shapes) = (world.bytes(), world.bvh.len(), world.shapes.len());
+    Ok((pixels, BenchResult { seconds, build_seconds, rays, bvh_bytes, triangles, shapes }))
 }

@@ -1,10 +1,12 @@
-//! The scene's triangles in one BVH, and the local geometry at a hit.
+//! The scene's triangles in one BVH and its exact shapes in another, and the local
+//! geometry at a hit.
 
-use super::bvh::{Aabb, Bvh, Hit, Tree};
+use super::analytic::{Shape, ShapeHit, Shapes};
+use super::bvh::{Aabb, Bvh, Hit as TriHit, Tree};
 use super::ray::{offset_origin, Ray};
 use super::triangle::Triangle;
 use crate::mesh::Mesh;
-use crate::scene::Scene;
+use crate::scene::{Object, Scene};
 use glam::Vec3;
 use rayon::prelude::*;
 
@@ -17,21 +19,58 @@ pub struct TriRef {
     pub triangle: u32,
 }
 
-/// All triangles of a scene (world space) in one hierarchy.
+/// A scene's surfaces for rays: its triangles in one BVH, and its exact shapes
+/// ([`crate::scene::Analytic`]) in another, when `[trace] analytic` asks for them.
 #[derive(Clone, Debug, Default)]
 pub struct World {
-    /// The hierarchy over every object's triangles.
+    /// The hierarchy over every tessellated object's triangles.
     pub bvh: Bvh,
-    /// Per BVH primitive ([`Hit::prim`]): its object and triangle.
+    /// Per BVH primitive ([`super::bvh::Hit::prim`]): its object and triangle.
     pub refs: Vec<TriRef>,
+    /// The objects intersected in closed form.
+    pub shapes: Shapes,
+}
+
+/// What a ray met nearest.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Hit {
+    /// A triangle of the BVH.
+    Triangle(TriHit),
+    /// An exact shape.
+    Shape(ShapeHit),
+}
+
+impl Hit {
+    /// The ray parameter of the hit.
+    #[inline]
+    pub fn t(&self) -> f32 {
+        match self {
+            Hit::Triangle(h) => h.tri.t,
+            Hit::Shape(h) => h.crossing.t,
+        }
+    }
 }
 
 impl World {
-    /// Builds the hierarchy over every object's triangles (indices already validated):
-    /// their boxes are read from the meshes, and the triangles are then gathered from the
-    /// meshes in leaf order, in parallel — no intermediate copy to reorder.
+    /// The scene's world for the ray tracer: its spheres and cylinders exact unless
+    /// `[trace] analytic = false`.
     pub fn new(scene: &Scene) -> World {
+        World::build(scene, scene.trace.analytic)
+    }
+
+    /// Every object as its triangles, as the rasterizer draws it (for probing its frame).
+    pub fn tessellated(scene: &Scene) -> World {
+        World::build(scene, false)
+    }
+
+    /// Builds the hierarchy over the triangles of every object not made exact
+    /// (`analytic`: those with a closed form are): their boxes are read from the meshes,
+    /// and the triangles are then gathered from the meshes in leaf order, in parallel —
+    /// no intermediate copy to reorder.
+    fn build(scene: &Scene, analytic: bool) -> World {
+        let exact = |o: &Object| analytic && o.analytic.is_some();
         let refs: Vec<TriRef> = (scene.objects.iter().enumerate())
+            .filter(|(_, object)| !exact(object))
             .flat_map(|(o, object)| {
                 (0..object.mesh.triangles.len() as u32)
                     .map(move |t| TriRef { object: o as u32, triangle: t })
@@ -47,22 +86,35 @@ impl World {
             Aabb { min, max }
         }));
         let tris = tree.order().par_iter().map(|&i| triangle(&refs[i as usize])).collect();
-        World { bvh: Bvh::from_leaf_order(tree, tris), refs }
+        let shapes = (scene.objects.iter().enumerate())
+            .filter(|(_, object)| exact(object))
+            .filter_map(|(o, object)| Some(Shape::new(object.analytic.as_ref()?, o as u32)));
+        let shapes = Shapes::new(shapes.collect());
+        World { bvh: Bvh::from_leaf_order(tree, tris), refs, shapes }
     }
 
-    /// The bytes the world keeps: the hierarchy, its triangles and their references.
+    /// The bytes the world keeps: the hierarchies, the triangles and their references,
+    /// the shapes.
     pub fn bytes(&self) -> usize {
-        self.bvh.bytes() + self.refs.capacity() * size_of::<TriRef>()
+        self.bvh.bytes() + self.refs.capacity() * size_of::<TriRef>() + self.shapes.bytes()
     }
 
     /// The nearest hit with `t_min < t < t_max`.
     #[inline]
     pub fn nearest(&self, ray: &Ray, t_min: f32, t_max: f32) -> Option<Hit> {
-        self.bvh.nearest(ray, t_min, t_max)
+        let triangle = self.bvh.nearest(ray, t_min, t_max);
+        let t_near = triangle.map_or(t_max, |h| h.tri.t);
+        match self.shapes.nearest(ray, t_min, t_near) {
+            Some(shape) => Some(Hit::Shape(shape)),
+            None => triangle.map(Hit::Triangle),
+        }
     }
 }
 
 /// The surface at a hit, as the ray sees it.
+///
+/// On an exact shape `n_g = n` is the shape's normal, `p_shadow = p`, and there is
+/// no triangle.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Interface {
     /// The hit point, from the barycentric coordinates (more accurate than `o + t d`).
@@ -83,16 +135,46 @@ pub struct Interface {
     pub object: usize,
     /// Index into [`Scene::materials`].
     pub material: usize,
-    /// Index into the object's mesh triangles.
-    pub triangle: usize,
+    /// Index into the object's mesh triangles; `None` on an exact shape.
+    pub triangle: Option<usize>,
     /// The hit's barycentric coordinates on that triangle, weights of its vertices in
-    /// order (perspective-correct: the ray's own).
+    /// order (perspective-correct: the ray's own); zero on an exact shape.
     pub barycentric: [f32; 3],
 }
 
 impl Interface {
     /// The surface hit by `ray` at `hit`.
     pub fn at(scene: &Scene, world: &World, ray: &Ray, hit: &Hit) -> Interface {
+        match hit {
+            Hit::Triangle(h) => Interface::on_triangle(scene, world, ray, h),
+            Hit::Shape(h) => Interface::on_shape(scene, world, ray, h),
+        }
+    }
+
+    /// The surface on an exact shape: its own normal is both `n_g` and `n` (nothing is
+    /// interpolated), and shadow rays leave from `p` itself (there are no facets to
+    /// lift it off).
+    fn on_shape(scene: &Scene, world: &World, ray: &Ray, hit: &ShapeHit) -> Interface {
+        let shape = world.shapes.shape(hit.slot);
+        let at = shape.point(ray, hit.crossing);
+        let entering = ray.dir.dot(at.n) < 0.0;
+        let n = if entering { at.n } else { -at.n };
+        let object = shape.object as usize;
+        Interface {
+            p: at.p,
+            p_shadow: at.p,
+            n_g: n,
+            n,
+            entering,
+            object,
+            material: scene.objects[object].material,
+            triangle: None,
+            barycentric: [0.0; 3],
+        }
+    }
+
+    /// The surface on a triangle.
+    fn on_triangle(scene: &Scene, world: &World, ray: &Ray, hit: &TriHit) -> Interface {
         let r = world.refs[hit.prim as usize];
         let object = &scene.objects[r.object as usize];
         let tri = world.bvh.triangle(hit.slot);
@@ -120,7 +202,7 @@ impl Interface {
             entering,
             object: r.object as usize,
             material: object.material,
-            triangle: r.triangle as usize,
+            triangle: Some(r.triangle as usize),
             barycentric: [1.0 - u - v, u, v],
         }
     }

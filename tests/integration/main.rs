@@ -2,6 +2,7 @@
 //! linked once rather than once per file. Run one area with a filter, e.g.
 //! `cargo test --test integration shading::`.
 
+mod analytic;
 mod area_light;
 mod cli;
 mod cli_plot;

@@ -48,13 +48,15 @@ fn located(path: &Path, text: &str, needle: &str, key: &str) -> String {
 #[test]
 fn every_trace_key_is_read() {
     let dir = test_dir("every_trace_key_is_read");
-    let text = "[trace]\nmax_depth = 3\nsamples = 4\nfrosted_samples = 40\nschlick = true\n";
+    let text =
+        "[trace]\nmax_depth = 3\nsamples = 4\nfrosted_samples = 40\nschlick = true\nanalytic = false\n";
     let scene = load_ok(&dir, "trace.toml", text);
     let want = TraceSettings {
         max_depth: 3,
         samples: 4,
         frosted_samples: 40,
         schlick: true,
+        analytic: false,
         ..TraceSettings::DEFAULT
     };
     assert_eq!(scene.trace, want);
@@ -62,13 +64,15 @@ fn every_trace_key_is_read() {
 
 #[test]
 fn each_absent_trace_key_takes_its_documented_default() {
-    // docs/scene-format.md: max_depth 8, samples 1, frosted_samples 16, schlick false.
+    // docs/scene-format.md: max_depth 8, samples 1, frosted_samples 16, schlick false,
+    // analytic true.
     let dir = test_dir("each_absent_trace_key_takes_its_documented_default");
     let default = TraceSettings {
         max_depth: 8,
         samples: 1,
         frosted_samples: 16,
         schlick: false,
+        analytic: true,
         ..TraceSettings::DEFAULT
     };
     assert_eq!(load_ok(&dir, "none.toml", "").trace, default, "no [trace] table");
@@ -78,6 +82,7 @@ fn each_absent_trace_key_takes_its_documented_default() {
         ("samples = 16", TraceSettings { samples: 16, ..default }),
         ("frosted_samples = 1024", TraceSettings { frosted_samples: 1024, ..default }),
         ("schlick = true", TraceSettings { schlick: true, ..default }),
+        ("analytic = false", TraceSettings { analytic: false, ..default }),
     ];
     for (i, (key, want)) in one_key.into_iter().enumerate() {
         let scene = load_ok(&dir, &format!("one{i}.toml"), &format!("[trace]\n{key}\n"));

@@ -204,6 +204,13 @@ pub(super) const TRACE: &[Key] = &[
         Value::Bool(TRACING.schlick),
         "Schlick's approximation instead of the exact Fresnel reflectance",
     ),
+    Key::new(
+        "trace",
+        "analytic",
+        Kind::Bool,
+        Value::Bool(TRACING.analytic),
+        "spheres and cylinders intersected exactly, not as their tessellation",
+    ),
 ];
 
 /// `[spectral]`: its presence makes the scene spectral.

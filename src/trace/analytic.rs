@@ -1,0 +1,275 @@
+//! Exact primitives: spheres and cylinders intersected in closed form, with their exact
+//! normals, instead of as the triangles that tessellate them ([`crate::scene::Analytic`]).
+//!
+//! Each shape is the unit shape of its primitive placed by the object's `M = T · R · S`.
+//! A ray `o + t d` is taken to object space as `o' = M⁻¹ o`, `d' = M⁻¹ d` (`d'` is not
+//! renormalised, so `t` is the world ray's own and hits compare with the triangles'), met
+//! with the unit shape, and the normal taken back by the inverse transpose,
+//! `N = normalize((M⁻¹)ᵀ N')`, which is exact for a non-uniformly scaled sphere (an
+//! ellipsoid) too. The `plane` primitive, a finite square, is already exact as its two
+//! triangles; the torus (a quartic) and the teapot stay tessellated.
+
+use super::bvh::{pad, Aabb, BoxRay, Tree};
+use super::ray::Ray;
+use crate::scene::{Analytic, Exact};
+use glam::{Affine3A, Mat3A, Vec3, Vec3A};
+
+/// One placed shape.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shape {
+    exact: Exact,
+    to_object: Affine3A,
+    to_world: Affine3A,
+    /// `(M⁻¹)ᵀ` of the linear part: object-space normals to world space.
+    normal_to_world: Mat3A,
+    /// Index into [`crate::scene::Scene::objects`].
+    pub object: u32,
+}
+
+/// Where a ray crosses a shape: its parameter and which part of the surface.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Crossing {
+    /// The ray parameter.
+    pub t: f32,
+    /// The part crossed.
+    pub part: Part,
+}
+
+/// A part of a shape's surface, which decides how a point on it is projected onto it
+/// and what its normal is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Part {
+    /// The unit sphere.
+    Sphere,
+    /// The cylinder's side, `x² + z² = 1`.
+    Side,
+    /// The disc at `y = +1` (`true`) or `y = −1`.
+    Cap(bool),
+}
+
+/// The surface at a crossing, in world space.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Point {
+    /// The point, projected onto the exact surface in object space, then placed.
+    pub p: Vec3,
+    /// The unit outward normal.
+    pub n: Vec3,
+}
+
+impl Shape {
+    /// The shape `a` of object `object`.
+    pub fn new(a: &Analytic, object: u32) -> Shape {
+        let to_world = Affine3A::from_mat4(a.to_world);
+        let to_object = Affine3A::from_mat4(a.to_object);
+        let normal_to_world = to_object.matrix3.transpose();
+        Shape { exact: a.shape, to_object, to_world, normal_to_world, object }
+    }
+
+    /// The world-space box: the unit cube `[−1, 1]³`, which holds both unit shapes,
+    /// placed, padded as the triangles' are.
+    pub fn bounds(&self) -> Aabb {
+        let corner = |k: u32| Vec3A::new(sign(k & 1), sign(k & 2), sign(k & 4));
+        let placed = (0..8).map(|k| self.to_world.transform_point3a(corner(k)));
+        pad(placed.fold(Aabb::EMPTY, |b, p| Aabb { min: b.min.min(p), max: b.max.max(p) }))
+    }
+
+    /// The ray in object space, `(o', d')`.
+    #[inline]
+    fn local(&self, ray: &Ray) -> (Vec3A, Vec3A) {
+        let o = self.to_object.transform_point3a(ray.origin.into());
+        (o, self.to_object.transform_vector3a(ray.dir.into()))
+    }
+
+    /// Every crossing with `t_min < t < t_max` (at most two for these convex shapes,
+    /// four candidates for the cylinder), unordered; `None` for a missing one.
+    #[inline]
+    pub fn crossings(&self, ray: &Ray, t_min: f32, t_max: f32) -> [Option<Crossing>; 4] {
+        let (o, d) = self.local(ray);
+        let within = |t: f32, part| (t_min < t && t < t_max).then_some(Crossing { t, part });
+        match self.exact {
+            Exact::Sphere => {
+                let [t0, t1] = unit_roots(o, d).map_or([f32::NAN; 2], |(a, b)| [a, b]);
+                [within(t0, Part::Sphere), within(t1, Part::Sphere), None, None]
+            }
+            Exact::Cylinder { capped } => {
+                let [a, b] = side_roots(o, d).map(|t| t.and_then(|t| within(t, Part::Side)));
+                let [c, e] = match capped {
+                    true => {
+                        cap_roots(o, d).map(|t| t.and_then(|(t, top)| within(t, Part::Cap(top))))
+                    }
+                    false => [None, None],
+                };
+                [a, b, c, e]
+            }
+        }
+    }
+
+    /// The nearest crossing with `t_min < t < t_max`.
+    #[inline]
+    pub fn nearest(&self, ray: &Ray, t_min: f32, t_max: f32) -> Option<Crossing> {
+        let nearer = |best: Option<Crossing>, c: Option<Crossing>| match (best, c) {
+            (Some(b), Some(c)) if c.t < b.t => Some(c),
+            (None, c) => c,
+            (b, _) => b,
+        };
+        self.crossings(ray, t_min, t_max).into_iter().fold(None, nearer)
+    }
+
+    /// The surface where `ray` crosses at `c`: the object-space point `o' + t d'` moved
+    /// onto the part it crossed (radially for the sphere and the side, to `y = ±1` for a
+    /// disc), so that it lies on the surface to rounding whatever the error of `t`, and
+    /// the part's normal taken to world space.
+    pub fn point(&self, ray: &Ray, c: Crossing) -> Point {
+        let (o, d) = self.local(ray);
+        let q = o + c.t * d;
+        let (q, n) = match c.part {
+            Part::Sphere => (q / q.length(), q),
+            Part::Side => {
+                let radial = Vec3A::new(q.x, 0.0, q.z);
+                let radial = radial / radial.length();
+                (Vec3A::new(radial.x, q.y, radial.z), radial)
+            }
+            Part::Cap(top) => (Vec3A::new(q.x, sign(top as u32), q.z), Vec3A::Y * sign(top as u32)),
+        };
+        let p = self.to_world.transform_point3a(q).into();
+        Point { p, n: (self.normal_to_world * n).normalize().into() }
+    }
+}
+
+/// `+1` for a non-zero `bit`, else `−1`.
+#[inline]
+fn sign(bit: u32) -> f32 {
+    if bit != 0 {
+        1.0
+    } else {
+        -1.0
+    }
+}
+
+/// The roots `t₀ ≤ t₁` of `|o + t d|² = 1`, if the line passes strictly inside the unit
+/// sphere (a tangent line misses).
+///
+/// With `a = d·d`, `b = o·d` and `c = o·o − 1` the roots are `(−b ± √Δ)/a`,
+/// `Δ = b² − a c`. `Δ` is formed as `a (1 − l)(1 + l)`, `l = |o − (b/a) d|` the distance
+/// from the centre to the line's nearest point, which has no cancellation near the
+/// silhouette (where `b² ≈ a c`; pbrt-v4's `Sphere::BasicIntersect`); then
+/// `q = −(b + sign(b) √Δ)`, `t = q/a` and `c/q` (the stable form, no `−b + √Δ`).
+#[inline]
+pub fn unit_roots(o: Vec3A, d: Vec3A) -> Option<(f32, f32)> {
+    let a = d.dot(d);
+    if a == 0.0 {
+        return None;
+    }
+    let b = o.dot(d);
+    let l = (o - (b / a) * d).length();
+    let delta = a * (1.0 - l) * (1.0 + l);
+    if delta.is_nan() || delta <= 0.0 {
+        return None;
+    }
+    let q = -(b + delta.sqrt().copysign(b));
+    let (t0, t1) = (q / a, (o.dot(o) - 1.0) / q);
+    Some(if t0 <= t1 { (t0, t1) } else { (t1, t0) })
+}
+
+/// The crossings of the cylinder's side `x² + z² = 1` with `|y| ≤ 1`: [`unit_roots`] of
+/// the ray projected on the XZ plane.
+#[inline]
+fn side_roots(o: Vec3A, d: Vec3A) -> [Option<f32>; 2] {
+    let flat = Vec3A::new(1.0, 0.0, 1.0);
+    let Some((t0, t1)) = unit_roots(o * flat, d * flat) else { return [None, None] };
+    [t0, t1].map(|t| ((o.y + t * d.y).abs() <= 1.0).then_some(t))
+}
+
+/// The crossings of the discs `y = ±1`, `x² + z² < 1`, with whether each is the top one.
+#[inline]
+fn cap_roots(o: Vec3A, d: Vec3A) -> [Option<(f32, bool)>; 2] {
+    if d.y == 0.0 {
+        return [None, None];
+    }
+    [true, false].map(|top| {
+        let t = (sign(top as u32) - o.y) / d.y;
+        let (x, z) = (o.x + t * d.x, o.z + t * d.z);
+        (x * x + z * z < 1.0).then_some((t, top))
+    })
+}
+
+/// Every exact shape of a scene in one hierarchy, the shapes kept in its leaf order.
+#[derive(Clone, Debug, Default)]
+pub struct Shapes {
+    tree: Tree,
+    shapes: Vec<Shape>,
+}
+
+/// A ray's nearest crossing of a shape: which one (its leaf slot) and where.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShapeHit {
+    /// The shape's slot in [`Shapes::shape`] order.
+    pub slot: u32,
+    /// The crossing.
+    pub crossing: Crossing,
+}
+
+impl Shapes {
+    /// The hierarchy over `shapes`.
+    pub fn new(shapes: Vec<Shape>) -> Shapes {
+        let tree = Tree::build(shapes.iter().map(Shape::bounds));
+        let shapes = tree.order().iter().map(|&i| shapes[i as usize]).collect();
+        Shapes { tree, shapes }
+    }
+
+    /// The number of shapes.
+    pub fn len(&self) -> usize {
+        self.shapes.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.shapes.is_empty()
+    }
+
+    /// The shape in `slot`.
+    #[inline]
+    pub fn shape(&self, slot: u32) -> &Shape {
+        &self.shapes[slot as usize]
+    }
+
+    /// The nearest crossing with `t_min < t < t_max`.
+    #[inline]
+    pub fn nearest(&self, ray: &Ray, t_min: f32, t_max: f32) -> Option<ShapeHit> {
+        if self.shapes.is_empty() {
+            return None;
+        }
+        let r = BoxRay::new(ray);
+        let (slot, crossing) = self.tree.nearest(&r, t_min, t_max, |slot, t_best| {
+            let c = self.shapes[slot as usize].nearest(ray, t_min, t_best)?;
+            Some((c.t, c))
+        })?;
+        Some(ShapeHit { slot, crossing })
+    }
+
+    /// Calls `f(object, t)` for every crossing with `t_min < t < t_max`, in no
+    /// particular order, until `f` returns `true`; returns whether it did.
+    #[inline]
+    pub fn for_each_hit(
+        &self,
+        ray: &Ray,
+        t_min: f32,
+        t_max: f32,
+        mut f: impl FnMut(u32, f32) -> bool,
+    ) -> bool {
+        if self.shapes.is_empty() {
+            return false;
+        }
+        let r = BoxRay::new(ray);
+        self.tree.visit(&r, t_min, t_max, |slot| {
+            let shape = &self.shapes[slot as usize];
+            let mut crossings = shape.crossings(ray, t_min, t_max).into_iter().flatten();
+            crossings.any(|c| f(shape.object, c.t))
+        })
+    }
+
+    /// The bytes kept: the hierarchy and the shapes.
+    pub fn bytes(&self) -> usize {
+        self.tree.bytes() + self.shapes.capacity() * size_of::<Shape>()
+    }
+}
