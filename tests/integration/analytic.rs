@@ -333,6 +333,18 @@ fn exact_cylinder_side_and_caps() {
                 );
             }
         }
+        // Over the rim: the line meets the infinite cylinder at y ≈ 1.67, above the side's
+        // end, then falls through the top (y = 1.5 at x = 0.75) onto the disc, or inside
+        // the open tube onto its far wall (x = 0, y = 1), from inside.
+        let ray = Ray::new(Vec3::new(1.5, 2.0, 0.0), Vec3::new(-1.2, -0.8, 0.0));
+        let at = tracer.interface(&ray).expect("through the top");
+        match capped {
+            true => assert!((at.p - Vec3::new(0.75, 1.5, 0.0)).length() < 1e-6, "{}", at.p),
+            false => {
+                assert!((at.p - Vec3::new(0.0, 1.0, 0.0)).length() < 1e-6, "{}", at.p);
+                assert!(!at.entering && (at.n - Vec3::X).length() < 1e-6, "{}", at.n);
+            }
+        }
     }
 }
 

@@ -48,12 +48,13 @@ fn the_parts_are_the_counts_times_their_bytes() {
         + 300 * 200 * (memory::RASTER_PIXEL_BYTES + memory::OUTPUT_PIXEL_BYTES)
         + texels * (memory::MAP_TEXEL_BYTES + memory::MAP_FRAME_BYTES);
     assert_eq!(Estimate::of(&s).total(), expected);
+    // Ray traced, the sphere is exact: its mesh is built (for the rasterizer), not traced.
     s.render.renderer = Renderer::Raytrace;
-    let expected = memory::BASE_BYTES
-        + memory::OBJECT_BYTES
-        + t * memory::TRACE_TRIANGLE_BYTES
-        + 300 * 200 * (memory::TRACE_PIXEL_BYTES + memory::OUTPUT_PIXEL_BYTES);
-    assert_eq!(Estimate::of(&s).total(), expected);
+    let pixels = 300 * 200 * (memory::TRACE_PIXEL_BYTES + memory::OUTPUT_PIXEL_BYTES);
+    let base = memory::BASE_BYTES + memory::OBJECT_BYTES + pixels;
+    assert_eq!(Estimate::of(&s).total(), base + t * memory::MESH_TRIANGLE_BYTES);
+    s.trace.analytic = false;
+    assert_eq!(Estimate::of(&s).total(), base + t * memory::TRACE_TRIANGLE_BYTES);
 }
 
 #[test]
@@ -102,17 +103,22 @@ fn the_estimate_is_near_the_peak_the_binary_measures() {
     }
     let dir = test_dir("peak");
     let cases = [
-        ("raster", false, "1000x1000"),
-        ("raster", true, "600x600"),
-        ("raytrace", false, "600x600"),
+        ("raster", false, "1000x1000", "trace.analytic=true"),
+        ("raster", true, "600x600", "trace.analytic=true"),
+        ("raytrace", false, "600x600", "trace.analytic=true"),
+        ("raytrace", false, "600x600", "trace.analytic=false"),
     ];
-    for (renderer, shadows, size) in cases {
+    for (renderer, shadows, size, analytic) in cases {
         std::fs::write(dir.join("s.toml"), sphere_scene(renderer, 512, 512, shadows)).unwrap();
-        let o = illum(&dir, &["render", "s.toml", "--size", size, "--stats", "-o", "o.png"]);
+        let args =
+            ["render", "s.toml", "--size", size, "--stats", "-o", "o.png", "--set", analytic];
+        let o = illum(&dir, &args);
         assert!(o.status.success(), "{}", stderr(&o));
         let (estimated, peak) = estimated_and_peak(&stderr(&o));
         let ratio = estimated as f64 / peak as f64;
-        let case = format!("{renderer}, shadows {shadows}, {size}: {estimated} against {peak}");
+        let case = format!(
+            "{renderer}, {analytic}, shadows {shadows}, {size}: {estimated} against {peak}"
+        );
         eprintln!("{case}: {ratio:.2}");
         assert!((1.0 / AGREEMENT..=AGREEMENT).contains(&ratio), "{case}");
     }
