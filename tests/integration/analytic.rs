@@ -67,6 +67,8 @@ fn sphere_silhouette_and_normals_are_the_closed_forms_to_float_precision() {
     let placements = [
         "translate = [0.3, -0.2, 0.1]\nscale = 0.7",
         "translate = [0.3, -0.2, 0.1]\nscale = [0.9, 0.5, 0.7]\nrotate = [20, 30, 40]",
+        // Mirrored: the normal by M⁻ᵀ still points outward (the ray enters).
+        "translate = [0.3, -0.2, 0.1]\nscale = [-0.9, 0.5, 0.7]\nrotate = [20, 30, 40]",
     ];
     for placement in placements {
         let s = scene(&format!("{}{camera}", one_sphere(placement, "kd = 1")));
