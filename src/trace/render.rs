@@ -42,6 +42,10 @@ struct Tile {
 }
 
 /// Traces a `width × height` image (row-major, row 0 at the top) and counts the rays.
+///
+/// Each band of [`TILE`] rows is one task, its tiles traced left to right straight into
+/// the image: no buffer per tile to copy from (at 1920×1080 those were 25 MB of fresh
+/// pages, each faulted in by the kernel, and a copy).
 pub fn render_image(
     tracer: &Tracer,
     width: u32,
@@ -49,32 +53,26 @@ pub fn render_image(
     progress: bool,
 ) -> (Vec<Rgb>, RayCounts) {
     let camera = PrimaryRays::new(&tracer.scene.camera, width, height);
-    let tiles: Vec<Tile> = (0..height.div_ceil(TILE))
-        .flat_map(|ty| (0..width.div_ceil(TILE)).map(move |tx| (tx, ty)))
-        .map(|(tx, ty)| {
-            let (x0, y0) = (tx * TILE, ty * TILE);
-            Tile { x0, y0, w: TILE.min(width - x0), h: TILE.min(height - y0) }
-        })
-        .collect();
-    let bar = progress_bar(progress, tiles.len() as u64);
-    let done: Vec<(Tile, Vec<Rgb>, RayCounts)> = tiles
-        .par_iter()
-        .map(|&tile| {
-            let (pixels, counts) = render_tile(tracer, &camera, tile);
-            bar.inc(1);
-            (tile, pixels, counts)
-        })
-        .collect();
-    bar.finish_and_clear();
+    let bar = progress_bar(progress, (height.div_ceil(TILE) * width.div_ceil(TILE)) as u64);
     let mut image = vec![Rgb::ZERO; width as usize * height as usize];
-    let mut total = RayCounts::default();
-    for (tile, pixels, counts) in done {
-        for (r, row) in pixels.chunks_exact(tile.w as usize).enumerate() {
-            let start = (tile.y0 as usize + r) * width as usize + tile.x0 as usize;
-            image[start..start + row.len()].copy_from_slice(row);
-        }
-        total = total.add(counts);
-    }
+    let bands = image.par_chunks_mut((width * TILE) as usize).enumerate();
+    let total = bands
+        .map(|(ty, band)| {
+            let y0 = ty as u32 * TILE;
+            let h = TILE.min(height - y0);
+            let tiles = (0..width.div_ceil(TILE)).map(|tx| {
+                let x0 = tx * TILE;
+                Tile { x0, y0, w: TILE.min(width - x0), h }
+            });
+            let counts = tiles.map(|tile| {
+                let counts = render_tile(tracer, &camera, tile, band, width);
+                bar.inc(1);
+                counts
+            });
+            counts.fold(RayCounts::default(), RayCounts::add)
+        })
+        .reduce(RayCounts::default, RayCounts::add);
+    bar.finish_and_clear();
     (image, total)
 }
 
@@ -134,13 +132,22 @@ fn progress_bar(progress: bool, tiles: u64) -> ProgressBar {
     bar
 }
 
-fn render_tile(tracer: &Tracer, camera: &PrimaryRays, tile: Tile) -> (Vec<Rgb>, RayCounts) {
-    let mut pixels = Vec::with_capacity((tile.w * tile.h) as usize);
+/// Traces `tile` into `band`, the image's rows from the tile's first (`width` pixels
+/// each), and counts its rays.
+fn render_tile(
+    tracer: &Tracer,
+    camera: &PrimaryRays,
+    tile: Tile,
+    band: &mut [Rgb],
+    width: u32,
+) -> RayCounts {
     let mut counts = RayCounts::default();
     for row in tile.y0..tile.y0 + tile.h {
-        for col in tile.x0..tile.x0 + tile.w {
+        let start = ((row - tile.y0) * width + tile.x0) as usize;
+        let pixels = &mut band[start..start + tile.w as usize];
+        for (col, out) in (tile.x0..tile.x0 + tile.w).zip(pixels) {
             let mut ctx = Ctx::new(Pcg32::for_pixel(col, row));
-            pixels.push(pixel(tracer, camera, col, row, &mut ctx));
+            *out = pixel(tracer, camera, col, row, &mut ctx);
             counts = counts.add(RayCounts {
                 primary: ctx.primary,
                 shadow: ctx.shadow.get(),
@@ -148,7 +155,7 @@ fn render_tile(tracer: &Tracer, camera: &PrimaryRays, tile: Tile) -> (Vec<Rgb>, 
             });
         }
     }
-    (pixels, counts)
+    counts
 }
 
 /// The mean of `n × n` stratified samples over the pixel; one sample is the pixel centre,
