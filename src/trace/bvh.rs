@@ -104,13 +104,22 @@ impl BoxRay {
 pub struct Tree {
     nodes: Vec<Node>,
     order: Vec<u32>,
+    /// The depth (levels of nodes), which bounds the traversal stacks.
+    levels: usize,
 }
+
+/// The traversal stack of a tree of fewer levels than this: the stack is an array the
+/// traversal must fill before use (safe Rust), and a short one costs a third of the
+/// deepest's ([`STACK`]); most trees are 20–30 levels deep.
+const SHALLOW: usize = 32;
 
 impl Tree {
     /// Builds the hierarchy over the primitives with these boxes (numbered in order).
     pub fn build(bounds: impl ExactSizeIterator<Item = Aabb>) -> Tree {
         let built = bvh_build::build(bounds);
-        Tree { nodes: built.nodes, order: built.order }
+        let mut tree = Tree { nodes: built.nodes, order: built.order, levels: 0 };
+        tree.levels = tree.depth();
+        tree
     }
 
     /// `order()[slot]`: the number of the primitive in leaf slot `slot`.
@@ -126,11 +135,28 @@ impl Tree {
         r: &BoxRay,
         t_min: f32,
         t_max: f32,
+        test: impl FnMut(u32, f32) -> Option<(f32, H)>,
+    ) -> Option<(u32, H)> {
+        // The ordered traversal keeps at most one entry a level.
+        if self.levels < SHALLOW {
+            self.nearest_with::<SHALLOW, H>(r, t_min, t_max, test)
+        } else {
+            self.nearest_with::<STACK, H>(r, t_min, t_max, test)
+        }
+    }
+
+    /// [`Tree::nearest`] with a stack of `N` entries (more than the levels).
+    #[inline(always)]
+    fn nearest_with<const N: usize, H>(
+        &self,
+        r: &BoxRay,
+        t_min: f32,
+        t_max: f32,
         mut test: impl FnMut(u32, f32) -> Option<(f32, H)>,
     ) -> Option<(u32, H)> {
         let mut best = None;
         let mut t_best = t_max;
-        let mut stack = [(0u32, 0f32); STACK];
+        let mut stack = [(0u32, 0f32); N];
         let mut sp = 0;
         let mut node = 0usize;
         self.nodes.first().and_then(|n| r.enter(n, t_min, t_best))?;
@@ -190,12 +216,29 @@ impl Tree {
         r: &BoxRay,
         t_min: f32,
         t_max: f32,
+        visit: impl FnMut(u32) -> bool,
+    ) -> bool {
+        // Depth first, both children pushed: at most one entry a level, plus one.
+        if self.levels < SHALLOW {
+            self.visit_with::<SHALLOW>(r, t_min, t_max, visit)
+        } else {
+            self.visit_with::<STACK>(r, t_min, t_max, visit)
+        }
+    }
+
+    /// [`Tree::visit`] with a stack of `N` entries (more than the levels).
+    #[inline(always)]
+    fn visit_with<const N: usize>(
+        &self,
+        r: &BoxRay,
+        t_min: f32,
+        t_max: f32,
         mut visit: impl FnMut(u32) -> bool,
     ) -> bool {
         if self.nodes.is_empty() {
             return false;
         }
-        let mut stack = [0u32; STACK];
+        let mut stack = [0u32; N];
         let mut sp = 1;
         while sp > 0 {
             sp -= 1;
