@@ -125,7 +125,7 @@ fn stages() {
     let cached = Options { meshes: Some(&cache), ..Options::default() };
     let maps = ShadowMaps::build(&scene);
     let none = ShadowMaps::none();
-    let pixels = views::linear(&scene, &maps).unwrap();
+    let pixels = views::linear(&scene, &maps, None).unwrap();
     println!("| stage (default scene, 800×600) | median ms |");
     println!("|---|---|");
     let rows: [(&str, f64); 6] = [
@@ -135,8 +135,8 @@ fn stages() {
             ms(|| parse_with(DEFAULT_SCENE, origin, Format::Toml, &cached).unwrap()),
         ),
         ("build both shadow maps", ms(|| ShadowMaps::build(&scene))),
-        ("Phong frame, maps given", ms(|| views::linear(&scene, &maps).unwrap())),
-        ("Phong frame, no shadows", ms(|| views::linear(&scene, &none).unwrap())),
+        ("Phong frame, maps given", ms(|| views::linear(&scene, &maps, None).unwrap())),
+        ("Phong frame, no shadows", ms(|| views::linear(&scene, &none, None).unwrap())),
         ("display stage (linear)", ms(|| views::displayed(&scene, &pixels).unwrap())),
     ];
     for (stage, median) in rows {

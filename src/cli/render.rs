@@ -418,7 +418,7 @@ pub fn image_of(args: &RenderArgs, scene: &Scene) -> Result<Image8> {
                 (true, _) => PixelPath::Scalar,
                 _ => PixelPath::Wide,
             };
-            let request = Request { maps: Some(&maps), path, stats: args.stats };
+            let request = Request { maps: Some(&maps), path, stats: args.stats, envs: None };
             let (frame, stats) = with_spinner("rasterizing", || rasterize(scene, &request))?;
             stats.objects.iter().for_each(print_stats);
             if let Some(e) = &stats.environment {

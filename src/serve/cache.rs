@@ -3,14 +3,16 @@
 //! parses nothing), each object's world-space mesh while its geometry and transform keys
 //! stay ([`MeshCache`]: a material edit re-tessellates nothing), the shadow maps, keyed
 //! by what they are made of — the lights and the objects — so a material, camera, method
-//! or display change reuses them, and the image's linear intensities, keyed by everything
-//! but the display stage, so a display change (gamma, levels, halftone, dither) only
-//! applies the stage again.
+//! or display change reuses them, the mirrors' environment maps, keyed by everything but
+//! the camera and the display stage (a camera drag around a mirror reuses them), and the
+//! image's linear intensities, keyed by everything but the display stage, so a display
+//! change (gamma, levels, halftone, dither) only applies the stage again.
 
 use super::document::Document;
 use super::ApiError;
 use crate::lighting::Rgb;
 use crate::scene::{MeshCache, Scene};
+use crate::shade::environment::EnvMaps;
 use crate::shadow::ShadowMaps;
 use serde_json::Value;
 use std::sync::{Arc, Mutex};
@@ -21,6 +23,8 @@ const SCENES: usize = 4;
 const MAPS: usize = 2;
 /// Linear images kept.
 const FRAMES: usize = 2;
+/// Environment-map sets kept.
+const ENVS: usize = 2;
 /// The largest linear image kept, in pixels (12 bytes each): larger ones are rendered
 /// for every state.
 pub const KEPT_LINEAR_PIXELS: u64 = 1 << 21;
@@ -31,6 +35,7 @@ pub struct Cache {
     meshes: MeshCache,
     scenes: Recent<Arc<Scene>>,
     maps: Recent<Arc<ShadowMaps>>,
+    envs: Recent<Arc<EnvMaps>>,
     frames: Recent<Arc<Vec<Rgb>>>,
 }
 
@@ -41,6 +46,8 @@ pub struct Counts {
     pub scenes_built: u64,
     /// Shadow-map sets built.
     pub maps_built: u64,
+    /// Environment-map sets built.
+    pub envs_built: u64,
     /// Linear images rendered (into the cache).
     pub frames_built: u64,
 }
@@ -62,6 +69,23 @@ impl Cache {
         let key = format!("{}\n{}\n{}", doc.origin, part("lights"), part("objects"));
         let built = self.maps.get_or(key, MAPS, || Ok::<_, ApiError>(Arc::new(build())));
         built.unwrap_or_default()
+    }
+
+    /// The environment maps of `doc`'s mirrors, from `build` the first time: every key but
+    /// the `[camera]` and `[display]` tables' is part of what they are made of (the image
+    /// size is not, but its background is; a size change rebuilds them, which is rare).
+    pub fn envs(
+        &self,
+        doc: &Document,
+        build: impl FnOnce() -> Result<EnvMaps, ApiError>,
+    ) -> Result<Arc<EnvMaps>, ApiError> {
+        let mut scene = doc.scene.clone();
+        if let Some(table) = scene.as_object_mut() {
+            table.remove("camera");
+            table.remove("display");
+        }
+        let key = format!("{}\n{scene}", doc.origin);
+        self.envs.get_or(key, ENVS, || build().map(Arc::new))
     }
 
     /// The linear image of `doc` at `1/scale` of its size (`pixels` pixels), from `build`
@@ -93,6 +117,7 @@ impl Cache {
         Counts {
             scenes_built: self.scenes.built(),
             maps_built: self.maps.built(),
+            envs_built: self.envs.built(),
             frames_built: self.frames.built(),
         }
     }

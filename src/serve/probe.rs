@@ -20,7 +20,7 @@ pub fn inspect(scene: &Scene, maps: &ShadowMaps, col: u32, row: u32) -> Result<V
     if col >= w || row >= h {
         return Err(ApiError::bad(format!("x, y: ({col}, {row}) is outside the {w}x{h} image")));
     }
-    let pixels = linear(scene, maps)?;
+    let pixels = linear(scene, maps, None)?;
     let rendered = pixels[(row * w + col) as usize];
     let image = displayed(scene, &pixels)?;
     let shown = displayed_at(&image, w, col, row);

@@ -5,6 +5,8 @@ use super::cache::Cache;
 use super::document::{inside, Document};
 use super::{ApiError, Config, Limits, RENDER_SLOTS};
 use crate::scene::{self, Format, Scene};
+use crate::shade::environment::{self, EnvMaps};
+use crate::shade::PixelPath;
 use crate::shadow::ShadowMaps;
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
@@ -149,8 +151,30 @@ impl App {
     ) -> Result<super::views::Rgba, ApiError> {
         super::views::image_from(scene, scale, |s| {
             let pixels = s.image.width as u64 * s.image.height as u64;
-            self.cache.linear(doc, (scale, pixels), || super::views::linear(s, maps))
+            self.cache.linear(doc, (scale, pixels), || {
+                let envs = self.envs(doc, s, maps)?;
+                super::views::linear(s, maps, envs.as_deref())
+            })
         })
+    }
+
+    /// The environment maps of `scene`'s mirrors, built once while everything but `doc`'s
+    /// camera and display stage stays; `None` without mirrors or for the ray tracer.
+    fn envs(
+        &self,
+        doc: &Document,
+        scene: &Scene,
+        maps: &ShadowMaps,
+    ) -> Result<Option<Arc<EnvMaps>>, ApiError> {
+        let raster = scene.render.renderer == crate::scene::Renderer::Raster;
+        if !raster || environment::mirror_count(scene) == 0 {
+            return Ok(None);
+        }
+        let build = || {
+            crate::shade::render::environment_maps(scene, maps, PixelPath::Wide)
+                .map_err(|e| ApiError::bad(e.to_string()))
+        };
+        self.cache.envs(doc, build).map(Some)
     }
 
     /// The shadow maps of `scene`, built once while `doc`'s lights and objects stay.

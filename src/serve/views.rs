@@ -15,6 +15,7 @@ use crate::lighting::Rgb;
 use crate::output::Image8;
 use crate::raster::Frame;
 use crate::scene::{Renderer, Scene, Shading};
+use crate::shade::environment::EnvMaps;
 use crate::shade::{render_into, Request};
 use crate::shadow::ShadowMaps;
 use crate::trace;
@@ -62,12 +63,17 @@ impl Rgba {
     }
 }
 
-/// The scene's linear intensities, by its renderer (the rasterizer with `maps`).
-pub fn linear(scene: &Scene, maps: &ShadowMaps) -> Result<Vec<Rgb>, ApiError> {
+/// The scene's linear intensities, by its renderer (the rasterizer with `maps` and, if
+/// given, the mirrors' environment maps `envs`).
+pub fn linear(
+    scene: &Scene,
+    maps: &ShadowMaps,
+    envs: Option<&EnvMaps>,
+) -> Result<Vec<Rgb>, ApiError> {
     let bad = |e: crate::scene::InvalidScene| ApiError::bad(e.to_string());
     match scene.render.renderer {
         Renderer::Raster => {
-            let request = Request { maps: Some(maps), ..Request::default() };
+            let request = Request { maps: Some(maps), envs, ..Request::default() };
             with_frame(|frame| {
                 render_into(frame, scene, &request).map_err(bad)?;
                 Ok(frame.pixels())
@@ -111,7 +117,7 @@ pub fn displayed(scene: &Scene, pixels: &[Rgb]) -> Result<Image8, ApiError> {
 
 /// The scene as `illum render` draws it, at `1/scale` of its size in each direction.
 pub fn image(scene: &Scene, maps: &ShadowMaps, scale: u32) -> Result<Rgba, ApiError> {
-    image_from(scene, scale, |s| linear(s, maps).map(std::sync::Arc::new))
+    image_from(scene, scale, |s| linear(s, maps, None).map(std::sync::Arc::new))
 }
 
 /// As [`image`], the linear intensities shared (kept by the explorer's cache).
@@ -133,7 +139,7 @@ pub fn image_from(
 fn method_image(scene: &Scene, maps: &ShadowMaps, method: Shading) -> Result<Image8, ApiError> {
     let mut scene = scene.with_shading(method);
     scene.render.renderer = Renderer::Raster;
-    displayed(&scene, &linear(&scene, maps)?)
+    displayed(&scene, &linear(&scene, maps, None)?)
 }
 
 /// The gap between the cells of [`methods`], in pixels.
@@ -205,7 +211,7 @@ pub fn profile(scene: &Scene, maps: &ShadowMaps, row: u32) -> Result<Profile, Ap
     let of = |method| -> Result<Vec<[f32; 3]>, ApiError> {
         let mut scene = scene.with_shading(method);
         scene.render.renderer = Renderer::Raster;
-        let pixels = linear(&scene, maps)?;
+        let pixels = linear(&scene, maps, None)?;
         let start = (row * w) as usize;
         Ok(pixels[start..start + w as usize].iter().map(|p| p.to_array()).collect())
     };

@@ -56,6 +56,36 @@ pub struct Request<'a> {
     pub path: PixelPath,
     /// Whether to count what each object's method did ([`RenderStats`]).
     pub stats: bool,
+    /// The mirrors' environment maps built beforehand ([`environment_maps`], with the
+    /// same shadow maps and path; kept while neither the scene nor its lights change:
+    /// they do not depend on the camera); `None` builds them for this frame.
+    pub envs: Option<&'a EnvMaps>,
+}
+
+/// The environment maps of `scene`'s mirrors ([`environment::build`]), drawn with the
+/// shadow maps `maps` by the pixel path `path`: what a [`Request`] may carry.
+pub fn environment_maps(
+    scene: &Scene,
+    maps: &ShadowMaps,
+    path: PixelPath,
+) -> Result<EnvMaps, InvalidScene> {
+    scene.validate()?;
+    let models = prepared_models(scene, path)?;
+    Ok(environment::build(scene, maps, &models, path))
+}
+
+/// Each material's prepared model (its power tables, or the exact powers for the
+/// reference path).
+fn prepared_models(scene: &Scene, path: PixelPath) -> Result<Vec<TabledSurface<'_>>, InvalidScene> {
+    let surfaces = (0..scene.materials.len()).map(|m| scene.surface(m));
+    let surfaces = surfaces.collect::<Result<Vec<_>, _>>()?;
+    Ok(surfaces
+        .iter()
+        .map(|s| match path {
+            PixelPath::Reference => TabledSurface::exact(s),
+            PixelPath::Wide | PixelPath::Scalar => TabledSurface::new(s),
+        })
+        .collect())
 }
 
 /// What a frame's objects did, when the request asked ([`Request::stats`]).
@@ -163,15 +193,16 @@ fn render_in_pool(
             &built
         }
     };
-    let surfaces = (0..scene.materials.len()).map(|m| scene.surface(m));
-    let surfaces = surfaces.collect::<Result<Vec<_>, _>>()?;
-    let tabled = |s| match request.path {
-        PixelPath::Reference => TabledSurface::exact(s),
-        PixelPath::Wide | PixelPath::Scalar => TabledSurface::new(s),
-    };
-    let models: Vec<TabledSurface> = surfaces.iter().map(tabled).collect();
+    let models = prepared_models(scene, request.path)?;
     let started = Instant::now();
-    let envs = environment::build(scene, maps, &models, request.path);
+    let built_envs;
+    let envs = match request.envs {
+        Some(envs) => envs,
+        None => {
+            built_envs = environment::build(scene, maps, &models, request.path);
+            &built_envs
+        }
+    };
     let environment = (request.stats && !envs.is_empty()).then(|| EnvironmentStats {
         maps: envs.len(),
         size: scene.render.env_map_size,
@@ -179,7 +210,7 @@ fn render_in_pool(
         seconds: started.elapsed().as_secs_f64(),
     });
     frame.pixel_by_pixel = request.path != PixelPath::Wide;
-    let frame_ctx = FrameCtx { envs: Some(&envs), ..FrameCtx::camera(scene, maps, &models) };
+    let frame_ctx = FrameCtx { envs: Some(envs), ..FrameCtx::camera(scene, maps, &models) };
     let frame_ctx = FrameCtx { stats: request.stats, ..frame_ctx };
     Ok(RenderStats { objects: frame_ctx.draw(frame), environment })
 }

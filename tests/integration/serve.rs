@@ -106,7 +106,7 @@ fn page_and_scenes_are_served() {
 fn render_file(path: &Path) -> illum::output::Image8 {
     let scene = illum::scene::load(path).unwrap();
     let maps = illum::shadow::ShadowMaps::build(&scene);
-    let pixels = illum::serve::views::linear(&scene, &maps).unwrap();
+    let pixels = illum::serve::views::linear(&scene, &maps, None).unwrap();
     illum::serve::views::displayed(&scene, &pixels).unwrap()
 }
 
@@ -151,6 +151,32 @@ fn a_material_or_camera_change_keeps_the_shadow_maps() {
     doc["scene"]["lights"][0]["position"] = json!([-3.0, 5.0, 4.0]);
     assert_eq!(post(&server, "/api/render", &render_request(&doc, view)).status, 200);
     assert_eq!(server.app.cache.counts().maps_built, first.maps_built + 1);
+}
+
+/// A mirror's environment maps do not depend on the camera: a camera drag reuses them,
+/// and the image equals a fresh server's (which builds them); a material change rebuilds
+/// them (the mirror shows the other objects' shading).
+#[test]
+fn a_camera_change_keeps_the_environment_maps() {
+    let server = start();
+    let mut doc = http(&server, "GET", "/api/scene?origin=scenes/mirror.toml", b"").json();
+    assert_eq!(doc["scene"]["render"].get("renderer"), None, "the rasterizer draws the mirror");
+    doc["scene"]["image"] = json!({"width": 120, "height": 90});
+    let view = json!({"kind": "image"});
+    assert_eq!(post(&server, "/api/render", &render_request(&doc, view.clone())).status, 200);
+    let first = server.app.cache.counts();
+    assert_eq!(first.envs_built, 1, "one set of maps for the mirror");
+    doc["scene"]["camera"]["fov_y"] = json!(35);
+    let moved = post(&server, "/api/render", &render_request(&doc, view.clone()));
+    assert_eq!(moved.status, 200);
+    assert_eq!(server.app.cache.counts().envs_built, 1, "the maps were rebuilt");
+    let fresh = start();
+    let again = post(&fresh, "/api/render", &render_request(&doc, view.clone()));
+    assert_eq!(moved.body, again.body, "kept maps give the image fresh ones give");
+    let first_material = doc["scene"]["materials"].as_object().unwrap().keys().next().cloned();
+    doc["scene"]["materials"][first_material.unwrap()]["kd"] = json!(0.33);
+    assert_eq!(post(&server, "/api/render", &render_request(&doc, view)).status, 200);
+    assert_eq!(server.app.cache.counts().envs_built, 2);
 }
 
 #[test]

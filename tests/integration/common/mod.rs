@@ -50,7 +50,7 @@ pub fn frame_with(
     maps: &illum::shadow::ShadowMaps,
     path: illum::shade::PixelPath,
 ) -> illum::raster::Frame {
-    let request = illum::shade::Request { maps: Some(maps), path, stats: false };
+    let request = illum::shade::Request { maps: Some(maps), path, ..Default::default() };
     illum::shade::render(scene, &request).expect("a valid scene")
 }
 
