@@ -18,8 +18,8 @@
 //! is what those methods approximate. A mirror's `W_R E(R)` ([`super::environment`]) is
 //! read from environment maps the inspector renders as the frame does.
 
-use super::environment::{self, EnvMaps, Mirror};
-use super::render::PixelPath;
+use super::environment::{EnvMaps, Mirror};
+use super::render::{environment_maps, PixelPath};
 use crate::lighting::fresnel::HighlightFresnel;
 use crate::lighting::{specular, Light, Rgb, Source, Surface, TabledSurface};
 use crate::scene::{Interpolation, InvalidScene, Scene, Shading};
@@ -154,10 +154,7 @@ impl<'s> Inspector<'s> {
         scene.validate()?;
         let (w, h) = (scene.image.width, scene.image.height);
         let rays = PrimaryRays::new(&scene.camera, w, h);
-        let surfaces = (0..scene.materials.len()).map(|m| scene.surface(m));
-        let surfaces = surfaces.collect::<Result<Vec<_>, _>>()?;
-        let models: Vec<TabledSurface> = surfaces.iter().map(TabledSurface::new).collect();
-        let envs = environment::build(scene, maps, &models, PixelPath::Wide);
+        let envs = environment_maps(scene, maps, PixelPath::Wide)?;
         // The frame draws every object as its triangles; the probe meets those.
         Ok(Inspector { scene, maps, world: World::tessellated(scene), rays, envs })
     }
