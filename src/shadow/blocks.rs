@@ -1,14 +1,25 @@
 //! Depth bounds per block of a map, so that most lookups skip the filter.
 //!
 //! Far from any shadow edge all `(2k + 1)²` taps of the percentage-closer filter agree:
-//! every one lit, or every one in shadow. For each block of [`BLOCK`]`²` texels the map
-//! keeps the least and the greatest stored depth over every texel a kernel of radius `k`
-//! centred in the block can reach (`+∞` as the greatest where that reaches off the map,
-//! whose taps count as lit). A lookup whose tap depths `d_tap − b` all lie at or below the
-//! least is lit (visibility 1) and one whose tap depths all lie above the greatest is in
-//! shadow (0), without reading a tap: the result the taps would give, as long as the
-//! bounds on `d_tap` are conservative ([`super::lookup`] widens them past rounding).
+//! every one lit, or every one in shadow. Each block of [`BLOCK`]`²` texels keeps the
+//! slopes `g = (g_u, g_v)` of its stored depths (per texel, along a row and down a
+//! column) and the least and greatest of `d_map − g · (t − m)` over every texel `t` a
+//! kernel of radius `k` centred in the block can reach, `m` the block's centre and texel
+//! `(c, r)` at `t = (c + ½, r + ½)`: the depths' bounds about the plane through `m` with
+//! those slopes (`+∞` as the greatest where the kernel reaches off the map, whose taps
+//! count as lit).
+//!
+//! A lookup's tap depths lie on the receiver's own plane, so `d_tap − b − g · (t − m)` is
+//! linear over the kernel; when its largest value lies at or below the least bound every
+//! tap is lit (visibility 1), and when its smallest lies above the greatest every tap is
+//! in shadow (0), without reading a tap ([`super::lookup`] widens the bounds past
+//! rounding). Bounds of the depths themselves (`g = 0`) fail on every sloped receiver:
+//! across a block its own stored depth varies by `(8 + 2k) |∇d|`, more than the bias.
+//! The slopes are the differences across the region's middle row and column; where they
+//! do not narrow the bounds (a block across an edge, or holding empty texels) the block
+//! keeps `g = 0`.
 
+use crate::simd::{F32s, LANES};
 use rayon::prelude::*;
 
 /// The side of a block, in texels.
@@ -21,42 +32,182 @@ pub struct Blocks {
     pub reach: u32,
     /// Blocks per row (and per column).
     pub side: u32,
-    /// Per block, row-major: the least stored depth a kernel from it reaches.
+    /// Per block, row-major: `g_u`, the depth's change per texel along a row.
+    pub slope_u: Vec<f32>,
+    /// Per block: `g_v`, its change per texel down a column.
+    pub slope_v: Vec<f32>,
+    /// Per block: the least `d_map − g · (t − m)` a kernel from it reaches.
     pub least: Vec<f32>,
     /// Per block: the greatest, `+∞` where a kernel from it reaches off the map.
     pub greatest: Vec<f32>,
+}
+
+/// One block's slopes and bounds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bound {
+    /// `(g_u, g_v)`.
+    pub slope: (f32, f32),
+    /// The least `d_map − g · (t − m)`.
+    pub least: f32,
+    /// The greatest (`+∞` off the map).
+    pub greatest: f32,
 }
 
 impl Blocks {
     /// The bounds of a `size × size` map of `depth` for kernels of radius `reach`.
     pub fn of(depth: &[f32], size: u32, reach: u32) -> Blocks {
         let side = size.div_ceil(BLOCK);
-        let bounds: Vec<(f32, f32)> = (0..side * side)
+        let bounds: Vec<Bound> = (0..side * side)
             .into_par_iter()
-            .map(|b| block_bounds(depth, size, reach, (b % side, b / side)))
+            .map(|b| block_bound(depth, size, reach, (b % side, b / side)))
             .collect();
-        let (least, greatest) = bounds.into_iter().unzip();
-        Blocks { reach, side, least, greatest }
+        let pick = |f: fn(&Bound) -> f32| bounds.iter().map(f).collect();
+        Blocks {
+            reach,
+            side,
+            slope_u: pick(|b| b.slope.0),
+            slope_v: pick(|b| b.slope.1),
+            least: pick(|b| b.least),
+            greatest: pick(|b| b.greatest),
+        }
+    }
+
+    /// Block `b`'s bounds.
+    pub fn get(&self, b: usize) -> Bound {
+        let slope = (self.slope_u[b], self.slope_v[b]);
+        Bound { slope, least: self.least[b], greatest: self.greatest[b] }
     }
 }
 
-/// The least and greatest depth over the texels of block `(bx, by)` widened by `reach`.
-fn block_bounds(depth: &[f32], size: u32, reach: u32, (bx, by): (u32, u32)) -> (f32, f32) {
-    let span = |b: u32| {
-        let lo = (b * BLOCK) as i64 - reach as i64;
-        let hi = ((b + 1) * BLOCK).min(size) as i64 - 1 + reach as i64;
-        let off = lo < 0 || hi > size as i64 - 1;
-        (lo.max(0) as usize, hi.min(size as i64 - 1) as usize, off)
-    };
-    let ((c0, c1, off_x), (r0, r1, off_y)) = (span(bx), span(by));
-    let (mut least, mut greatest) = (f32::INFINITY, f32::NEG_INFINITY);
-    for r in r0..=r1 {
-        // Comparisons rather than `f32::min`/`max` (whose NaN rule keeps the loop scalar):
-        // a map holds no NaN (a NaN depth fails the rasterizer's depth test).
-        for &d in &depth[r * size as usize + c0..=r * size as usize + c1] {
-            least = if d < least { d } else { least };
-            greatest = if d > greatest { d } else { greatest };
+/// The texels block `(bx, by)` widened by `reach` covers, clipped to the map.
+struct Region {
+    /// The first and last column.
+    cols: (usize, usize),
+    /// The first and last row.
+    rows: (usize, usize),
+    /// Whether it reached off the map.
+    off: bool,
+    /// The block's centre `m`, texels.
+    centre: (f32, f32),
+}
+
+impl Region {
+    fn of(size: u32, reach: u32, (bx, by): (u32, u32)) -> Region {
+        let span = |b: u32| {
+            let lo = (b * BLOCK) as i64 - reach as i64;
+            let hi = ((b + 1) * BLOCK).min(size) as i64 - 1 + reach as i64;
+            let off = lo < 0 || hi > size as i64 - 1;
+            ((lo.max(0) as usize, hi.min(size as i64 - 1) as usize), off)
+        };
+        let ((cols, off_x), (rows, off_y)) = (span(bx), span(by));
+        let centre = ((bx * BLOCK + BLOCK / 2) as f32, (by * BLOCK + BLOCK / 2) as f32);
+        Region { cols, rows, off: off_x || off_y, centre }
+    }
+
+    /// The depth at (`row`, `col`) of a `size`-wide map.
+    fn at(depth: &[f32], size: u32, (row, col): (usize, usize)) -> f32 {
+        depth[row * size as usize + col]
+    }
+
+    /// `t − m` of texel (`row`, `col`).
+    fn offset(&self, (row, col): (usize, usize)) -> (f32, f32) {
+        (col as f32 + 0.5 - self.centre.0, row as f32 + 0.5 - self.centre.1)
+    }
+
+    /// The greatest `|u − m_u|` and `|v − m_v|` of its texels.
+    fn extent(&self) -> (f32, f32) {
+        let (a, b) =
+            (self.offset((self.rows.0, self.cols.0)), self.offset((self.rows.1, self.cols.1)));
+        (a.0.abs().max(b.0.abs()), a.1.abs().max(b.1.abs()))
+    }
+}
+
+/// Block `(bx, by)`'s bounds: about the plane with the region's slopes where that narrows
+/// them, else of the depths themselves.
+fn block_bound(depth: &[f32], size: u32, reach: u32, at: (u32, u32)) -> Bound {
+    let region = Region::of(size, reach, at);
+    let g = slopes(depth, size, &region).unwrap_or((0.0, 0.0));
+    let (flat, sloped) = residual_bounds(depth, size, &region, g);
+    let width = |b: &Bound| b.greatest - b.least;
+    // An empty texel (+∞) makes the sloped width NaN or +∞: the flat bounds are kept.
+    let best = if width(&sloped) < width(&flat) { sloped } else { flat };
+    Bound { greatest: if region.off { f32::INFINITY } else { best.greatest }, ..best }
+}
+
+/// The depths' slopes across the region's middle row and middle column (exact for a plane
+/// in an orthographic map, near it in a perspective one), if finite. They set only how
+/// tight the bounds are, never whether they hold.
+fn slopes(depth: &[f32], size: u32, region: &Region) -> Option<(f32, f32)> {
+    let ((c0, c1), (r0, r1)) = (region.cols, region.rows);
+    let (r_mid, c_mid) = ((r0 + r1) / 2, (c0 + c1) / 2);
+    let across = |a: f32, b: f32, n: usize| if n > 0 { (b - a) / n as f32 } else { 0.0 };
+    let at = |t| Region::at(depth, size, t);
+    let g_u = across(at((r_mid, c0)), at((r_mid, c1)), c1 - c0);
+    let g_v = across(at((r0, c_mid)), at((r1, c_mid)), r1 - r0);
+    (g_u.is_finite() && g_v.is_finite()).then_some((g_u, g_v))
+}
+
+/// The least and greatest depth over the region (exact), and of `d_map − g · (t − m)`,
+/// each of those widened by a bound on the rounding of computing it in `f32`: relative
+/// `2⁻²⁰` of the terms' magnitudes (a few operations of `2⁻²⁴` each). One pass for both:
+/// the region is read once.
+fn residual_bounds(
+    depth: &[f32],
+    size: u32,
+    region: &Region,
+    (g_u, g_v): (f32, f32),
+) -> (Bound, Bound) {
+    let inf = F32s::splat(f32::INFINITY);
+    let (mut lo, mut hi, mut least, mut greatest) = (inf, -inf, inf, -inf);
+    let (c0, c1) = region.cols;
+    for row in region.rows.0..=region.rows.1 {
+        let texels = &depth[row * size as usize + c0..=row * size as usize + c1];
+        let (u0, v) = region.offset((row, c0));
+        let base = F32s::splat(g_v * v);
+        for start in chunk_starts(texels.len()) {
+            let (z, i) = lanes_from(texels, start);
+            let u = F32s::splat(u0) + i;
+            let r = z - (base + F32s::splat(g_u) * u);
+            // A map holds no NaN (a NaN depth fails the rasterizer's depth test), so
+            // `min`/`max`'s NaN rule does not matter.
+            (lo, hi) = (lo.min(z), hi.max(z));
+            (least, greatest) = (least.min(r), greatest.max(r));
         }
     }
-    (least, if off_x || off_y { f32::INFINITY } else { greatest })
+    let across = |x: F32s, f: fn(f32, f32) -> f32| x.to_array().into_iter().fold(x.lane(0), f);
+    let (lo, hi) = (across(lo, f32::min), across(hi, f32::max));
+    let (least, greatest) = (across(least, f32::min), across(greatest, f32::max));
+    let flat = Bound { slope: (0.0, 0.0), least: lo, greatest: hi };
+    let (u_max, v_max) = region.extent();
+    let along = g_u.abs() * u_max + g_v.abs() * v_max;
+    let slack = (lo.abs().max(hi.abs()) + along) * (1.0 / (1 << 20) as f32);
+    (flat, Bound { slope: (g_u, g_v), least: least - slack, greatest: greatest + slack })
+}
+
+/// The starts of the [`LANES`]-wide chunks covering a row of `len` texels: every
+/// `LANES`-th, and the last chunk moved back to end at the row's end (overlapping the one
+/// before: a texel seen twice moves no extreme). A row narrower than a chunk is one chunk
+/// at 0, read by [`lanes_from`] with its last texel repeated.
+fn chunk_starts(len: usize) -> impl Iterator<Item = usize> {
+    let full = len.saturating_sub(LANES);
+    (0..full).step_by(LANES).chain(std::iter::once(full))
+}
+
+/// The `LANES` texels of `row` from `start` and their indices in the row (one vector load
+/// where they exist; a short row repeats its last texel, with its index).
+#[inline(always)]
+fn lanes_from(row: &[f32], start: usize) -> (F32s, F32s) {
+    match row.get(start..start + LANES) {
+        Some(chunk) => (
+            F32s::from_array(chunk.try_into().expect("LANES texels")),
+            F32s::splat(start as f32) + F32s::lane_index(),
+        ),
+        None => {
+            let i = |k: usize| (start + k).min(row.len() - 1);
+            (
+                F32s::from_array(std::array::from_fn(|k| row[i(k)])),
+                F32s::from_array(std::array::from_fn(|k| i(k) as f32)),
+            )
+        }
+    }
 }

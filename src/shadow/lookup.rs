@@ -51,6 +51,8 @@ pub trait MapReal: Real + Div<Output = Self> {
     fn trunc(self) -> Self;
     /// The stored depth at (`row`, `col`), both clamped into the map.
     fn read(map: &Grid, row: Self, col: Self) -> Self;
+    /// (`row`, `col`) if every lane of `mask` holds the same pair (and `mask` has one).
+    fn uniform(row: Self, col: Self, mask: Self::Mask) -> Option<(f32, f32)>;
 }
 
 impl MapReal for f32 {
@@ -66,6 +68,10 @@ impl MapReal for f32 {
     fn read(map: &Grid, row: f32, col: f32) -> f32 {
         map.read_one(row, col)
     }
+    #[inline(always)]
+    fn uniform(row: f32, col: f32, mask: bool) -> Option<(f32, f32)> {
+        mask.then_some((row, col))
+    }
 }
 
 impl MapReal for F32s {
@@ -80,6 +86,14 @@ impl MapReal for F32s {
     #[inline(always)]
     fn read(map: &Grid, row: F32s, col: F32s) -> F32s {
         map.read(row, col)
+    }
+    #[inline(always)]
+    fn uniform(row: F32s, col: F32s, mask: Mask) -> Option<(f32, f32)> {
+        let lanes = mask.bits();
+        let first = lanes.trailing_zeros() as usize % LANES;
+        let (r, c) = (row.lane(first), col.lane(first));
+        let same = |x: F32s, v: f32| x.ge(F32s::splat(v)) & x.le(F32s::splat(v));
+        (lanes != 0 && (same(row, r) & same(col, c)).bits() & lanes == lanes).then_some((r, c))
     }
 }
 
@@ -194,7 +208,9 @@ impl Face {
         let d_minus_b = d - (R::splat(bias.constant) + R::splat(bias.slope) * grad.length);
         let (col, row, k) = (u.trunc(), v.trunc(), bias.pcf as i32);
         let (zero, one, half) = (R::splat(0.0), R::splat(1.0), R::splat(0.5));
-        if let Some(lit) = self.decided_by_blocks(&grad, d_minus_b, (col, row), on_map, bias.pcf) {
+        if let Some(lit) =
+            self.decided_by_blocks(&grad, d_minus_b, (col, row), (u, v), on_map, bias.pcf)
+        {
             return R::select(on_map, lit, one);
         }
         let last = R::splat(self.size as f32 - 1.0);
@@ -217,29 +233,49 @@ impl Face {
     /// The visibility (1 or 0) where the bounds of the blocks of the centre texels
     /// `(col, row)` decide every lane on the map ([`super::blocks`]), or `None`.
     ///
-    /// The tap depths `d_tap − b` lie within `(d − b) ± (|∂d/∂u| + |∂d/∂v|)(k + ½)`: a
-    /// tap's offset from `(u, v)` is at most `k + ½` texels in each axis. The interval is
-    /// widened by 2⁻⁹ texel for the rounding of the offsets and by a relative 2⁻²⁰ for
-    /// that of the sums, so a decided lane is what the taps would give.
+    /// With the block's slopes `g` and centre `m`, `f(t) = d_tap − b − g · (t − m)` is
+    /// linear in the tap's position `t`: `f(t) = f₀ + (∇d − g) · (t − (u, v))`,
+    /// `f₀ = d − b − g · ((u, v) − m)`, and a tap lies at most `k + ½` texels from `(u, v)`
+    /// in each axis, so `f` lies within `f₀ ± (|∂d/∂u − g_u| + |∂d/∂v − g_v|)(k + ½)`. Every
+    /// tap is lit when that interval lies at or below the block's least bound, in shadow
+    /// when it lies above the greatest. The interval is widened by 2⁻⁹ texel for the
+    /// rounding of the offsets and by a relative 2⁻²⁰ of the terms for that of the sums,
+    /// so a decided lane is what the taps would give.
     #[inline(always)]
     fn decided_by_blocks<R: MapReal>(
         &self,
         grad: &Gradient<R>,
         d_minus_b: R,
         (col, row): (R, R),
+        (u, v): (R, R),
         on_map: R::Mask,
         pcf: u32,
     ) -> Option<R> {
         let blocks = self.blocks.as_ref().filter(|b| b.reach >= pcf)?;
-        let grid = Grid::new(&blocks.least, blocks.side as usize)?;
-        let tops = Grid::new(&blocks.greatest, blocks.side as usize)?;
+        let side = blocks.side as usize;
         let per_block = R::splat(1.0 / BLOCK as f32); // a power of two: exact
         let (bc, br) = ((col * per_block).trunc(), (row * per_block).trunc());
+        // Neighbouring pixels mostly share a block: one load each then, not a gather.
+        let shared = R::uniform(br, bc, on_map);
+        let read = |cells: &[f32]| {
+            let grid = Grid::new(cells, side)?;
+            Some(
+                shared
+                    .map_or_else(|| R::read(&grid, br, bc), |(r, c)| R::splat(grid.read_one(r, c))),
+            )
+        };
+        let (g_u, g_v) = (read(&blocks.slope_u)?, read(&blocks.slope_v)?);
+        let (block, half) = (R::splat(BLOCK as f32), R::splat(BLOCK as f32 / 2.0));
+        let along_u = g_u * (u - (bc * block + half));
+        let along_v = g_v * (v - (br * block + half));
+        let f_0 = d_minus_b - (along_u + along_v);
         let reach = R::splat(pcf as f32 + 0.5 + 1.0 / 512.0);
-        let margin = (abs(grad.x) + abs(grad.y)) * reach;
-        let slack = (abs(d_minus_b) + margin) * R::splat(1.0 / (1 << 20) as f32);
-        let lit = (d_minus_b + margin + slack).le(R::read(&grid, br, bc));
-        let dark = (d_minus_b - margin - slack).gt(R::read(&tops, br, bc));
+        let margin = (abs(grad.x - g_u) + abs(grad.y - g_v)) * reach;
+        let taps = (abs(grad.x) + abs(grad.y)) * reach;
+        let terms = abs(d_minus_b) + abs(along_u) + abs(along_v) + taps + margin;
+        let slack = terms * R::splat(1.0 / (1 << 20) as f32);
+        let lit = (f_0 + margin + slack).le(read(&blocks.least)?);
+        let dark = (f_0 - margin - slack).gt(read(&blocks.greatest)?);
         let undecided = on_map & !or(lit, dark);
         (!R::any(undecided)).then(|| R::select(lit, R::splat(1.0), R::splat(0.0)))
     }

@@ -130,35 +130,85 @@ fn the_block_bounds_decide_lookups_as_their_taps_would() {
     }
 }
 
+/// Each block's bounds hold every texel its kernels reach, `least ≤ d − g · (t − m) ≤
+/// greatest`, and are tight (within the stated rounding widening, or exact where `g = 0`).
+fn check_bounds(depth: &[f32], size: i64, reach: u32, blocks: &Blocks) {
+    let side = blocks.side as i64;
+    for by in 0..side {
+        for bx in 0..side {
+            let b = blocks.get((by * side + bx) as usize);
+            let (g_u, g_v) = (b.slope.0 as f64, b.slope.1 as f64);
+            let m = ((bx * 8 + 4) as f64, (by * 8 + 4) as f64);
+            let (mut least, mut greatest, mut off, mut scale) =
+                (f64::INFINITY, f64::NEG_INFINITY, false, 0.0f64);
+            for r in by * 8 - reach as i64..((by + 1) * 8).min(size) + reach as i64 {
+                for c in bx * 8 - reach as i64..((bx + 1) * 8).min(size) + reach as i64 {
+                    if r < 0 || c < 0 || r >= size || c >= size {
+                        off = true;
+                        continue;
+                    }
+                    let d = depth[(r * size + c) as usize] as f64;
+                    let t = (c as f64 + 0.5 - m.0, r as f64 + 0.5 - m.1);
+                    let e = if g_u == 0.0 && g_v == 0.0 { d } else { d - g_u * t.0 - g_v * t.1 };
+                    (least, greatest) = (least.min(e), greatest.max(e));
+                    scale = scale.max(d.abs() + 12.0 * (g_u.abs() + g_v.abs()));
+                }
+            }
+            let at = format!("block ({bx}, {by}) reach {reach}");
+            assert!(b.least as f64 <= least, "{at}: least {} above {least}", b.least);
+            let top = if off { f64::INFINITY } else { greatest };
+            assert!(b.greatest as f64 >= top, "{at}: greatest {} below {top}", b.greatest);
+            if b.slope == (0.0, 0.0) {
+                assert_eq!(b.least as f64, least, "{at}");
+                assert_eq!(b.greatest as f64, top, "{at}");
+            } else {
+                let widening = scale * 2.0f64.powi(-18);
+                assert!(least - b.least as f64 <= widening, "{at}: loose least");
+                assert!(off || b.greatest as f64 - greatest <= widening, "{at}: loose greatest");
+            }
+        }
+    }
+}
+
 #[test]
-fn block_bounds_are_the_extremes_over_each_blocks_kernel_reach() {
+fn block_bounds_hold_every_texel_of_each_blocks_kernel_reach() {
     let mut rng = Lcg(3);
     let size = 37; // not a multiple of the block: a ragged last block
-    let depth: Vec<f32> = (0..size * size)
+    let noise: Vec<f32> = (0..size * size)
         .map(|_| if rng.next() < 0.1 { f32::INFINITY } else { rng.next() * 10.0 })
         .collect();
+    // A tilted plane with a step across it (an occluder's edge) and a little noise.
+    let plane: Vec<f32> = (0..size * size)
+        .map(|i| {
+            let (c, r) = ((i % size) as f32, (i / size) as f32);
+            let step = if c + 0.3 * r > 20.0 { -2.5 } else { 0.0 };
+            7.0 + 0.031 * c - 0.017 * r + step + 1e-4 * rng.next()
+        })
+        .collect();
     for reach in [0, 1, 2] {
-        let blocks = Blocks::of(&depth, size as u32, reach);
-        let side = blocks.side as i64;
-        assert_eq!(side, 5);
-        for by in 0..side {
-            for bx in 0..side {
-                let (mut least, mut greatest, mut off) = (f32::INFINITY, f32::NEG_INFINITY, false);
-                for r in by * 8 - reach as i64..((by + 1) * 8).min(size) + reach as i64 {
-                    for c in bx * 8 - reach as i64..((bx + 1) * 8).min(size) + reach as i64 {
-                        if r < 0 || c < 0 || r >= size || c >= size {
-                            off = true;
-                            continue;
-                        }
-                        let d = depth[(r * size + c) as usize];
-                        (least, greatest) = (least.min(d), greatest.max(d));
-                    }
-                }
-                let b = (by * side + bx) as usize;
-                assert_eq!(blocks.least[b], least, "block ({bx}, {by}) reach {reach}");
-                let top = if off { f32::INFINITY } else { greatest };
-                assert_eq!(blocks.greatest[b], top, "block ({bx}, {by}) reach {reach}");
-            }
+        check_bounds(&noise, size, reach, &Blocks::of(&noise, size as u32, reach));
+        check_bounds(&plane, size, reach, &Blocks::of(&plane, size as u32, reach));
+    }
+}
+
+#[test]
+fn on_a_sloped_receiver_the_bounds_follow_its_plane() {
+    // The floor as a map sees it: depth rising 0.02 a texel along rows, 0.05 down columns.
+    // Bounds of the depths alone would span (8 + 2k) texels of that slope, far more than
+    // a bias; about the block's plane they span only the noise.
+    let size = 64u32;
+    let mut rng = Lcg(5);
+    let depth: Vec<f32> = (0..size * size)
+        .map(|i| 5.0 + 0.02 * (i % size) as f32 + 0.05 * (i / size) as f32 + 1e-5 * rng.next())
+        .collect();
+    let blocks = Blocks::of(&depth, size, 1);
+    for b in 0..(blocks.side * blocks.side) as usize {
+        let bound = blocks.get(b);
+        let (bx, by) = (b as u32 % blocks.side, b as u32 / blocks.side);
+        let interior = bx > 0 && by > 0 && bx + 1 < blocks.side && by + 1 < blocks.side;
+        assert!((bound.slope.0 - 0.02).abs() < 1e-3 && (bound.slope.1 - 0.05).abs() < 1e-3);
+        if interior {
+            assert!(bound.greatest - bound.least < 1e-3, "block {b}: {bound:?}");
         }
     }
 }
