@@ -194,7 +194,7 @@ impl Face {
     /// The test of the module documentation, in any [`MapReal`]: one point or a lane each.
     #[inline(always)]
     pub fn test<R: MapReal>(&self, p: R::V, n_g: Vec3, bias: &Bias) -> R {
-        let Some(map) = Grid::new(&self.depth, self.size as usize) else { return R::splat(1.0) };
+        let Some(map) = Grid::square(&self.depth, self.size as usize) else { return R::splat(1.0) };
         let view = &self.view;
         let q = p - R::V::splat(view.origin);
         let e = [q.dot_splat(view.right), q.dot_splat(view.up), q.dot_splat(view.forward)];
@@ -258,7 +258,7 @@ impl Face {
         // Neighbouring pixels mostly share a block: one load each then, not a gather.
         let shared = R::uniform(br, bc, on_map);
         let read = |cells: &[f32]| {
-            let grid = Grid::new(cells, side)?;
+            let grid = Grid::square(cells, side)?;
             Some(
                 shared
                     .map_or_else(|| R::read(&grid, br, bc), |(r, c)| R::splat(grid.read_one(r, c))),

@@ -179,6 +179,19 @@ impl<'a> Grid<'a> {
         (fits && width <= 1 << 24 && rows <= 1 << 24).then_some(Grid { cells, width, rows })
     }
 
+    /// `cells` as a `side × side` square, or `None` if they are not one within the limits
+    /// above: [`Grid::new`] without its division (a 64-bit divide costs tens of cycles,
+    /// more than the rest of a shadow lookup's set-up, and each lookup makes grids).
+    #[inline]
+    pub fn square(cells: &'a [f32], side: usize) -> Option<Self> {
+        let fits = side > 0 && side <= 1 << 24 && side * side == cells.len();
+        (fits && cells.len() <= i32::MAX as usize).then_some(Grid {
+            cells,
+            width: side,
+            rows: side,
+        })
+    }
+
     /// `cells[r · width + c]` per lane, at row `r` and column `c` each first clamped into
     /// the grid (NaN to 0) and truncated: every read is in bounds, whatever the lanes hold.
     #[inline(always)]
