@@ -1,11 +1,16 @@
 //! The `illum` command line: render scenes, compare the shading methods, benchmark.
 
-// The unsafe blocks are the FFI calls of `restore_sigpipe` and `signals`, allowed there alone.
+// The unsafe blocks are the FFI calls of `restore_sigpipe`, `signals` and `huge_pages` (the
+// allocator), allowed there alone.
 #![deny(unsafe_code)]
 
 mod cli;
 
 use clap::{Parser, Subcommand};
+
+/// The system allocator, large blocks on huge pages ([`cli::huge_pages`]).
+#[global_allocator]
+static ALLOCATOR: cli::huge_pages::Allocator = cli::huge_pages::Allocator;
 
 /// illum — the classic illumination models and surface-rendering methods.
 #[derive(Parser)]

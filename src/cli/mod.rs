@@ -5,6 +5,7 @@ pub mod bench_scene;
 pub mod compare;
 pub mod display;
 pub mod figures;
+pub mod huge_pages;
 pub mod levels;
 pub mod memory;
 pub mod plot;
