@@ -10,7 +10,7 @@
 //! index) rather than an index array into boxes kept elsewhere, so every pass over a node
 //! reads memory in order, and one pass bins all three axes. A node of at least
 //! [`PARALLEL_MIN`] primitives builds its two children by `rayon::join`, each into its own
-//! node array, and splices them after its own. A node of more than [`SAH_SAMPLE`]
+//! node array; the arrays are laid out into one at the end, each node written once. A node of more than [`SAH_SAMPLE`]
 //! primitives chooses its plane from an even sample of them.
 //!
 //! Measured (`illum bench --scene`, 2 cores, 1,046,528-triangle UV sphere, median of 5;
@@ -18,6 +18,9 @@
 //! 91 bytes a triangle (nodes 31, triangles 48, order 4, references 8); peak resident
 //! memory of `illum render` on it 264 → 188 MB. Tracing `scenes/glass-sphere.toml` and
 //! `scenes/cornell.toml` took the same time with either tree (1.61–1.81 s, 0.31–0.36 s).
+//! Later, with the binary's large blocks on huge pages (`cli::huge_pages`) and the node
+//! arrays laid out once instead of copied together at every parallel level: 383–391 →
+//! 320–326 → 312–318 ms, the same nodes bit for bit.
 
 use super::bvh::{pad, Aabb, Node};
 use glam::{Vec3A, Vec4};
@@ -107,46 +110,71 @@ pub fn build(bounds: impl ExactSizeIterator<Item = Aabb>) -> Built {
         return Built { nodes: Vec::new(), order: Vec::new() };
     }
     let extent = Extent::of(&prims);
-    let mut nodes = subtree(&mut prims, extent, 0);
-    nodes.shrink_to_fit();
+    let tree = subtree(&mut prims, extent, 0);
+    let mut nodes = vec![Node::default(); tree.len()];
+    tree.lay_out(&mut nodes, (0, 1), 0);
     Built { nodes, order: prims.iter().map(Prim::index).collect() }
 }
 
-/// The nodes of the subtree over `prims` (node 0 its root; leaves' `first` relative to
-/// `prims`), built in parallel while nodes are large.
-fn subtree(prims: &mut [Prim], extent: Extent, depth: u32) -> Vec<Node> {
+/// A subtree as built: a small one's nodes (node 0 its root, leaves' `first` relative to
+/// its primitives), or a large node whose halves were built in parallel, laid out once at
+/// the end rather than copied together at every level.
+enum Part {
+    /// The nodes of a subtree built serially.
+    Serial(Vec<Node>),
+    /// A large node: its box, its left half's primitive count, and the halves.
+    Split { bounds: Aabb, mid: u32, len: usize, halves: Box<(Part, Part)> },
+}
+
+impl Part {
+    /// Its number of nodes.
+    fn len(&self) -> usize {
+        match self {
+            Part::Serial(nodes) => nodes.len(),
+            Part::Split { len, .. } => *len,
+        }
+    }
+
+    /// Writes the subtree into `out`: its root at `root`, the rest from `rest` on, as
+    /// `[root, left root, right root, left's rest, right's rest]`, each local index `i ≥ 1`
+    /// at `rest + i − 1`; its leaves' slots moved by `slots`.
+    fn lay_out(self, out: &mut [Node], (root, rest): (usize, usize), slots: u32) {
+        match self {
+            Part::Serial(nodes) => {
+                let relink = |n: Node| match n.count {
+                    0 => Node { first: n.first + rest as u32 - 1, ..n },
+                    _ => Node { first: n.first + slots, ..n },
+                };
+                out[root] = relink(nodes[0]);
+                for (o, &n) in out[rest..rest + nodes.len() - 1].iter_mut().zip(&nodes[1..]) {
+                    *o = relink(n);
+                }
+            }
+            Part::Split { bounds, mid, halves, .. } => {
+                out[root] = interior(&bounds, rest as u32);
+                let (left, right) = *halves;
+                let right_rest = rest + 2 + left.len() - 1;
+                left.lay_out(out, (rest, rest + 2), slots);
+                right.lay_out(out, (rest + 1, right_rest), slots + mid);
+            }
+        }
+    }
+}
+
+/// The subtree over `prims`, built in parallel while nodes are large.
+fn subtree(prims: &mut [Prim], extent: Extent, depth: u32) -> Part {
     if prims.len() < PARALLEL_MIN {
-        let mut nodes = vec![Node::default()];
+        let mut nodes = Vec::with_capacity(prims.len());
+        nodes.push(Node::default());
         serial(prims, extent, 0, &mut nodes, 0, depth);
-        return nodes;
+        return Part::Serial(nodes);
     }
     let (mid, l_ext, r_ext) = split(prims, &extent, depth).expect("a large node always splits");
     let (left, right) = prims.split_at_mut(mid);
-    let (l, r) =
+    let halves =
         rayon::join(|| subtree(left, l_ext, depth + 1), || subtree(right, r_ext, depth + 1));
-    splice(interior(&extent.bounds, 1), l, r, mid as u32)
-}
-
-/// `[root, l[0], r[0], l[1..], r[1..]]`, each child's indices moved to its new place:
-/// interior links past their subtree's start, the right subtree's leaves by `mid` slots.
-fn splice(root: Node, l: Vec<Node>, r: Vec<Node>, mid: u32) -> Vec<Node> {
-    let (l_len, r_len) = (l.len() as u32, r.len() as u32);
-    let mut nodes = Vec::with_capacity((1 + l_len + r_len) as usize);
-    let relink = |n: Node, from: u32, slots: u32| -> Node {
-        if n.count > 0 {
-            Node { first: n.first + slots, ..n }
-        } else {
-            // Local children sit at index ≥ 1; local index i moves to i + from − 1.
-            Node { first: n.first + from - 1, ..n }
-        }
-    };
-    nodes.push(root);
-    nodes.push(relink(l[0], 3, 0));
-    nodes.push(relink(r[0], 2 + l_len, mid));
-    nodes.extend(l[1..].iter().map(|&n| relink(n, 3, 0)));
-    nodes.extend(r[1..].iter().map(|&n| relink(n, 2 + l_len, mid)));
-    debug_assert_eq!(nodes.len(), (1 + l_len + r_len) as usize);
-    nodes
+    let len = 1 + halves.0.len() + halves.1.len();
+    Part::Split { bounds: extent.bounds, mid: mid as u32, len, halves: Box::new(halves) }
 }
 
 /// Builds node `node` over `prims` (which start at leaf slot `base`) into `nodes`.
