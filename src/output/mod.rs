@@ -2,6 +2,7 @@
 //! renamed into place only when the whole image was written.
 
 pub mod netpbm;
+pub mod strips;
 pub mod text;
 
 use crate::lighting::Rgb;
@@ -187,8 +188,36 @@ fn temp_path(path: &Path) -> PathBuf {
     path.with_file_name(format!(".illum-{}-{n}.tmp", std::process::id()))
 }
 
-/// Encodes `image` as PNG into `w`.
+/// The deflate level of every PNG written: zlib's default, which the png crate's
+/// `Compression::Balanced` names. With per-row filter choice it roughly halves rendered
+/// images; zlib's best level (9) made them 3–11% smaller still but took 0.2 s more at
+/// 1920×1080, as long as tracing half the Cornell box.
+pub const DEFLATE_LEVEL: u8 = 6;
+
+/// Encodes `image` as PNG into `w`: an image of 4 strips or more ([`strips::strip_rows`])
+/// is deflated in strips on every core, a smaller one as one stream on this thread.
 pub fn write_png(w: &mut dyn Write, image: &Image8) -> Result<()> {
+    let rows = strips::strip_rows(image);
+    if (image.height as usize) < 4 * rows {
+        return write_png_single(w, image);
+    }
+    strips::write_png_strips(w, image, rows)
+}
+
+/// Encodes `image` as PNG into `w` as one deflate stream, by the png crate, with its
+/// adaptive filter choice per row at [`DEFLATE_LEVEL`].
+pub fn write_png_single(w: &mut dyn Write, image: &Image8) -> Result<()> {
+    let mut encoder = png_encoder(w, image);
+    encoder.set_deflate_compression(png::DeflateCompression::Level(DEFLATE_LEVEL));
+    encoder.set_filter(png::Filter::Adaptive);
+    let mut writer = encoder.write_header()?;
+    writer.write_image_data(&image.data)?;
+    writer.finish()?;
+    Ok(())
+}
+
+/// The png crate's encoder for `image`'s size and colour type (8 bits, grey or RGB).
+fn png_encoder<'a>(w: &'a mut dyn Write, image: &Image8) -> png::Encoder<'a, &'a mut dyn Write> {
     let mut encoder = png::Encoder::new(w, image.width, image.height);
     encoder.set_color(if image.channels == 1 {
         png::ColorType::Grayscale
@@ -196,13 +225,5 @@ pub fn write_png(w: &mut dyn Write, image: &Image8) -> Result<()> {
         png::ColorType::Rgb
     });
     encoder.set_depth(png::BitDepth::Eight);
-    // Per-row filter choice roughly halves rendered images. zlib's best level (`High`)
-    // made them 3–11% smaller still but took 0.2 s more at 1920×1080, as long as tracing
-    // half the Cornell box, so the balanced level.
-    encoder.set_compression(png::Compression::Balanced);
-    encoder.set_filter(png::Filter::Adaptive);
-    let mut writer = encoder.write_header()?;
-    writer.write_image_data(&image.data)?;
-    writer.finish()?;
-    Ok(())
+    encoder
 }

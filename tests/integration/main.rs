@@ -26,6 +26,7 @@ mod memory;
 mod mesh;
 mod methods;
 mod plot;
+mod png_output;
 mod raster;
 mod scene;
 mod scene_file;
