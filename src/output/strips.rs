@@ -36,13 +36,10 @@ fn filtered_row_len(image: &Image8) -> usize {
 /// (the last strip may be shorter) in parallel, at [`DEFLATE_LEVEL`].
 pub fn write_png_strips(w: &mut dyn Write, image: &Image8, rows: usize) -> Result<()> {
     let stride = image.width as usize * image.channels as usize;
-    if rows == 0 || image.data.len() != stride * image.height as usize {
-        bail!(
-            "a {}×{} image of {} bytes in strips of {rows} rows",
-            image.width,
-            image.height,
-            image.data.len()
-        );
+    let expected = stride * image.height as usize;
+    if rows == 0 || image.height == 0 || image.data.len() != expected {
+        let (width, height, len) = (image.width, image.height, image.data.len());
+        bail!("PNG strips of {rows} rows of a {width}×{height} image of {len} bytes ({expected} expected)");
     }
     let bpp = image.channels as usize;
     let strips: Vec<(usize, usize)> = (0..image.height as usize)

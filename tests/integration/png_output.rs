@@ -113,6 +113,20 @@ fn strips_decode_to_the_input_bytes() {
     }
 }
 
+/// Strips of no rows, an image of no rows or of the wrong byte count: an error, not a
+/// panic.
+#[test]
+fn strips_refuse_what_they_cannot_encode() {
+    let input = image(7, 5, 3);
+    let short = Image8 { data: input.data[1..].to_vec(), ..input.clone() };
+    let empty = Image8 { height: 0, data: Vec::new(), ..input.clone() };
+    for (what, image, rows) in [("0 rows", &input, 0), ("short", &short, 2), ("empty", &empty, 2)] {
+        let result = strips::write_png_strips(&mut Vec::new(), image, rows);
+        let message = format!("{:#}", result.expect_err(what));
+        assert!(message.contains("PNG strips"), "{what}: {message}");
+    }
+}
+
 #[test]
 fn strips_filter_each_row_as_the_png_crate_does() {
     for channels in [1, 3] {
