@@ -99,8 +99,9 @@ fn encode_single(image: &Image8) -> Vec<u8> {
 #[test]
 fn strips_decode_to_the_input_bytes() {
     for channels in [1, 3] {
-        // 1×1; odd widths; heights that strips of 4 or 5 rows do not divide; one strip.
-        for (width, height) in [(1, 1), (1, 9), (7, 5), (33, 17), (64, 1), (5, 31)] {
+        // 1×1; odd widths; heights that strips of 4 or 5 rows do not divide; one strip; and
+        // one large enough for every filter and Paeth's ties.
+        for (width, height) in [(1, 1), (1, 9), (7, 5), (33, 17), (64, 1), (5, 31), (101, 45)] {
             let input = image(width, height, channels);
             for rows in [1, 2, 4, 5, 64] {
                 let bytes = encode_strips(&input, rows);
