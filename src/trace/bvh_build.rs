@@ -38,6 +38,8 @@ pub const MAX_LEAF: usize = 8;
 const SAH_DEPTH: u32 = 48;
 /// The most primitives binned to choose a node's split plane.
 const SAH_SAMPLE: usize = 4096;
+/// Nodes of at most this many primitives are binned with one set of bins ([`bin_one_set`]).
+const SMALL_NODE: usize = 64;
 /// Nodes with at least this many primitives build their two children in parallel.
 const PARALLEL_MIN: usize = 16_384;
 
@@ -252,7 +254,10 @@ fn sah_split(prims: &[Prim], extent: &Extent) -> Option<Split> {
     // costs of 12 planes are estimated as well from a few thousand boxes as from a
     // million, and the partition still reads every primitive (and their exact extents).
     let stride = prims.len().div_ceil(SAH_SAMPLE);
-    let bins = bin(prims.iter().step_by(stride), c_lo, scale);
+    let bins = match prims.len() <= SMALL_NODE {
+        true => bin_one_set(prims, c_lo, scale),
+        false => bin(prims.iter().step_by(stride), c_lo, scale),
+    };
     let mut best: Option<Split> = None;
     for axis in 0..3 {
         if scale[axis] == 0.0 {
@@ -264,6 +269,23 @@ fn sah_split(prims: &[Prim], extent: &Extent) -> Option<Split> {
         }
     }
     best
+}
+
+/// [`bin`] for a small node: one set of bins (the same bins: a box union and a count do
+/// not depend on the order they are taken in), so that a node of a few primitives does
+/// not pay for initialising and merging a second set.
+fn bin_one_set(prims: &[Prim], c_lo: Vec3A, scale: Vec3A) -> [Bins; 3] {
+    let mut set = [Bins { boxes: [Aabb::EMPTY; BINS], counts: [0; BINS] }; 3];
+    let top = Vec3A::splat(BINS as f32 - 1.0);
+    for p in prims {
+        let b = ((p.centre2() - c_lo) * scale).min(top).to_array();
+        for (axis, bins) in set.iter_mut().enumerate() {
+            let i = b[axis] as usize;
+            bins.boxes[i] = bins.boxes[i].union(p.aabb());
+            bins.counts[i] += 1;
+        }
+    }
+    set
 }
 
 /// Bins the primitives along all three axes in one pass. Two sets of bins take alternate
