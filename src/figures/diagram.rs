@@ -1,6 +1,6 @@
 //! Geometric diagrams (arrows, lines, arcs, dots, labels) drawn with plotters, as PNG or
 //! SVG. A [`Diagram`] is data in its own coordinates (y up, one unit the same length on
-//! both axes), so tests check the vectors behind the picture; [`png`] and [`svg`] draw it.
+//! both axes), so tests check the vectors behind the picture; [`png()`] and [`svg()`] draw it.
 
 use crate::plot::{self, font};
 use plotters::coord::Shift;

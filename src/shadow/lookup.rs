@@ -34,7 +34,7 @@ use super::blocks::BLOCK;
 use super::frustum::{cube_face, Projection, View};
 use super::map::{Face, LightMap, MapKind};
 use crate::lighting::real::{Real, Vector};
-use crate::simd::{F32s, Grid, Mask, Vec3s, LANES};
+use crate::simd::{F32s, Grid, Mask, Vec3s};
 use glam::Vec3;
 use std::ops::Div;
 
@@ -89,11 +89,7 @@ impl MapReal for F32s {
     }
     #[inline(always)]
     fn uniform(row: F32s, col: F32s, mask: Mask) -> Option<(f32, f32)> {
-        let lanes = mask.bits();
-        let first = lanes.trailing_zeros() as usize % LANES;
-        let (r, c) = (row.lane(first), col.lane(first));
-        let same = |x: F32s, v: f32| x.ge(F32s::splat(v)) & x.le(F32s::splat(v));
-        (lanes != 0 && (same(row, r) & same(col, c)).bits() & lanes == lanes).then_some((r, c))
+        Some((row.common(mask)?, col.common(mask)?))
     }
 }
 
@@ -127,8 +123,8 @@ impl LightMap {
         face.test(p, n_g, &self.settings_in_world())
     }
 
-    /// [`LightMap::visibility`] of [`LANES`] points on one plane (normal `n_g`); lanes
-    /// outside `wanted` may hold anything, and give any value.
+    /// [`LightMap::visibility`] of [`LANES`](crate::simd::LANES) points on one plane
+    /// (normal `n_g`); lanes outside `wanted` may hold anything, and give any value.
     #[inline]
     pub fn visibility_wide(&self, p: Vec3s, n_g: Vec3, wanted: Mask) -> F32s {
         let bias = self.settings_in_world();
@@ -160,10 +156,7 @@ impl LightMap {
             |c: F32s, base: f32| c.lt(zero).select(F32s::splat(base + 1.0), F32s::splat(base));
         let x_major = ax.ge(ay) & ax.ge(az);
         let face = x_major.select(side(q.x, 0.0), ay.ge(az).select(side(q.y, 2.0), side(q.z, 4.0)));
-        let lanes = wanted.bits();
-        let first = face.lane(lanes.trailing_zeros() as usize % LANES);
-        let same = face.ge(F32s::splat(first)) & face.le(F32s::splat(first));
-        (lanes != 0 && same.bits() & lanes == lanes).then_some(first as usize)
+        face.common(wanted).map(|f| f as usize)
     }
 
     /// The settings the test takes, the constant bias in world units.

@@ -132,6 +132,15 @@ impl F32s {
     pub fn lane(self, k: usize) -> f32 {
         self.to_array()[k]
     }
+    /// The value every lane of `mask` holds, if they all hold the same one (and `mask`
+    /// has a lane).
+    #[inline(always)]
+    pub fn common(self, mask: Mask) -> Option<f32> {
+        let lanes = mask.bits();
+        let first = self.lane(lanes.trailing_zeros() as usize % LANES);
+        let same = self.ge(F32s::splat(first)) & self.le(F32s::splat(first));
+        (lanes != 0 && same.bits() & lanes == lanes).then_some(first)
+    }
     /// `table` read with linear interpolation at the fractional positions `t`:
     /// `a + (b − a) f` with `a = table[⌊t⌋]`, `b = table[⌊t⌋ + 1]`, `f = t − ⌊t⌋` — the
     /// scalar `PowTable::eval`'s arithmetic. `t` is first clamped to `[0, len − 2]` (NaN

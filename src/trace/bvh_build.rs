@@ -9,8 +9,8 @@
 //! Speed and memory: the build partitions the primitives' own 32-byte records (box and
 //! index) rather than an index array into boxes kept elsewhere, so every pass over a node
 //! reads memory in order, and one pass bins all three axes. A node of at least
-//! [`PARALLEL_MIN`] primitives builds its two children by `rayon::join`, each into its own
-//! node array; the arrays are laid out into one at the end, each node written once. A node of more than [`SAH_SAMPLE`]
+//! `PARALLEL_MIN` primitives builds its two children by `rayon::join`, each into its own
+//! node array; the arrays are laid out into one at the end, each node written once. A node of more than `SAH_SAMPLE`
 //! primitives chooses its plane from an even sample of them.
 //!
 //! Measured (`illum bench --scene`, 2 cores, 1,046,528-triangle UV sphere, median of 5;
