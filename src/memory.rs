@@ -19,6 +19,7 @@
 //! | ray tracer, a pixel | 18–19 B | [`TRACE_PIXEL_BYTES`] |
 //! | a shadow-map texel kept, and the frame a face is drawn in | 3.3 B + 16 B | 4 B and [`MAP_FRAME_BYTES`] |
 //! | an environment-map texel kept (RGB), and the frame a face is drawn in (one mirror, 6 × 2048²: peak 388 MiB, counted 444 MiB) | 12 B + a frame's pixel | [`ENV_TEXEL_BYTES`] and [`RASTER_PIXEL_BYTES`] |
+//! | the process (code, tables, thread stacks: a 32-triangle sphere at 64 × 64, 2026-12-24) | 7.6–8.0 MB | [`BASE_BYTES`] |
 //! | an object (its record, mesh allocations, its share of the parsed file) | 1,007 B (250,000 cubes) | [`OBJECT_BYTES`] |
 //! | an output pixel after the display stage (halftoning enlarges the image) | 5.3–5.8 B | [`OUTPUT_PIXEL_BYTES`] |
 //!
@@ -29,8 +30,9 @@
 use crate::scene::{Object, Renderer, Scene};
 use crate::shadow::LightMap;
 
-/// The process itself: code, tables, thread stacks.
-pub const BASE_BYTES: u64 = 16 << 20;
+/// The process itself: code, tables, thread stacks (peak 7.6–8.0 MB rendering a
+/// 32-triangle sphere at 64 × 64, 2026-12-24).
+pub const BASE_BYTES: u64 = 10 << 20;
 /// An `[[objects]]` entry: the object, its mesh's own allocations, and its share of the
 /// parsed scene file.
 pub const OBJECT_BYTES: u64 = 1024;
