@@ -6,13 +6,14 @@
 //! the shading itself. The pipeline is monomorphised over the shader: no dynamic dispatch
 //! per pixel.
 //!
-//! A shader with a SIMD path ([`TriangleShader::WIDE`]: Phong, fast Phong,
-//! Gouraud with per-pixel shadows) is handed
-//! [`LANES`] pixels of a row at a time ([`TriangleShader::shade_wide`]): the row's covered
-//! pixels are found exactly from the edge functions, depth-tested a group at a time, and
-//! the interpolants of lane `k` are the cursor's plus `k` steps, the cursor advancing by
-//! whole groups ([`TriangleShader::advance`]). A frame with [`Frame::pixel_by_pixel`] set
-//! drives every shader pixel by pixel: the scalar path the wide ones are tested against.
+//! Outside the reference path each row's covered pixels are found first, exactly, from
+//! the edge functions ([`span`]), and only they are walked. A shader with a SIMD path
+//! ([`TriangleShader::WIDE`]: flat, Phong, fast Phong, Gouraud with per-pixel shadows) is
+//! handed [`LANES`] of them at a time ([`TriangleShader::shade_wide`]), depth-tested a
+//! group at a time; the interpolants of lane `k` are the cursor's plus `k` steps, the
+//! cursor advancing by whole groups ([`TriangleShader::advance`]). A frame with
+//! [`Frame::pixel_by_pixel`] set drives every shader pixel by pixel over every pixel of
+//! the triangle's box: the scalar path the fast ones are tested against.
 
 pub mod attr;
 pub mod clip;
@@ -21,6 +22,7 @@ pub mod framebuffer;
 pub mod phases;
 pub mod pipeline;
 pub mod scratch;
+pub mod span;
 
 pub use attr::{Attr, Gradients, Plane};
 pub use framebuffer::{Fragment, Frame, Tile, TILE};

@@ -5,6 +5,7 @@ use super::clip::{clip_triangle, outcode, ClipVertex};
 use super::edge::{snap, Edges, HALF, ONE};
 use super::framebuffer::Fragment;
 use super::phases::{self, Phase};
+use super::span::Steps;
 use super::{Frame, Gradients, Plane, ScreenTriangle, ScreenVertex, Tile, TriangleShader, TILE};
 use crate::simd::{F32s, Mask, LANES};
 use glam::{Vec2, Vec4};
@@ -138,7 +139,13 @@ fn draw_into<S: TriangleShader>(
         prepare_chunk(chunk, shader, clip, &projected, (tris, first), cull, vp);
     });
     let start = phases::record(Phase::Setup, start);
-    let wide = S::WIDE && !frame.pixel_by_pixel;
+    // The reference path tests every pixel of the triangle's box against its edges; the
+    // fast paths find each row's covered pixels first ([`super::span`]).
+    let path = match frame.pixel_by_pixel {
+        true => Path::Reference,
+        false if S::WIDE => Path::Wide,
+        false => Path::Covered,
+    };
     let tiles_x = frame.tiles_x as usize;
     let (first_row, end_row) = (chunks.iter().filter(|c| c.rows.0 < c.rows.1))
         .fold((usize::MAX, 0), |(lo, hi), c| (lo.min(c.rows.0), hi.max(c.rows.1)));
@@ -148,7 +155,7 @@ fn draw_into<S: TriangleShader>(
             let (t, row) = (first_row * tiles_x + i, first_row + i / tiles_x);
             for chunk in &chunks {
                 for &k in chunk.in_tile(t, row, tiles_x) {
-                    raster_triangle(tile, &chunk.tris[k as usize], shader, (sink, wide));
+                    raster_triangle(tile, &chunk.tris[k as usize], shader, (sink, path));
                 }
             }
         });
@@ -340,7 +347,7 @@ fn raster_triangle<S: TriangleShader>(
     tile: &mut Tile,
     t: &Prepared<S::Setup>,
     shader: &S,
-    (sink, wide): (Sink, bool),
+    (sink, path): (Sink, Path),
 ) {
     let c0 = t.bounds[0].max(tile.x0);
     let c1 = t.bounds[2].min(tile.x0 + tile.width - 1);
@@ -349,29 +356,81 @@ fn raster_triangle<S: TriangleShader>(
     if c0 > c1 || r0 > r1 {
         return;
     }
-    let x = c0 as i64 * ONE + HALF;
-    let fx = c0 as f32 + 0.5;
-    for row in r0..=r1 {
-        let y = row as i64 * ONE + HALF;
-        let fy = row as f32 + 0.5;
-        let span = Span {
-            w: t.edges.at(x, y),
-            z: t.depth.at(fx, fy),
-            start: ((row - tile.y0) * tile.width + (c0 - tile.x0)) as usize,
-            len: (c1 - c0 + 1) as usize,
-        };
-        let cursor = shader.cursor(&t.setup, fx, fy);
-        // Narrow triangles (a million-triangle sphere's are a pixel or two across) would
-        // fill a group's lanes with one pixel: they are shaded pixel by pixel.
-        if wide && span.len >= WIDE_MIN {
-            raster_span_wide(tile, t, shader, sink, span, cursor);
-        } else {
-            raster_span(tile, t, shader, sink, span, cursor);
+    let len = (c1 - c0 + 1) as usize;
+    let rows = Rows { cols: (c0, len), rows: (r0, r1) };
+    // Within a tile every row of the triangle spans the same columns. Narrow triangles
+    // (a million-triangle sphere's are a pixel or two across) would fill a group's lanes
+    // with one pixel, and cost more to find the covered pixels of than to test.
+    let path = match path {
+        Path::Wide if len >= WIDE_MIN => Path::Wide,
+        Path::Wide | Path::Covered if len >= COVERED_MIN => Path::Covered,
+        _ => Path::Reference,
+    };
+    if path == Path::Reference {
+        return rows
+            .each(tile, t, shader, |tile, span, c| raster_span(tile, t, shader, sink, span, c));
+    }
+    let steps = Steps::new(&t.edges);
+    if path == Path::Wide {
+        rows.each(tile, t, shader, |tile, span, c| {
+            raster_span_wide(tile, t, shader, sink, span, &steps, c)
+        })
+    } else {
+        rows.each(tile, t, shader, |tile, span, c| {
+            raster_span_covered(tile, t, shader, sink, span, &steps, c)
+        })
+    }
+}
+
+/// The rows of a triangle within a tile: columns `cols.0` and the `cols.1` after it, rows
+/// `rows.0..=rows.1`.
+struct Rows {
+    cols: (u32, usize),
+    rows: (u32, u32),
+}
+
+impl Rows {
+    /// `walk(tile, span, cursor)` for each row, with the edge functions, depth and shader
+    /// state at its first pixel.
+    #[inline(always)]
+    fn each<S: TriangleShader>(
+        &self,
+        tile: &mut Tile,
+        t: &Prepared<S::Setup>,
+        shader: &S,
+        mut walk: impl FnMut(&mut Tile, Span, S::Cursor),
+    ) {
+        let (c0, len) = self.cols;
+        let (x, fx) = (c0 as i64 * ONE + HALF, c0 as f32 + 0.5);
+        for row in self.rows.0..=self.rows.1 {
+            let (y, fy) = (row as i64 * ONE + HALF, row as f32 + 0.5);
+            let span = Span {
+                w: t.edges.at(x, y),
+                z: t.depth.at(fx, fy),
+                start: ((row - tile.y0) * tile.width + (c0 - tile.x0)) as usize,
+                len,
+            };
+            walk(tile, span, shader.cursor(&t.setup, fx, fy));
         }
     }
 }
 
-/// The narrowest triangle (in pixels, within a tile) a wide shader shades by groups.
+/// How a tile's rows are walked.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Path {
+    /// Every pixel of the box tested against the edges: the scalar reference.
+    Reference,
+    /// Each row's covered pixels found first, then shaded pixel by pixel.
+    Covered,
+    /// Each row's covered pixels found first, then shaded [`LANES`] at a time.
+    Wide,
+}
+
+/// The narrowest span whose covered pixels are found before it is walked: testing a
+/// pixel costs less than finding the range of a span of a few.
+const COVERED_MIN: usize = 8;
+
+/// The narrowest span (within a tile) a wide shader is handed by groups of [`LANES`].
 const WIDE_MIN: usize = LANES / 2;
 
 /// One row of a triangle within a tile: the edge functions and depth at its first pixel,
@@ -410,8 +469,35 @@ fn raster_span<S: TriangleShader>(
     }
 }
 
+/// A span's covered pixels ([`Steps::covered`]) pixel by pixel: what [`raster_span`]
+/// does, the same depths formed the same way and the cursor stepped over the same pixels,
+/// without testing the pixels outside.
+#[inline(always)]
+fn raster_span_covered<S: TriangleShader>(
+    tile: &mut Tile,
+    t: &Prepared<S::Setup>,
+    shader: &S,
+    sink: Sink,
+    span: Span,
+    steps: &Steps,
+    mut cursor: S::Cursor,
+) {
+    let Some((first, last)) = steps.covered(span.w, span.len) else { return };
+    shader.advance(&t.setup, &mut cursor, first as u32);
+    let mut k = first as f32; // counted as the reference counts it: the same depths
+    for i in span.start + first..=span.start + last {
+        let z = span.z + k * t.depth.a;
+        if z < tile.depth[i] {
+            let colour = shader.shade(&t.setup, &cursor);
+            write(tile, sink, i, z, colour);
+        }
+        k += 1.0;
+        shader.step(&t.setup, &mut cursor);
+    }
+}
+
 /// A span [`LANES`] pixels at a time. The covered pixels of the row are found exactly from
-/// the edge functions ([`covered`]) rather than tested one by one; each group of `LANES`
+/// the edge functions ([`Steps::covered`]) rather than tested one by one; each group of `LANES`
 /// of them is depth-tested at once (`z₀ + k ∂z/∂x`, as [`raster_span`] forms it) and
 /// shaded at once, so exactly the same pixels pass at the same depths as pixel by pixel.
 #[inline(always)]
@@ -421,9 +507,10 @@ fn raster_span_wide<S: TriangleShader>(
     shader: &S,
     sink: Sink,
     span: Span,
+    steps: &Steps,
     mut cursor: S::Cursor,
 ) {
-    let Some((first, last)) = covered(&t.edges, span) else { return };
+    let Some((first, last)) = steps.covered(span.w, span.len) else { return };
     let (z0, dz) = (F32s::splat(span.z), F32s::splat(t.depth.a));
     let mut at = 0; // the pixel the cursor is on
     for g in (first..=last).step_by(LANES) {
@@ -437,10 +524,28 @@ fn raster_span_wide<S: TriangleShader>(
         shader.advance(&t.setup, &mut cursor, (g - at) as u32);
         at = g;
         let colours = shader.shade_wide(&t.setup, &cursor, Mask::from_bits(pass)).to_lanes();
-        let z = z.to_array();
-        for k in (0..n).filter(|k| pass & (1 << k) != 0) {
-            write(tile, sink, i + k, z[k], colours[k]);
-        }
+        write_group(tile, sink, i, pass, z.to_array(), colours);
+    }
+}
+
+/// Stores the lanes of `pass` (bit `k`: pixel `i + k`) that passed the depth test: a
+/// whole group of an opaque surface as two slice copies, else lane by lane.
+#[inline(always)]
+fn write_group(
+    tile: &mut Tile,
+    sink: Sink,
+    i: usize,
+    pass: u32,
+    z: [f32; LANES],
+    colours: [crate::lighting::Rgb; LANES],
+) {
+    if pass == (1 << LANES) - 1 && matches!(sink, Sink::Opaque) {
+        tile.depth[i..i + LANES].copy_from_slice(&z);
+        tile.color[i..i + LANES].copy_from_slice(&colours);
+        return;
+    }
+    for k in (0..LANES).filter(|k| pass & (1 << k) != 0) {
+        write(tile, sink, i + k, z[k], colours[k]);
     }
 }
 
@@ -455,24 +560,6 @@ fn load_depths(depth: &[f32]) -> F32s {
             F32s::from_array(d)
         }
     }
-}
-
-/// The first and last pixel of `span` inside all three edges, exactly: pixel `k` is
-/// inside edge `i` when `w_i + k s_i ≥ 0` (`s_i` its step per pixel), which bounds `k`
-/// from below (`s_i > 0`) or above (`s_i < 0`) by an integer division.
-#[inline(always)]
-fn covered(e: &Edges, span: Span) -> Option<(usize, usize)> {
-    let (mut first, mut last) = (0i64, span.len as i64 - 1);
-    for (w, s) in span.w.into_iter().zip(e.a.map(|a| a * ONE)) {
-        match s.signum() {
-            1 if w < 0 => first = first.max((-w + s - 1) / s), // ⌈−w/s⌉
-            -1 if w < 0 => return None,
-            -1 => last = last.min(w / -s), // ⌊w/−s⌋
-            0 if w < 0 => return None,
-            _ => {}
-        }
-    }
-    (first <= last).then_some((first as usize, last as usize))
 }
 
 /// Stores a shaded pixel that passed the depth test.

@@ -7,6 +7,7 @@
 use super::ObjectView;
 use crate::lighting::Rgb;
 use crate::raster::{Gradients, ScreenTriangle, TriangleShader};
+use crate::simd::{Mask, Vec3s};
 
 /// Flat shading of one object.
 ///
@@ -59,4 +60,14 @@ impl TriangleShader for Flat<'_> {
     fn shade(&self, i: &Rgb, _: &()) -> Rgb {
         *i
     }
+
+    const WIDE: bool = true;
+
+    #[inline]
+    fn shade_wide(&self, i: &Rgb, _: &(), _: Mask) -> Vec3s {
+        Vec3s::splat(*i)
+    }
+
+    #[inline]
+    fn advance(&self, _: &Rgb, _: &mut (), _: u32) {}
 }

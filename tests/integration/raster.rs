@@ -230,3 +230,87 @@ fn buffers_come_back_by_type_with_their_capacity() {
     assert_eq!(b, vec![1u8; 10]);
     assert!(s.take::<Vec<u8>>().is_empty(), "taken out until given back");
 }
+
+/// Paints pixel `(x, y)` of triangle `id` with `(x + step count, y, id)`: the colour tells
+/// which triangle drew a pixel and whether the cursor reached it by the right number of
+/// steps. `WIDE` hands it to the rasterizer's group path (with the default, pixel-by-pixel
+/// `shade_wide` and `advance`, so every path should give exactly the same frame).
+struct Ramp<const WIDE: bool>;
+
+impl<const WIDE: bool> TriangleShader for Ramp<WIDE> {
+    type Setup = f32;
+    type Cursor = (f32, f32);
+    fn setup(&self, tri: &ScreenTriangle, _: &Gradients) -> Option<f32> {
+        Some(tri.id as f32)
+    }
+    fn cursor(&self, _: &f32, x: f32, y: f32) -> (f32, f32) {
+        (x, y)
+    }
+    fn step(&self, _: &f32, c: &mut (f32, f32)) {
+        c.0 += 1.0;
+    }
+    fn shade(&self, id: &f32, c: &(f32, f32)) -> Rgb {
+        Rgb::new(c.0, c.1, *id)
+    }
+    const WIDE: bool = WIDE;
+}
+
+/// Triangles with corners anywhere in (and somewhat beyond) the view, sized from a
+/// fraction of a pixel to the whole frame, at depths in (−1, 1); the last, at the back,
+/// covers the middle of the view, so every soup covers something.
+fn soup(corners: &[(f32, f32, f32)], sizes: &[f32]) -> (Vec<Vec4>, Vec<[u32; 3]>) {
+    let mut clip = Vec::new();
+    for (k, chunk) in corners.chunks_exact(3).enumerate() {
+        let (cx, cy, _) = chunk[0];
+        let size = sizes[k % sizes.len()];
+        for &(x, y, z) in chunk {
+            clip.push(Vec4::new(cx + size * x, cy + size * y, z, 1.0));
+        }
+    }
+    clip.extend([(-0.9, -0.8), (0.9, -0.7), (0.1, 0.9)].map(|(x, y)| Vec4::new(x, y, 0.995, 1.0)));
+    let tris = (0..clip.len() as u32 / 3).map(|k| [3 * k, 3 * k + 1, 3 * k + 2]).collect();
+    (clip, tris)
+}
+
+/// The frame `shader` draws of `clip`, pixel by pixel (the reference) or not.
+fn drawn<S: TriangleShader>(
+    shader: &S,
+    size: (u32, u32),
+    soup: &(Vec<Vec4>, Vec<[u32; 3]>),
+    reference: bool,
+) -> Frame {
+    let mut frame = Frame::new(size.0, size.1, Rgb::ZERO);
+    frame.pixel_by_pixel = reference;
+    draw(&mut frame, shader, &soup.0, &soup.1, Cull::None);
+    frame
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// The fast paths — each row's covered pixels found from the edge functions first
+    /// (`raster::span`), then walked one by one or a group at a time — draw exactly the
+    /// frame the reference draws by testing every pixel of each triangle's box: the same
+    /// pixels, depths (bit for bit) and cursor values, whichever triangle wins a pixel.
+    #[test]
+    fn fast_paths_draw_exactly_the_reference_frame(
+        corners in prop::collection::vec((-1.3f32..1.3, -1.3f32..1.3, -0.99f32..0.99), 3 * 40),
+        sizes in prop::collection::vec(prop::sample::select(vec![0.004f32, 0.02, 0.1, 0.5, 2.0]), 1..6),
+        w in 40u32..200, h in 30u32..150,
+    ) {
+        let soup = soup(&corners, &sizes);
+        for wide in [false, true] {
+            let (fast, reference) = if wide {
+                (drawn(&Ramp::<true>, (w, h), &soup, false), drawn(&Ramp::<true>, (w, h), &soup, true))
+            } else {
+                (drawn(&Ramp::<false>, (w, h), &soup, false), drawn(&Ramp::<false>, (w, h), &soup, true))
+            };
+            let bits = |f: &Frame| f.depths().iter().map(|d| d.to_bits()).collect::<Vec<_>>();
+            prop_assert!(bits(&fast) == bits(&reference), "wide {}: depths differ", wide);
+            let covered = reference.depths().iter().filter(|d| d.is_finite()).count();
+            prop_assert!(covered > 0, "the soup covers nothing");
+            let same = fast.pixels().iter().zip(reference.pixels()).all(|(a, b)| *a == b);
+            prop_assert!(same, "wide {}: colours differ", wide);
+        }
+    }
+}

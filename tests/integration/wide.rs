@@ -228,10 +228,11 @@ fn wide_phong_matches_scalar_on_the_gallery_scenes() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
     // Shadow maps (shadows, default), a spot with flaps (spotlight), transparency; at
     // their own sizes.
-    // Gouraud has a wide path with shadow maps (per-pixel visibility) only.
+    // Gouraud has a wide path with shadow maps (per-pixel visibility) only; without them
+    // it and flat shading take the covered-span path, which must give the same frame.
     for name in ["default", "shadows", "spotlight", "transparency"] {
         let scene = scene::load(&root.join(format!("{name}.toml"))).expect(name);
-        for method in [Shading::Phong, Shading::FastPhong, Shading::Gouraud] {
+        for method in [Shading::Flat, Shading::Phong, Shading::FastPhong, Shading::Gouraud] {
             assert_wide_matches_scalar(&scene, method, name);
         }
     }
