@@ -17,6 +17,7 @@ use super::ObjectView;
 use crate::lighting::Rgb;
 use crate::mesh::Mesh;
 use crate::raster::{Gradients, Plane, ScreenTriangle, TriangleShader};
+use crate::simd::{Mask, Vec3s, LANES};
 use glam::Vec3;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU8, Ordering};
@@ -47,24 +48,26 @@ pub struct Cursor {
 }
 
 impl<'a, const PERSPECTIVE: bool> Gouraud<'a, PERSPECTIVE> {
-    /// Evaluates the model at every vertex.
-    pub fn new(view: &'a ObjectView<'a>) -> Self {
+    /// Evaluates the model at every vertex: [`crate::simd::LANES`] vertices at a time by
+    /// the wide evaluator if `wide`, else one by one (the scalar reference).
+    pub fn new(view: &'a ObjectView<'a>, wide: bool) -> Self {
         let mesh = view.mesh;
-        let wanted = view.culls_back_faces.then(|| front_vertices(mesh, view.eye));
-        let vertex_intensity = (mesh.positions.par_iter().zip(&mesh.normals).enumerate())
-            .map(|(i, (&p, &n))| match &wanted {
-                Some(front) if front[i].load(Ordering::Relaxed) == 0 => Rgb::ZERO,
-                _ => view.intensity(p, n),
-            })
-            .collect();
+        let front = view.culls_back_faces.then(|| front_vertices(mesh, view.eye));
+        let lit = |i: usize| front.as_ref().is_none_or(|f| f[i].load(Ordering::Relaxed) != 0);
+        let vertex_intensity = match wide && mesh.normals.len() == mesh.positions.len() {
+            true => intensities_wide(view, lit),
+            false => (mesh.positions.par_iter().zip(&mesh.normals).enumerate())
+                .map(|(i, (&p, &n))| if lit(i) { view.intensity(p, n) } else { Rgb::ZERO })
+                .collect(),
+        };
         Gouraud { view, vertex_intensity, polygons: None }
     }
 
     /// As [`Gouraud::new`], scanning convex polygons whole (screen space only): `polygons`
     /// holds the draw's screen positions of the mesh's vertices.
-    pub fn scanning(view: &'a ObjectView<'a>, polygons: ScreenPolygons<'a>) -> Self {
+    pub fn scanning(view: &'a ObjectView<'a>, polygons: ScreenPolygons<'a>, wide: bool) -> Self {
         let polygons = (!PERSPECTIVE).then_some(polygons);
-        Gouraud { polygons, ..Gouraud::new(view) }
+        Gouraud { polygons, ..Gouraud::new(view, wide) }
     }
 
     /// The polygon triangle `tri` is scanned with, if any: back faces lit two-sided take
@@ -133,6 +136,30 @@ impl<const PERSPECTIVE: bool> TriangleShader for Gouraud<'_, PERSPECTIVE> {
             c.i
         }
     }
+}
+
+/// The model at every vertex `i` with `lit(i)` (zero at the others), [`LANES`] vertices at
+/// a time ([`ObjectView::intensity_wide`]).
+fn intensities_wide(view: &ObjectView, lit: impl Fn(usize) -> bool + Sync) -> Vec<Rgb> {
+    let mesh = view.mesh;
+    let mut out = vec![Rgb::ZERO; mesh.positions.len()];
+    let groups = out.par_chunks_mut(LANES).with_min_len(64).enumerate();
+    groups.for_each(|(g, group)| {
+        let first = g * LANES;
+        let wanted = (0..group.len()).filter(|&k| lit(first + k)).fold(0, |m, k| m | 1 << k);
+        if wanted == 0 {
+            return;
+        }
+        let lanes = |v: &[Vec3]| {
+            Vec3s::from_lanes(std::array::from_fn(|k| v[(first + k).min(v.len() - 1)]))
+        };
+        let (p, n) = (lanes(&mesh.positions), lanes(&mesh.normals));
+        let i = view.intensity_wide(p, n, Mask::from_bits(wanted)).to_lanes();
+        for (k, o) in group.iter_mut().enumerate().filter(|(k, _)| wanted & 1 << k != 0) {
+            *o = i[k];
+        }
+    });
+    out
 }
 
 /// Which vertices belong to a triangle that may face the eye: with back faces culled,

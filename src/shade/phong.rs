@@ -113,19 +113,12 @@ impl<S: Shadowing> TriangleShader for Phong<'_, S> {
         let w = F32s::splat(1.0) / inv_w;
         let n = Vec3s::ramp(c.normal, s.normal.a).normalize_or_zero();
         let p = Vec3s::ramp(c.position, s.position.a).scale(w);
-        let v = (Vec3s::splat(self.view.eye) - p).normalize_or_zero();
-        let fast = &self.view.model;
-        let local = if !S::ENABLED {
-            fast.eval_with_wide(p, n, v, mask, |_, _, _| F32s::splat(1.0))
-        } else {
-            fast.eval_with_wide(p, n, v, mask, |i, p, lit| {
-                self.shadow.visibility_wide(&s.face, i, p, lit)
-            })
-        };
-        match &self.view.mirror {
-            None => local,
-            Some(m) => local + m.term_wide(p, n, self.view.eye, mask),
+        if !S::ENABLED {
+            return self.view.intensity_wide(p, n, mask);
         }
+        self.view.intensity_wide_with(p, n, mask, |i, p, lit| {
+            self.shadow.visibility_wide(&s.face, i, p, lit)
+        })
     }
 
     #[inline]

@@ -334,11 +334,14 @@ impl FrameCtx<'_> {
         match (method, shadowed) {
             (Shading::Flat, _) => batch.draw(frame, &Flat::new(&view)),
             (Shading::Gouraud, None) if perspective => {
-                batch.draw(frame, &Gouraud::<true>::new(&view))
+                batch.draw(frame, &Gouraud::<true>::new(&view, !frame.pixel_by_pixel))
             }
             (Shading::Gouraud, None) => {
                 let polygons = ScreenPolygons::new(&object.mesh, &clip, frame.width, frame.height);
-                batch.draw(frame, &Gouraud::<false>::scanning(&view, polygons))
+                batch.draw(
+                    frame,
+                    &Gouraud::<false>::scanning(&view, polygons, !frame.pixel_by_pixel),
+                )
             }
             (Shading::Gouraud, Some(s)) if perspective => gouraud::<true>(frame, &view, s, &batch),
             (Shading::Gouraud, Some(s)) => gouraud::<false>(frame, &view, s, &batch),
@@ -401,7 +404,7 @@ fn gouraud<const P: bool>(frame: &mut Frame, view: &ObjectView, s: Shadowed, bat
     let lights = s.maps.shadowed_lights();
     let first = |k: usize| lights.get(k).copied().unwrap_or(0);
     match lights.len().min(MAX_SHADOWED) {
-        0 => batch.draw(frame, &Gouraud::<P>::new(view)),
+        0 => batch.draw(frame, &Gouraud::<P>::new(view, !frame.pixel_by_pixel)),
         1 => batch.draw(frame, &GouraudShadowed::<P, 1>::new(view, s, [first(0)])),
         2 => batch.draw(frame, &GouraudShadowed::<P, 2>::new(view, s, [0, 1].map(first))),
         3 => batch.draw(frame, &GouraudShadowed::<P, 3>::new(view, s, [0, 1, 2].map(first))),

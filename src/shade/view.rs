@@ -7,6 +7,7 @@ use crate::lighting::{Rgb, Surface, TabledSurface};
 use crate::mesh::Mesh;
 use crate::scene::Interpolation;
 use crate::shadow::ShadowMaps;
+use crate::simd::{F32s, Mask, Vec3s};
 use glam::Vec3;
 
 /// One object as a shader sees it in one frame.
@@ -84,6 +85,32 @@ impl<'a> ObjectView<'a> {
     pub fn intensity_with(&self, p: Vec3, n: Vec3, visible: impl Fn(usize, Vec3) -> f32) -> Rgb {
         let v = (self.eye - p).normalize_or_zero();
         self.model.eval_with(p, n, v, visible) + self.mirror_term(n, v)
+    }
+
+    /// [`ObjectView::intensity_with`] of [`crate::simd::LANES`] points with unit normals,
+    /// one per lane (the lanes of `mask`; the others give any value): `V` normalised by
+    /// `rsqrt`, the model by its wide evaluator ([`TabledSurface::eval_with_wide`]), each
+    /// light `i`'s term scaled by `visible(i, p, lit)` for the lanes `lit` it reaches.
+    #[inline(always)]
+    pub fn intensity_wide_with(
+        &self,
+        p: Vec3s,
+        n: Vec3s,
+        mask: Mask,
+        visible: impl Fn(usize, Vec3s, Mask) -> F32s,
+    ) -> Vec3s {
+        let v = (Vec3s::splat(self.eye) - p).normalize_or_zero();
+        let local = self.model.eval_with_wide(p, n, v, mask, visible);
+        match &self.mirror {
+            None => local,
+            Some(m) => local + m.term_wide(p, n, self.eye, mask),
+        }
+    }
+
+    /// [`ObjectView::intensity`] of [`crate::simd::LANES`] points, one per lane.
+    #[inline(always)]
+    pub fn intensity_wide(&self, p: Vec3s, n: Vec3s, mask: Mask) -> Vec3s {
+        self.intensity_wide_with(p, n, mask, |_, _, _| F32s::splat(1.0))
     }
 
     /// `W_R E(R)` with unit normal `n` and unit view vector `v`; zero if not a mirror.

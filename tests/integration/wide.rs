@@ -229,7 +229,8 @@ fn wide_phong_matches_scalar_on_the_gallery_scenes() {
     // Shadow maps (shadows, default), a spot with flaps (spotlight), transparency; at
     // their own sizes.
     // Gouraud has a wide path with shadow maps (per-pixel visibility) only; without them
-    // it and flat shading take the covered-span path, which must give the same frame.
+    // it and flat shading take the covered-span path, which must give the same frame (save
+    // Gouraud's vertices, lit 8 at a time by the wide evaluator: a few 1e-6 at most).
     for name in ["default", "shadows", "spotlight", "transparency"] {
         let scene = scene::load(&root.join(format!("{name}.toml"))).expect(name);
         for method in [Shading::Flat, Shading::Phong, Shading::FastPhong, Shading::Gouraud] {
