@@ -61,9 +61,14 @@ pub struct ScreenTriangle {
 
 impl ScreenTriangle {
     /// A per-vertex attribute of the original triangle, carried to this triangle's
-    /// vertices through their barycentric weights.
+    /// vertices through their barycentric weights: the attribute itself when the
+    /// triangle was not clipped (its weights the unit vectors, where the weighted sum
+    /// gives the same finite values), without its 27 products.
     #[inline]
     pub fn attr<T: Attr>(&self, original: [T; 3]) -> [T; 3] {
+        if self.v.map(|v| v.bary) == [Vec3::X, Vec3::Y, Vec3::Z] {
+            return original;
+        }
         self.v.map(|v| original[0] * v.bary.x + original[1] * v.bary.y + original[2] * v.bary.z)
     }
 }
