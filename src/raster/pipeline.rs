@@ -443,7 +443,7 @@ struct Span {
     len: usize,
 }
 
-/// A span pixel by pixel.
+/// A span pixel by pixel, each tested against the edges: the reference.
 #[inline(always)]
 fn raster_span<S: TriangleShader>(
     tile: &mut Tile,
@@ -451,22 +451,9 @@ fn raster_span<S: TriangleShader>(
     shader: &S,
     sink: Sink,
     span: Span,
-    mut cursor: S::Cursor,
+    cursor: S::Cursor,
 ) {
-    let step = t.edges.a.map(|a| a * ONE);
-    let (mut w, mut k) = (span.w, 0.0f32);
-    for i in span.start..span.start + span.len {
-        // The depth as the wide path forms it (z₀ + k ∂z/∂x), so both agree exactly.
-        let z = span.z + k * t.depth.a;
-        // Inside all three edges (no sign bit set) and nearer than what is there.
-        if (w[0] | w[1] | w[2]) >= 0 && z < tile.depth[i] {
-            let colour = shader.shade(&t.setup, &cursor);
-            write(tile, sink, i, z, colour);
-        }
-        w = [w[0] + step[0], w[1] + step[1], w[2] + step[2]];
-        k += 1.0;
-        shader.step(&t.setup, &mut cursor);
-    }
+    walk_pixels::<S, true>(tile, t, shader, sink, span, (0, span.len - 1), cursor);
 }
 
 /// A span's covered pixels ([`Steps::covered`]) pixel by pixel: what [`raster_span`]
@@ -482,14 +469,37 @@ fn raster_span_covered<S: TriangleShader>(
     steps: &Steps,
     mut cursor: S::Cursor,
 ) {
-    let Some((first, last)) = steps.covered(span.w, span.len) else { return };
-    shader.advance(&t.setup, &mut cursor, first as u32);
-    let mut k = first as f32; // counted as the reference counts it: the same depths
+    let Some(covered) = steps.covered(span.w, span.len) else { return };
+    shader.advance(&t.setup, &mut cursor, covered.0 as u32);
+    walk_pixels::<S, false>(tile, t, shader, sink, span, covered, cursor);
+}
+
+/// Pixels `first..=last` of a span, the cursor on pixel `first`: each depth-tested
+/// (`z₀ + k ∂z/∂x`, as the wide path forms it, so all paths agree exactly), shaded and
+/// stored if nearer. With `TEST_EDGES` (and `first = 0`) each is first tested against the
+/// edges; without, all are known to be inside.
+#[inline(always)]
+fn walk_pixels<S: TriangleShader, const TEST_EDGES: bool>(
+    tile: &mut Tile,
+    t: &Prepared<S::Setup>,
+    shader: &S,
+    sink: Sink,
+    span: Span,
+    (first, last): (usize, usize),
+    mut cursor: S::Cursor,
+) {
+    let step = t.edges.a.map(|a| a * ONE);
+    let (mut w, mut k) = (span.w, first as f32);
     for i in span.start + first..=span.start + last {
         let z = span.z + k * t.depth.a;
-        if z < tile.depth[i] {
+        // Inside all three edges (no sign bit set) and nearer than what is there.
+        let inside = !TEST_EDGES || (w[0] | w[1] | w[2]) >= 0;
+        if inside && z < tile.depth[i] {
             let colour = shader.shade(&t.setup, &cursor);
             write(tile, sink, i, z, colour);
+        }
+        if TEST_EDGES {
+            w = [w[0] + step[0], w[1] + step[1], w[2] + step[2]];
         }
         k += 1.0;
         shader.step(&t.setup, &mut cursor);
