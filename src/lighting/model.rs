@@ -183,6 +183,9 @@ impl<'a> Surface<'a> {
         wanted: Mask<V>,
         visible: &impl Fn(usize, V, Mask<V>) -> V::S,
     ) -> Option<V> {
+        if t.kd_il == Rgb::ZERO && (!self.specular || t.ks_il == Rgb::ZERO) {
+            return None; // k_d I_l = k_s I_l = 0 (clear glass): no term, no visibility to ask
+        }
         let zero = V::S::splat(0.0);
         let a = light.arrival(p, |c| powers.spot(k, c));
         let n_dot_l = n.dot(a.l);

@@ -620,6 +620,27 @@ fn full_model_ambient_diffuse_has_no_specular() {
     }
 }
 
+/// A surface with `k_d = k_s = 0` (clear glass) has no direct term: the model gives
+/// `k_a I_a` and never asks a light's visibility (so the ray tracer casts no shadow ray
+/// from it); with either coefficient it asks, once per light that reaches the point.
+#[test]
+fn a_surface_without_diffuse_or_specular_asks_no_visibility() {
+    let illum = two_light_scene(SpecularForm::Blinn);
+    let (p, n, v) = (Vec3::ZERO, Vec3::Y, in_plane(-30.0));
+    let asked = |k_d: Rgb, k_s: Rgb| {
+        let m = Material::new("m", SurfaceColour::PerChannel { k_a: K_A, k_d, k_s }, N_S);
+        let calls = std::cell::Cell::new(0);
+        let i = illum.surface(&m).eval_with(p, n, v, |_, _| {
+            calls.set(calls.get() + 1);
+            1.0
+        });
+        (calls.get(), i)
+    };
+    assert_eq!(asked(Rgb::ZERO, Rgb::ZERO), (0, K_A * I_A));
+    assert_eq!(asked(K_D, Rgb::ZERO).0, 2);
+    assert_eq!(asked(Rgb::ZERO, K_S).0, 2);
+}
+
 #[test]
 fn full_model_visibility_zero_removes_exactly_that_light() {
     let illum = two_light_scene(SpecularForm::Blinn);
