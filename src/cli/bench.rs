@@ -23,6 +23,10 @@ pub struct BenchArgs {
     /// stage; or BVH, trace, display stage), instead of the built-in workloads.
     #[arg(long, value_name = "FILE", conflicts_with = "filter")]
     pub scene: Option<std::path::PathBuf>,
+    /// With --scene: build the shadow maps once and reuse them in every frame, as the
+    /// explorer does while neither the lights nor the casters move.
+    #[arg(long, requires = "scene")]
+    pub keep_maps: bool,
     /// The four methods' cost (SIMD and scalar paths, and the ratio to Gouraud) and error
     /// against the exact model on the true sphere, at several tessellations and n_s.
     #[arg(long, conflicts_with_all = ["filter", "scene"])]
@@ -90,7 +94,7 @@ fn bench_trace(width: u32, height: u32, frames: usize) -> anyhow::Result<()> {
 /// Runs the benchmark and prints one line per workload.
 pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     if let Some(path) = &args.scene {
-        return super::bench_scene::run(path, args.size, args.frames);
+        return super::bench_scene::run(path, args.size, args.frames, args.keep_maps);
     }
     if args.methods {
         let (width, height) = args.size.unwrap_or((1920, 1080));

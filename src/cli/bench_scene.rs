@@ -23,8 +23,14 @@ struct Stages {
     phases: [Vec<f64>; 6],
 }
 
-/// Loads `path`, applies `size`, and prints the medians of `frames` frames.
-pub fn run(path: &Path, size: Option<(u32, u32)>, frames: usize) -> anyhow::Result<()> {
+/// Loads `path`, applies `size`, and prints the medians of `frames` frames; with
+/// `keep_maps` the rasterizer's shadow maps are built once, before the frames.
+pub fn run(
+    path: &Path,
+    size: Option<(u32, u32)>,
+    frames: usize,
+    keep_maps: bool,
+) -> anyhow::Result<()> {
     let (mut scene, warnings) = scene::load_with_warnings(path)?;
     warnings.iter().for_each(|w| eprintln!("illum: warning: {w}"));
     if let Some((w, h)) = size {
@@ -42,25 +48,34 @@ pub fn run(path: &Path, size: Option<(u32, u32)>, frames: usize) -> anyhow::Resu
         illum::simd::BACKEND
     );
     match scene.render.renderer {
-        Renderer::Raster => raster(&scene, frames),
+        Renderer::Raster => raster(&scene, frames, keep_maps),
         Renderer::Raytrace => raytrace(&scene, frames),
     }
 }
 
-/// The rasterizer: shadow maps (rebuilt every frame, as `illum render` builds them),
-/// the frame drawn into a reused buffer, and the display stage.
-fn raster(scene: &Scene, frames: usize) -> anyhow::Result<()> {
+/// The rasterizer: shadow maps (rebuilt every frame, as `illum render` builds them, or
+/// with `keep_maps` built once, as the explorer keeps them), the frame drawn into a
+/// reused buffer, and the display stage.
+fn raster(scene: &Scene, frames: usize, keep_maps: bool) -> anyhow::Result<()> {
     let mut frame = render(scene, &Request::default())?;
+    let kept = keep_maps.then(|| ShadowMaps::build(scene));
     let mut stages = Stages::default();
     let mut faults = 0;
     for n in 0..=frames {
         // The warm-up frame (n = 0) is left out, as in the times.
         let faults_before = super::memory::minor_faults().filter(|_| n > 0);
         let start = Instant::now();
-        let maps = ShadowMaps::build(scene);
+        let built;
+        let maps = match &kept {
+            Some(maps) => maps,
+            None => {
+                built = ShadowMaps::build(scene);
+                &built
+            }
+        };
         let drawn = Instant::now();
         phases::take(); // the maps' draw calls: not the frame's
-        let request = Request { maps: Some(&maps), ..Request::default() };
+        let request = Request { maps: Some(maps), ..Request::default() };
         render_into(&mut frame, scene, &request)?;
         let displayed = Instant::now();
         let spent = phases::take().map(|d| d.as_secs_f64() * 1e3);

@@ -325,7 +325,7 @@ impl FrameCtx<'_> {
         let clip: Vec<Vec4> =
             object.mesh.positions.par_iter().map(|p| vp * p.extend(1.0)).collect();
         let batch = Batch { clip: &clip, tris: &object.mesh.triangles, pass };
-        let shadowed = view.shadows.map(|maps| Shadowed { maps });
+        let shadowed = view.shadows.map(|maps| Shadowed { maps, object: index });
         let perspective = scene.render.interpolation == Interpolation::Perspective;
         let a = scene.render.fast_phong_max_angle;
         let tally = Tally::default();

@@ -10,7 +10,7 @@
 
 use super::ObjectView;
 use crate::raster::{Gradients, Plane, ScreenTriangle};
-use crate::shadow::ShadowMaps;
+use crate::shadow::{ShadowMaps, TriangleVerdicts, Verdict};
 use crate::simd::{F32s, Mask, Vec3s};
 use glam::Vec3;
 
@@ -91,15 +91,28 @@ impl Shadowing for Unshadowed {
 pub struct Shadowed<'a> {
     /// The maps, one per light.
     pub maps: &'a ShadowMaps,
+    /// The index in the scene of the object drawn (whose triangles the maps' verdicts
+    /// are kept for).
+    pub object: usize,
 }
 
-/// A triangle's geometric normal `N_g = (P_1 − P_0) × (P_2 − P_0)`, normalised.
-#[derive(Clone, Copy, Debug)]
-pub struct GeometricNormal(pub Vec3);
+/// The screen area (pixels) from which a triangle is judged whole by each light
+/// ([`ShadowMaps::verdicts`]): judging costs about what testing two groups of pixels does.
+pub const JUDGED_AREA: f32 = 4.0;
 
-/// The geometric normal with the planes of `P/w` and `1/w`.
+/// A triangle's geometric normal `N_g = (P_1 − P_0) × (P_2 − P_0)`, normalised, and what
+/// each light's map says of the whole triangle.
+#[derive(Clone, Copy, Debug)]
+pub struct ShadowFace {
+    /// `N_g`.
+    pub normal: Vec3,
+    /// The lights that light all of it, or none of it.
+    pub verdicts: TriangleVerdicts,
+}
+
+/// The face with the planes of `P/w` and `1/w`.
 pub struct PositionPlanes {
-    normal: GeometricNormal,
+    normal: ShadowFace,
     position: Plane<Vec3>,
     inv_w: Plane<f32>,
 }
@@ -127,14 +140,21 @@ impl PositionCursor {
 
 impl Shadowing for Shadowed<'_> {
     const ENABLED: bool = true;
-    type Face = GeometricNormal;
+    type Face = ShadowFace;
     type Planes = PositionPlanes;
     type Cursor = PositionCursor;
 
     #[inline]
-    fn face(&self, view: &ObjectView, tri: &ScreenTriangle) -> GeometricNormal {
+    fn face(&self, view: &ObjectView, tri: &ScreenTriangle) -> ShadowFace {
         let [a, b, c] = view.vertex_positions(tri.id);
-        GeometricNormal((b - a).cross(c - a).normalize_or_zero())
+        let normal = (b - a).cross(c - a).normalize_or_zero();
+        static OFF: std::sync::LazyLock<bool> =
+            std::sync::LazyLock::new(|| std::env::var_os("EXP_OFF").is_some());
+        let verdicts = match !*OFF && screen_area(tri) >= JUDGED_AREA {
+            true => self.maps.verdicts(self.object, tri.id, [a, b, c], normal),
+            false => TriangleVerdicts::default(),
+        };
+        ShadowFace { normal, verdicts }
     }
 
     fn planes(&self, view: &ObjectView, tri: &ScreenTriangle, grad: &Gradients) -> PositionPlanes {
@@ -170,23 +190,32 @@ impl Shadowing for Shadowed<'_> {
     }
 
     #[inline]
-    fn face_of<'p>(&self, planes: &'p PositionPlanes) -> &'p GeometricNormal {
+    fn face_of<'p>(&self, planes: &'p PositionPlanes) -> &'p ShadowFace {
         &planes.normal
     }
 
     #[inline]
-    fn visibility(&self, face: &GeometricNormal, light: usize, p: Vec3) -> f32 {
-        self.maps.visibility(light, p, face.0)
+    fn visibility(&self, face: &ShadowFace, light: usize, p: Vec3) -> f32 {
+        match face.verdicts.of(light) {
+            Verdict::Lit => 1.0,
+            Verdict::Dark => 0.0,
+            Verdict::Open => self.maps.visibility(light, p, face.normal),
+        }
     }
 
     #[inline]
-    fn visibility_wide(
-        &self,
-        face: &GeometricNormal,
-        light: usize,
-        p: Vec3s,
-        wanted: Mask,
-    ) -> F32s {
-        self.maps.visibility_wide(light, p, face.0, wanted)
+    fn visibility_wide(&self, face: &ShadowFace, light: usize, p: Vec3s, wanted: Mask) -> F32s {
+        match face.verdicts.of(light) {
+            Verdict::Lit => F32s::splat(1.0),
+            Verdict::Dark => F32s::splat(0.0),
+            Verdict::Open => self.maps.visibility_wide(light, p, face.normal, wanted),
+        }
     }
+}
+
+/// The area of `tri` on the screen, pixels.
+#[inline]
+fn screen_area(tri: &ScreenTriangle) -> f32 {
+    let [a, b, c] = tri.v;
+    ((b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y)).abs() * 0.5
 }

@@ -160,7 +160,7 @@ impl LightMap {
     }
 
     /// The settings the test takes, the constant bias in world units.
-    fn settings_in_world(&self) -> Bias {
+    pub(super) fn settings_in_world(&self) -> Bias {
         let s = &self.settings;
         Bias { constant: s.bias * self.extent, slope: s.slope_bias, pcf: s.pcf }
     }

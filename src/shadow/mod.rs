@@ -14,6 +14,8 @@
 //!   percentage-closer filtering;
 //! - [`blocks`]: depth bounds per block of a map, with which a lookup far from a shadow
 //!   edge is decided without reading its taps;
+//! - [`verdict`]: whole triangles found lit or in shadow from those bounds, so that
+//!   their pixels skip the test;
 //! - [`spare`]: the buffers of dropped maps, kept for the next build (no fresh pages);
 //! - [`dump`]: each map as a PNG (`illum render --dump-shadow-maps DIR`).
 //!
@@ -38,18 +40,86 @@ pub mod frustum;
 pub mod lookup;
 pub mod map;
 pub mod spare;
+pub mod verdict;
 
 pub use map::{Face, LightMap, MapKind};
+pub use verdict::Verdict;
 
 use crate::lighting::ShadowSettings;
 use crate::scene::Scene;
 use crate::simd::{F32s, Mask, Vec3s};
 use glam::Vec3;
+use std::sync::atomic::{AtomicU32, Ordering};
 
-/// The shadow maps of a frame: one optional [`LightMap`] per light of the scene.
+/// The shadow maps of a frame: one optional [`LightMap`] per light of the scene, and
+/// the [`Verdict`]s on the triangles of the objects that receive shadows, found the first
+/// time a shader asks and kept with the maps (the explorer draws many frames with them).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ShadowMaps {
     lights: Vec<Option<LightMap>>,
+    verdicts: Verdicts,
+}
+
+/// Per object, per triangle: the lights (of index below [`Verdicts::LIGHTS`]) that light
+/// all of it, and those that light none of it. Bit 31 set: found; bits `i` and `16 + i`:
+/// light `i` lit or dark.
+#[derive(Debug, Default)]
+struct Verdicts {
+    objects: Vec<Vec<AtomicU32>>,
+}
+
+impl Verdicts {
+    /// How many lights the verdicts cover.
+    const LIGHTS: usize = 15;
+    const FOUND: u32 = 1 << 31;
+
+    /// An empty cache for each object of `scene` that receives shadows.
+    fn for_scene(scene: &Scene) -> Self {
+        let cells = |o: &crate::scene::Object| match o.receive_shadows {
+            true => (0..o.mesh.triangles.len()).map(|_| AtomicU32::new(0)).collect(),
+            false => Vec::new(),
+        };
+        Verdicts { objects: scene.objects.iter().map(cells).collect() }
+    }
+}
+
+/// The cache holds what the maps imply: copies start from what is found so far.
+impl Clone for Verdicts {
+    fn clone(&self) -> Self {
+        let copy = |cells: &Vec<AtomicU32>| {
+            cells.iter().map(|c| AtomicU32::new(c.load(Ordering::Relaxed))).collect()
+        };
+        Verdicts { objects: self.objects.iter().map(copy).collect() }
+    }
+}
+
+/// The cache holds nothing the maps do not imply: maps are equal whatever it has found.
+impl PartialEq for Verdicts {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+/// A triangle's verdicts as bit masks over the lights.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TriangleVerdicts {
+    /// Bit `i`: light `i` lights every point of the triangle.
+    pub lit: u16,
+    /// Bit `i`: light `i` lights no point of it.
+    pub dark: u16,
+}
+
+impl TriangleVerdicts {
+    /// Light `i`'s verdict.
+    #[inline]
+    pub fn of(&self, i: usize) -> Verdict {
+        let bit = 1u16.checked_shl(i as u32).unwrap_or(0);
+        match (self.lit & bit != 0, self.dark & bit != 0) {
+            (true, _) => Verdict::Lit,
+            (false, true) => Verdict::Dark,
+            (false, false) => Verdict::Open,
+        }
+    }
 }
 
 impl ShadowMaps {
@@ -80,7 +150,7 @@ impl ShadowMaps {
                     on.then(|| LightMap::build_with(scene, light, &mut scratch)).flatten()
                 })
                 .collect();
-            ShadowMaps { lights }
+            ShadowMaps { lights, verdicts: Verdicts::for_scene(scene) }
         })
     }
 
@@ -118,6 +188,37 @@ impl ShadowMaps {
             Some(map) => map.visibility_wide(p, n_g, wanted),
             None => F32s::splat(1.0),
         }
+    }
+
+    /// Every light's verdict on triangle `id` of object `object` (world vertices `tri`,
+    /// geometric normal `n_g`): found once, then read from the cache. All open for an
+    /// object without a cache.
+    pub fn verdicts(&self, object: usize, id: u32, tri: [Vec3; 3], n_g: Vec3) -> TriangleVerdicts {
+        let cells = self.verdicts.objects.get(object);
+        let Some(cell) = cells.and_then(|c| c.get(id as usize)) else {
+            return TriangleVerdicts::default();
+        };
+        let mut bits = cell.load(Ordering::Relaxed);
+        if bits & Verdicts::FOUND == 0 {
+            // Racing threads find the same bits: no ordering is needed.
+            bits = Verdicts::FOUND;
+            for (i, map) in self.lights.iter().enumerate().take(Verdicts::LIGHTS) {
+                match map.as_ref().map(|m| m.verdict(tri, n_g)) {
+                    Some(Verdict::Lit) => bits |= 1 << i,
+                    Some(Verdict::Dark) => bits |= 1 << (16 + i),
+                    _ => {}
+                }
+            }
+            cell.store(bits, Ordering::Relaxed);
+        }
+        TriangleVerdicts { lit: bits as u16, dark: (bits >> 16) as u16 & 0x7fff }
+    }
+
+    /// The same maps without triangle verdicts: every pixel asks its map (what the
+    /// verdicts are tested against).
+    pub fn without_verdicts(mut self) -> Self {
+        self.verdicts = Verdicts::default();
+        self
     }
 
     /// The settings of every light with a map, by light index.

@@ -38,6 +38,7 @@ mod serve;
 mod shading;
 mod shadow;
 mod shadow_lookup;
+mod shadow_verdict;
 mod simd;
 mod spectral;
 mod trace;

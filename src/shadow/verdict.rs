@@ -1,0 +1,324 @@
+//! Whole triangles judged before their pixels ask: a triangle every point of which the
+//! shadow test ([`super::lookup`]) would find lit — or in shadow — is known to be, and
+//! its pixels skip the test.
+//!
+//! At a point `P` with centre texel in block `B` ([`super::blocks`]: slopes `g`, centre
+//! `m`, bounds `least` and `greatest` of `d_map − g · (t − m)` over every tap `t` its
+//! kernels reach), each tap satisfies `d_tap − g · (t − m) ∈ F_B(P) ± M_B(P)` with
+//!
+//! `F_B = d − b − g · ((u, v) − m)`, `M_B = (|∂d/∂u − g_u| + |∂d/∂v − g_v|)(k + ½)`,
+//!
+//! so every tap is lit when `F_B + M_B ≤ least` and every tap is in shadow when
+//! `F_B − M_B > greatest` (`+∞` where a kernel reaches off the map, whose taps count as
+//! lit). A triangle `T` is *lit* when the first holds at every point of `T` for every
+//! block its map footprint touches, *dark* when the second does. Over `T` the extremes of
+//! each part lie at its vertices:
+//!
+//! - on `T`'s plane `1/d` is affine in `(u, v)` for a perspective map (`d` itself for an
+//!   orthographic one), so `d − g · (u, v)` is convex in `(u, v)` and greatest at a
+//!   vertex of the footprint, a triangle; for its least the two terms are bounded
+//!   apart, `d` being affine in `P` and `g · (u, v)` a ratio of affine functions of `P`
+//!   with a positive denominator;
+//! - `∇d = (−n_x, n_y) ψ` with one factor `ψ` of fixed sign whose magnitude grows with
+//!   `d` (`∝ d²`, or `∝ d` where [`MAX_SLOPE`] clamps it), so `b = b₀ + s |∇d|` and
+//!   `M_B`, convex in `ψ`, are extreme at the vertices of least and greatest `d`.
+//!
+//! A shaded point lies within `δ` of `T` (the interpolation's rounding: ≤ 1.1 × 10⁻⁶ of
+//! the triangle's largest coordinate measured, [`POSITION_SLACK`] allowed), and the test
+//! rounds its sums: the bounds are widened by what `δ` moves each term and by
+//! [`ROUNDING`] of the terms' magnitudes, so a verdict is what the test says at every
+//! pixel of `T`. A cube map's triangle must lie inside one face's pyramid with room for
+//! `δ` (else each point may pick another face); a triangle edge-on to the light, behind
+//! part of it, or touching more than [`MAX_BLOCKS`] blocks stays open.
+
+use super::lookup::{Bias, MAX_SLOPE};
+use super::map::{Face, LightMap, MapKind};
+use crate::shadow::blocks::{Blocks, BLOCK};
+use crate::shadow::frustum::Projection;
+use glam::{DVec3, Vec3};
+
+/// What a light's map says of a whole triangle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// Points differ, or the bounds cannot tell: each pixel asks.
+    Open,
+    /// Every point is lit (visibility 1).
+    Lit,
+    /// Every point is in shadow (visibility 0).
+    Dark,
+}
+
+/// `δ`, as a fraction of the triangle's largest coordinate: 2⁻¹⁵ ≈ 3 × 10⁻⁵, about 30
+/// times the distance of any shaded point from its triangle measured on the gallery.
+pub const POSITION_SLACK: f64 = 1.0 / 32768.0;
+
+/// The test's rounding allowed, relative to the magnitudes of its terms: 2⁻¹⁶, far above
+/// the few operations of 2⁻²⁴ each it takes.
+pub const ROUNDING: f64 = 1.0 / 65536.0;
+
+/// The most blocks a triangle's footprint may touch (a larger one stays open: its pixels
+/// are better judged one group at a time).
+pub const MAX_BLOCKS: usize = 256;
+
+impl LightMap {
+    /// The verdict on the triangle with world vertices `tri` and geometric normal `n_g`
+    /// (the one the shaders pass to [`LightMap::visibility`]).
+    pub fn verdict(&self, tri: [Vec3; 3], n_g: Vec3) -> Verdict {
+        if !(tri.iter().all(|p| p.is_finite()) && n_g.is_finite()) {
+            return Verdict::Open;
+        }
+        let largest = |p: &Vec3| p.abs().max_element() as f64;
+        let coordinate = tri.iter().map(largest).fold(0.0, f64::max);
+        let delta = POSITION_SLACK * coordinate + ROUNDING * largest(&self.origin);
+        let face = match self.kind {
+            MapKind::Cube => match common_face(tri.map(|p| wide(p) - wide(self.origin)), delta) {
+                Some(f) => f,
+                None => return Verdict::Open,
+            },
+            MapKind::Perspective | MapKind::Directional => 0,
+        };
+        self.faces[face].verdict(tri, n_g, delta, &self.settings_in_world())
+    }
+}
+
+/// The cube face whose pyramid holds every `q` (a vertex less the light's position) with
+/// room for `delta`: the choice of [`super::frustum::cube_face`] for every point near
+/// the triangle.
+fn common_face(q: [DVec3; 3], delta: f64) -> Option<usize> {
+    let face = |q: DVec3| {
+        let a = q.abs();
+        let axis = if a.x >= a.y && a.x >= a.z {
+            0
+        } else if a.y >= a.z {
+            1
+        } else {
+            2
+        };
+        let others = (0..3).filter(|&i| i != axis).map(|i| a[i]).fold(0.0, f64::max);
+        let room = 2.0 * delta + ROUNDING * a[axis];
+        (a[axis] - others > room).then_some(2 * axis + usize::from(q[axis] < 0.0))
+    };
+    match q.map(face) {
+        [Some(a), Some(b), Some(c)] if a == b && b == c => Some(a),
+        _ => None,
+    }
+}
+
+/// A vertex seen from the light: its depth, map position and the test's depth gradient.
+#[derive(Clone, Copy, Debug)]
+struct Corner {
+    d: f64,
+    u: f64,
+    v: f64,
+    /// `∇d` per texel, as [`super::lookup`] forms it.
+    grad: (f64, f64),
+    /// `|∇d|`, clamped as there.
+    length: f64,
+    /// `max(|e_x|, |e_y|) / d` (perspective), how fast `(u, v)` moves with `P`.
+    ratio: f64,
+    /// `n · e`: the plane's offset from the light, the same at every point of it.
+    offset: f64,
+}
+
+/// What a triangle's corners say, for every block.
+struct Footprint {
+    corners: [Corner; 3],
+    /// How far `(u, v)` may move for `δ` and rounding, texels.
+    slack_uv: f64,
+    /// How far the gradient's factor `ψ` may move, relative.
+    slack_psi: f64,
+}
+
+impl Face {
+    /// The verdict on `tri` in this face (see the module documentation).
+    fn verdict(&self, tri: [Vec3; 3], n_g: Vec3, delta: f64, bias: &Bias) -> Verdict {
+        let Some(blocks) = self.blocks.as_ref().filter(|b| b.reach >= bias.pcf) else {
+            return Verdict::Open;
+        };
+        if self.depth.len() != self.size as usize * self.size as usize {
+            return Verdict::Open;
+        }
+        let e = tri.map(|p| self.eye(p));
+        if let Projection::Perspective { .. } = self.view.projection {
+            if e.iter().all(|e| e.z < -delta) {
+                return Verdict::Lit; // behind the light: off its map
+            }
+            if !e.iter().all(|e| e.z > delta) {
+                return Verdict::Open;
+            }
+        }
+        let n = wide(self.view.eye_direction(n_g));
+        match self.footprint(e, n, delta) {
+            Some(f) => self.judge(&f, blocks, delta, bias),
+            None => Verdict::Open,
+        }
+    }
+
+    /// Light eye space `e` of `p`, in `f64`.
+    fn eye(&self, p: Vec3) -> DVec3 {
+        let v = &self.view;
+        let q = wide(p) - wide(v.origin);
+        DVec3::new(wide(v.right).dot(q), wide(v.up).dot(q), wide(v.forward).dot(q))
+    }
+
+    /// The corners of `e` (eye-space normal `n`) and their slack; `None` for a plane
+    /// (nearly) edge-on to the light, where `ψ` changes sign or grows without bound.
+    fn footprint(&self, e: [DVec3; 3], n: DVec3, delta: f64) -> Option<Footprint> {
+        let corners = e.map(|e| self.corner(e, n));
+        let size = self.size as f64;
+        let (slack_uv, slack_psi) = match self.view.projection {
+            Projection::Perspective { tan_half } => {
+                let least = |f: fn(&Corner) -> f64| corners.iter().map(f).fold(f64::MAX, f64::min);
+                let offset = least(|c| c.offset.abs());
+                let same_side = corners.iter().all(|c| c.offset * corners[0].offset > 0.0);
+                let edge_on = offset <= 1e-3 * e.iter().map(|e| e.length()).fold(0.0, f64::max);
+                if !same_side || edge_on {
+                    return None;
+                }
+                let (d, ratio) =
+                    (least(|c| c.d), corners.iter().map(|c| c.ratio).fold(0.0, f64::max));
+                let t = tan_half as f64;
+                (
+                    size * delta * (1.0 + ratio) / (2.0 * t * d),
+                    3.0 * delta / d + 2.0 * delta / offset,
+                )
+            }
+            Projection::Orthographic { half } => {
+                if n.z.abs() <= 1e-3 {
+                    return None;
+                }
+                (size * delta / (2.0 * half as f64), 0.0)
+            }
+        };
+        let slack_uv = slack_uv + ROUNDING * size;
+        Some(Footprint { corners, slack_uv, slack_psi })
+    }
+
+    /// [`Corner`] of eye-space point `e` on a plane with eye-space normal `n`: the
+    /// test's `(u, v)`, `d` and gradient, in `f64`.
+    fn corner(&self, e: DVec3, n: DVec3) -> Corner {
+        let size = self.size as f64;
+        let (x, y, texel, den, ratio) = match self.view.projection {
+            Projection::Perspective { tan_half } => {
+                let t = tan_half as f64;
+                let ratio = e.x.abs().max(e.y.abs()) / e.z;
+                (e.x / (e.z * t), e.y / (e.z * t), 2.0 * t * e.z / size, n.dot(e) / e.z, ratio)
+            }
+            Projection::Orthographic { half } => {
+                let h = half as f64;
+                (e.x / h, e.y / h, 2.0 * h / size, n.z, 0.0)
+            }
+        };
+        let (tx, ty) = (-n.x, n.y);
+        let s = texel / den;
+        let (gx, gy) = (tx * s, ty * s);
+        let length = (gx * gx + gy * gy).sqrt();
+        let limit = MAX_SLOPE as f64 * texel;
+        let t = (tx * tx + ty * ty).sqrt();
+        let (grad, length) = if length <= limit {
+            ((gx, gy), length)
+        } else if t > 0.0 {
+            let sign = if den < 0.0 { -1.0 } else { 1.0 };
+            ((tx / t * limit * sign, ty / t * limit * sign), limit)
+        } else {
+            ((0.0, 0.0), 0.0)
+        };
+        let (u, v) = ((x * 0.5 + 0.5) * size, (0.5 - y * 0.5) * size);
+        Corner { d: e.z, u, v, grad, length, ratio, offset: n.dot(e) }
+    }
+
+    /// Lit, dark or open, block by block over the footprint's bounding box.
+    fn judge(&self, f: &Footprint, blocks: &Blocks, delta: f64, bias: &Bias) -> Verdict {
+        let size = self.size as f64;
+        let c = &f.corners;
+        let (u_lo, u_hi) = spread(c.map(|c| c.u), f.slack_uv);
+        let (v_lo, v_hi) = spread(c.map(|c| c.v), f.slack_uv);
+        if u_hi < 0.0 || v_hi < 0.0 || u_lo >= size || v_lo >= size {
+            return Verdict::Lit; // every point off the map
+        }
+        let on_map = u_lo >= 0.0 && v_lo >= 0.0 && u_hi < size && v_hi < size;
+        let last = blocks.side as f64 - 1.0;
+        let block = |x: f64| (x / BLOCK as f64).floor().clamp(0.0, last) as usize;
+        let (cols, rows) = ((block(u_lo), block(u_hi)), (block(v_lo), block(v_hi)));
+        if (cols.1 - cols.0 + 1) * (rows.1 - rows.0 + 1) > MAX_BLOCKS {
+            return Verdict::Open;
+        }
+        let parts = Parts::of(f, delta, bias);
+        let (mut lit, mut dark) = (true, on_map);
+        for row in rows.0..=rows.1 {
+            for col in cols.0..=cols.1 {
+                let (l, d) = parts.block(blocks, col, row, f);
+                (lit, dark) = (lit && l, dark && d);
+                if !(lit || dark) {
+                    return Verdict::Open;
+                }
+            }
+        }
+        match (lit, dark) {
+            (true, _) => Verdict::Lit,
+            (false, true) => Verdict::Dark,
+            (false, false) => Verdict::Open,
+        }
+    }
+}
+
+/// The terms of `F_B ± M_B` that do not depend on the block.
+struct Parts {
+    /// `k + ½`.
+    reach: f64,
+    /// The least and greatest `d`, and of `b = b₀ + s |∇d|` (each with its slack).
+    d: (f64, f64),
+    b: (f64, f64),
+    /// The greatest `|∂d/∂u| + |∂d/∂v|`.
+    grad: f64,
+    /// `δ`.
+    delta: f64,
+}
+
+impl Parts {
+    fn of(f: &Footprint, delta: f64, bias: &Bias) -> Parts {
+        let c = &f.corners;
+        let (d, length) = (spread(c.map(|c| c.d), 0.0), spread(c.map(|c| c.length), 0.0));
+        let slack_length = length.1 * f.slack_psi;
+        let (b0, s) = (bias.constant as f64, bias.slope as f64);
+        let b = (b0 + s * (length.0 - slack_length), b0 + s * (length.1 + slack_length));
+        let grad = c.iter().map(|c| c.grad.0.abs() + c.grad.1.abs()).fold(0.0, f64::max);
+        Parts { reach: bias.pcf as f64 + 0.5, d, b, grad, delta }
+    }
+
+    /// Whether block `(col, row)`'s bounds find every tap lit, and every tap dark.
+    fn block(&self, blocks: &Blocks, col: usize, row: usize, f: &Footprint) -> (bool, bool) {
+        let bound = blocks.get(row * blocks.side as usize + col);
+        let (g_u, g_v) = (bound.slope.0 as f64, bound.slope.1 as f64);
+        let half = BLOCK as f64 / 2.0;
+        let m = (col as f64 * BLOCK as f64 + half, row as f64 * BLOCK as f64 + half);
+        let c = &f.corners;
+        let along = c.map(|c| g_u * c.u + g_v * c.v);
+        let phi = [0, 1, 2].map(|i| c[i].d - along[i]);
+        let margin = c.map(|c| (c.grad.0 - g_u).abs() + (c.grad.1 - g_v).abs());
+        let margin = spread(margin, 0.0).1 * self.reach + self.grad * f.slack_psi * self.reach;
+        // What moving `P` by `δ` (and `(u, v)` by their rounding) changes, and the tap
+        // sums' rounding.
+        let moved = self.delta + (g_u.abs() + g_v.abs() + self.grad) * f.slack_uv;
+        let terms = self.d.1 + self.b.1 + margin + self.grad * (self.reach + 1.0);
+        let slack = moved + ROUNDING * terms;
+        let g_m = g_u * m.0 + g_v * m.1;
+        let greatest_f = spread(phi, 0.0).1 + g_m - self.b.0;
+        let least_f = self.d.0 - spread(along, 0.0).1 + g_m - self.b.1;
+        let lit = greatest_f + margin + slack <= bound.least as f64;
+        let dark = least_f - margin - slack > bound.greatest as f64;
+        (lit, dark)
+    }
+}
+
+/// The least and greatest of `x`, widened by `slack`.
+fn spread(x: [f64; 3], slack: f64) -> (f64, f64) {
+    let lo = x.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    (lo - slack, hi + slack)
+}
+
+/// `v` in `f64`.
+fn wide(v: Vec3) -> DVec3 {
+    v.as_dvec3()
+}
