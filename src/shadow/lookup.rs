@@ -34,7 +34,7 @@ use super::blocks::BLOCK;
 use super::frustum::{cube_face, Projection, View};
 use super::map::{Face, LightMap, MapKind};
 use crate::lighting::real::{Real, Vector};
-use crate::simd::{F32s, Grid, Mask, Vec3s};
+use crate::simd::{F32s, Grid, Mask, Vec3s, Window, WindowOne};
 use glam::Vec3;
 use std::ops::Div;
 
@@ -53,6 +53,12 @@ pub trait MapReal: Real + Div<Output = Self> {
     fn read(map: &Grid, row: Self, col: Self) -> Self;
     /// (`row`, `col`) if every lane of `mask` holds the same pair (and `mask` has one).
     fn uniform(row: Self, col: Self, mask: Self::Mask) -> Option<(f32, f32)>;
+    /// The texels within `reach` of (`row`, `col`), if all lie on the map.
+    type Window<'a>;
+    /// [`Grid::window`] (or its scalar form).
+    fn window<'a>(map: &Grid<'a>, row: Self, col: Self, reach: usize) -> Option<Self::Window<'a>>;
+    /// Texel (`dr`, `dc`) of the window, from its corner.
+    fn tap(window: &Self::Window<'_>, dr: usize, dc: usize) -> Self;
 }
 
 impl MapReal for f32 {
@@ -72,6 +78,15 @@ impl MapReal for f32 {
     fn uniform(row: f32, col: f32, mask: bool) -> Option<(f32, f32)> {
         mask.then_some((row, col))
     }
+    type Window<'a> = WindowOne<'a>;
+    #[inline(always)]
+    fn window<'a>(map: &Grid<'a>, row: f32, col: f32, reach: usize) -> Option<WindowOne<'a>> {
+        map.window_one(row, col, reach)
+    }
+    #[inline(always)]
+    fn tap(window: &WindowOne<'_>, dr: usize, dc: usize) -> f32 {
+        window.tap(dr, dc)
+    }
 }
 
 impl MapReal for F32s {
@@ -90,6 +105,15 @@ impl MapReal for F32s {
     #[inline(always)]
     fn uniform(row: F32s, col: F32s, mask: Mask) -> Option<(f32, f32)> {
         Some((row.common(mask)?, col.common(mask)?))
+    }
+    type Window<'a> = Window<'a>;
+    #[inline(always)]
+    fn window<'a>(map: &Grid<'a>, row: F32s, col: F32s, reach: usize) -> Option<Window<'a>> {
+        map.window(row, col, reach)
+    }
+    #[inline(always)]
+    fn tap(window: &Window<'_>, dr: usize, dc: usize) -> F32s {
+        window.tap(dr, dc)
     }
 }
 
@@ -200,27 +224,23 @@ impl Face {
         let grad = receiver_gradient(view, e, view.eye_direction(n_g), texel);
         let d_minus_b = d - (R::splat(bias.constant) + R::splat(bias.slope) * grad.length);
         let (col, row, k) = (u.trunc(), v.trunc(), bias.pcf as i32);
-        let (zero, one, half) = (R::splat(0.0), R::splat(1.0), R::splat(0.5));
+        let one = R::splat(1.0);
         if let Some(lit) =
             self.decided_by_blocks(&grad, d_minus_b, (col, row), (u, v), on_map, bias.pcf)
         {
             return R::select(on_map, lit, one);
         }
-        let last = R::splat(self.size as f32 - 1.0);
-        let mut lit = zero;
-        for dr in -k..=k {
-            let r = row + R::splat(dr as f32);
-            let row_on = ge(r, zero) & r.le(last);
-            let d_row = d_minus_b + grad.y * (r + half - v);
-            for dc in -k..=k {
-                let c = col + R::splat(dc as f32);
-                let d_tap = d_row + grad.x * (c + half - u);
-                let off = !(row_on & ge(c, zero) & c.le(last));
-                lit = lit + R::select(or(off, d_tap.le(R::read(&map, r, c))), one, zero);
-            }
-        }
-        let taps = ((2 * k + 1) * (2 * k + 1)) as f32;
-        R::select(on_map, lit / R::splat(taps), one)
+        let taps =
+            Taps { d_minus_b, grad_u: grad.x, grad_v: grad.y, at: (u, v), centre: (col, row) };
+        // Every lane's kernel on the map (lanes off it moved to where one is): each tap
+        // read without clamping or testing the map's edges, the same depths compared.
+        let (at_k, reach) = (R::splat(k as f32), k as usize);
+        let (row_in, col_in) = (R::select(on_map, row, at_k), R::select(on_map, col, at_k));
+        let lit = match R::window(&map, row_in, col_in, reach) {
+            Some(window) => taps.lit_inside(&window, reach),
+            None => taps.lit_clamped(&map, self.size, reach),
+        };
+        R::select(on_map, lit, one)
     }
 
     /// The visibility (1 or 0) where the bounds of the blocks of the centre texels
@@ -302,6 +322,62 @@ impl Face {
     }
 }
 
+/// What the filter's taps compare: `d_tap = d − b + ∇d · (c − (u, v))` at each texel
+/// centre `c` within `k` texels of the centre texel, against the stored depth there.
+struct Taps<R> {
+    /// `d − b`.
+    d_minus_b: R,
+    /// `∇d`.
+    grad_u: R,
+    grad_v: R,
+    /// `(u, v)`.
+    at: (R, R),
+    /// The centre texel (column, row): `(u, v)` truncated.
+    centre: (R, R),
+}
+
+impl<R: MapReal> Taps<R> {
+    /// `d_tap` at the texel `(dc, dr)` from the centre.
+    #[inline(always)]
+    fn depth(&self, dc: f32, dr: f32) -> (R, R, R) {
+        let half = R::splat(0.5);
+        let (r, c) = (self.centre.1 + R::splat(dr), self.centre.0 + R::splat(dc));
+        let d_row = self.d_minus_b + self.grad_v * (r + half - self.at.1);
+        (d_row + self.grad_u * (c + half - self.at.0), r, c)
+    }
+
+    /// The lit fraction of the taps within `reach`, each read from `window` (every lane's
+    /// kernel on the map).
+    #[inline(always)]
+    fn lit_inside(&self, window: &R::Window<'_>, reach: usize) -> R {
+        let (mut lit, k) = (R::splat(0.0), reach as f32);
+        for dr in 0..=2 * reach {
+            for dc in 0..=2 * reach {
+                let (d_tap, _, _) = self.depth(dc as f32 - k, dr as f32 - k);
+                lit =
+                    lit + R::select(d_tap.le(R::tap(window, dr, dc)), R::splat(1.0), R::splat(0.0));
+            }
+        }
+        lit / R::splat(((2 * reach + 1) * (2 * reach + 1)) as f32)
+    }
+
+    /// [`Taps::lit_inside`] anywhere on a `size`-texel map: each read clamped into it, and
+    /// each tap off it lit.
+    #[inline(always)]
+    fn lit_clamped(&self, map: &Grid, size: u32, reach: usize) -> R {
+        let (zero, one, last) = (R::splat(0.0), R::splat(1.0), R::splat(size as f32 - 1.0));
+        let (mut lit, k) = (zero, reach as f32);
+        for dr in 0..=2 * reach {
+            for dc in 0..=2 * reach {
+                let (d_tap, r, c) = self.depth(dc as f32 - k, dr as f32 - k);
+                let off = !(ge(r, zero) & r.le(last) & ge(c, zero) & c.le(last));
+                lit = lit + R::select(or(off, d_tap.le(R::read(map, r, c))), one, zero);
+            }
+        }
+        lit / R::splat(((2 * reach + 1) * (2 * reach + 1)) as f32)
+    }
+}
+
 /// `∇d` per texel and its length.
 struct Gradient<R> {
     x: R,
@@ -341,5 +417,71 @@ fn receiver_gradient<R: MapReal>(view: &View, e: [R; 3], n: Vec3, texel: R) -> G
         x: R::select(within, gx, sx),
         y: R::select(within, gy, sy),
         length: R::select(within, length, steep),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::simd::LANES;
+
+    /// Numbers in `[0, 1)` from a fixed seed.
+    struct Lcg(u64);
+
+    impl Lcg {
+        fn next(&mut self) -> f32 {
+            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (self.0 >> 40) as f32 / (1u64 << 24) as f32
+        }
+        fn lanes(&mut self, scale: f32, offset: f32) -> F32s {
+            F32s::from_array(std::array::from_fn(|_| self.next() * scale + offset))
+        }
+    }
+
+    /// Wherever every lane's kernel lies on the map, the filter read through the window
+    /// gives, bit for bit, what the filter with clamped reads and edge tests gives (the
+    /// reference), in lanes and in the scalar form: random depths (some empty), planes and
+    /// centres, the kernels at the map's edges having no window.
+    #[test]
+    fn the_windowed_filter_gives_what_the_clamped_one_gives() {
+        let (size, mut rng) = (32u32, Lcg(3));
+        let depth: Vec<f32> = (0..size * size)
+            .map(|i| if i % 17 == 0 { f32::INFINITY } else { 5.0 + rng.next() })
+            .collect();
+        let map = Grid::square(&depth, size as usize).unwrap();
+        let (mut windows, mut fractional) = (0, 0);
+        for reach in 0..=3 {
+            for _ in 0..3000 {
+                let (u, v) = (rng.lanes(size as f32, 0.0), rng.lanes(size as f32, 0.0));
+                let grad = (rng.lanes(0.2, -0.1), rng.lanes(0.2, -0.1));
+                let taps = Taps {
+                    d_minus_b: rng.lanes(1.0, 5.0),
+                    grad_u: grad.0,
+                    grad_v: grad.1,
+                    at: (u, v),
+                    centre: (u.trunc(), v.trunc()),
+                };
+                let Some(window) = map.window(v.trunc(), u.trunc(), reach as usize) else {
+                    continue;
+                };
+                windows += 1;
+                let inside = taps.lit_inside(&window, reach as usize).to_array();
+                let clamped = taps.lit_clamped(&map, size, reach as usize).to_array();
+                assert_eq!(inside.map(f32::to_bits), clamped.map(f32::to_bits), "reach {reach}");
+                fractional += inside.iter().filter(|&&x| x > 0.0 && x < 1.0).count();
+                let k = (windows * 5) % LANES;
+                let one = Taps {
+                    d_minus_b: taps.d_minus_b.lane(k),
+                    grad_u: grad.0.lane(k),
+                    grad_v: grad.1.lane(k),
+                    at: (u.lane(k), v.lane(k)),
+                    centre: (u.lane(k).trunc(), v.lane(k).trunc()),
+                };
+                let w = map.window_one(v.lane(k).trunc(), u.lane(k).trunc(), reach as usize);
+                let scalar = one.lit_inside(&w.expect("lane k's kernel is inside"), reach as usize);
+                assert_eq!(scalar.to_bits(), inside[k].to_bits(), "reach {reach} lane {k}");
+            }
+        }
+        assert!(windows > 4000 && fractional > 1000, "{windows} windows, {fractional} fractional");
     }
 }

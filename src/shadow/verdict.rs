@@ -58,7 +58,7 @@ pub const ROUNDING: f64 = 1.0 / 65536.0;
 
 /// The most blocks a triangle's footprint may touch (a larger one stays open: its pixels
 /// are better judged one group at a time).
-pub const MAX_BLOCKS: usize = 256;
+pub const MAX_BLOCKS: usize = 1024;
 
 impl LightMap {
     /// The verdict on the triangle with world vertices `tri` and geometric normal `n_g`

@@ -222,6 +222,78 @@ impl<'a> Grid<'a> {
         let clamp = |x: f32, n: usize| x.max(0.0).min((n - 1) as f32) as usize;
         self.cells[clamp(row, self.rows) * self.width + clamp(col, self.width)]
     }
+
+    /// The `(2 reach + 1)²` cells about (`row`, `col`) per lane, if every lane's lie in
+    /// the grid (`row`, `col` whole numbers; false for NaN): then [`Window::tap`] reads
+    /// them as [`Grid::read`] would, without clamping.
+    #[inline(always)]
+    pub fn window(&self, row: F32s, col: F32s, reach: usize) -> Option<Window<'a>> {
+        let inside = |x: F32s, n: usize| {
+            let (lo, hi) =
+                (F32s::splat(reach as f32), F32s::splat(n.checked_sub(reach + 1)? as f32));
+            Some((lo.le(x) & x.le(hi)).bits())
+        };
+        let all = (1u32 << LANES) - 1;
+        if inside(row, self.rows)? & inside(col, self.width)? != all {
+            return None;
+        }
+        let ((_, r), (_, c)) = (row.trunc_and_index(), col.trunc_and_index());
+        let (width, reach_i) = (self.width as i32, reach as i32); // ≤ 2²⁴ (`new`)
+        let base = std::array::from_fn(|k| (r[k] - reach_i) * width + (c[k] - reach_i));
+        Some(Window { grid: *self, base, reach })
+    }
+
+    /// The scalar [`Grid::window`]: the index of the window's first cell.
+    #[inline(always)]
+    pub fn window_one(&self, row: f32, col: f32, reach: usize) -> Option<WindowOne<'a>> {
+        let inside =
+            |x: f32, n: usize| n > 2 * reach && reach as f32 <= x && x <= (n - 1 - reach) as f32;
+        (inside(row, self.rows) && inside(col, self.width)).then(|| WindowOne {
+            grid: *self,
+            base: (row as usize - reach) * self.width + (col as usize - reach),
+            reach,
+        })
+    }
+}
+
+/// [`LANES`] windows of a [`Grid`], each inside it ([`Grid::window`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Window<'a> {
+    grid: Grid<'a>,
+    /// Per lane, the index of its first cell, `(row − reach, col − reach)`.
+    base: [i32; LANES],
+    reach: usize,
+}
+
+impl Window<'_> {
+    /// The cell `(dr, dc)` from each lane's first (`dr`, `dc` in `0..=2 reach`).
+    #[inline(always)]
+    pub fn tap(&self, dr: usize, dc: usize) -> F32s {
+        assert!(dr <= 2 * self.reach && dc <= 2 * self.reach, "a tap outside the window");
+        let offset = dr * self.grid.width + dc;
+        // SAFETY (indices): each lane's row lies in `reach..rows − reach` and its column
+        // in `reach..width − reach` (`Grid::window`), so `base + offset` = the index of
+        // (row − reach + dr, col − reach + dc), both within the grid: below `len`, and
+        // `base` below `len − offset`, the length of the slice read.
+        unsafe { F32s::gather(&self.grid.cells[offset..], self.base) }
+    }
+}
+
+/// One window of a [`Grid`] ([`Grid::window_one`]).
+#[derive(Clone, Copy, Debug)]
+pub struct WindowOne<'a> {
+    grid: Grid<'a>,
+    base: usize,
+    reach: usize,
+}
+
+impl WindowOne<'_> {
+    /// The scalar [`Window::tap`].
+    #[inline(always)]
+    pub fn tap(&self, dr: usize, dc: usize) -> f32 {
+        assert!(dr <= 2 * self.reach && dc <= 2 * self.reach, "a tap outside the window");
+        self.grid.cells[self.base + dr * self.grid.width + dc]
+    }
 }
 
 /// The most entries [`F32s::lerp_table`] reads from: every index below it is exactly an
