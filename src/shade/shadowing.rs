@@ -96,8 +96,9 @@ pub struct Shadowed<'a> {
     pub object: usize,
 }
 
-/// The screen area (pixels) from which a triangle is judged whole by each light
-/// ([`ShadowMaps::verdicts`]): judging costs about what testing two groups of pixels does.
+/// The screen area (pixels) from which a triangle is judged whole by each light the
+/// first time it is drawn ([`ShadowMaps::verdicts`]; a smaller one the second time):
+/// judging costs about what testing one or two groups of pixels does.
 pub const JUDGED_AREA: f32 = 4.0;
 
 /// A triangle's geometric normal `N_g = (P_1 − P_0) × (P_2 − P_0)`, normalised, and what
@@ -148,12 +149,8 @@ impl Shadowing for Shadowed<'_> {
     fn face(&self, view: &ObjectView, tri: &ScreenTriangle) -> ShadowFace {
         let [a, b, c] = view.vertex_positions(tri.id);
         let normal = (b - a).cross(c - a).normalize_or_zero();
-        static OFF: std::sync::LazyLock<bool> =
-            std::sync::LazyLock::new(|| std::env::var_os("EXP_OFF").is_some());
-        let verdicts = match !*OFF && screen_area(tri) >= JUDGED_AREA {
-            true => self.maps.verdicts(self.object, tri.id, [a, b, c], normal),
-            false => TriangleVerdicts::default(),
-        };
+        let worth = screen_area(tri) >= JUDGED_AREA;
+        let verdicts = self.maps.verdicts(self.object, tri.id, ([a, b, c], normal), worth);
         ShadowFace { normal, verdicts }
     }
 

@@ -350,6 +350,19 @@ impl<R: MapReal> Taps<R> {
     /// kernel on the map).
     #[inline(always)]
     fn lit_inside(&self, window: &R::Window<'_>, reach: usize) -> R {
+        // The usual radii with constant bounds, so that the loops unroll and the taps'
+        // reads overlap.
+        match reach {
+            0 => self.lit_within(window, 0),
+            1 => self.lit_within(window, 1),
+            2 => self.lit_within(window, 2),
+            _ => self.lit_within(window, reach),
+        }
+    }
+
+    /// [`Taps::lit_inside`], for `reach` known where it is inlined.
+    #[inline(always)]
+    fn lit_within(&self, window: &R::Window<'_>, reach: usize) -> R {
         let (mut lit, k) = (R::splat(0.0), reach as f32);
         for dr in 0..=2 * reach {
             for dc in 0..=2 * reach {

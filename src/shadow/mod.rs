@@ -62,7 +62,7 @@ pub struct ShadowMaps {
 
 /// Per object, per triangle: the lights (of index below [`Verdicts::LIGHTS`]) that light
 /// all of it, and those that light none of it. Bit 31 set: found; bits `i` and `16 + i`:
-/// light `i` lit or dark.
+/// light `i` lit or dark; bit 15 alone: asked for once, not judged.
 #[derive(Debug, Default)]
 struct Verdicts {
     objects: Vec<Vec<AtomicU32>>,
@@ -72,6 +72,7 @@ impl Verdicts {
     /// How many lights the verdicts cover.
     const LIGHTS: usize = 15;
     const FOUND: u32 = 1 << 31;
+    const SEEN: u32 = 1 << 15;
 
     /// An empty cache for each object of `scene` that receives shadows.
     fn for_scene(scene: &Scene) -> Self {
@@ -191,14 +192,27 @@ impl ShadowMaps {
     }
 
     /// Every light's verdict on triangle `id` of object `object` (world vertices `tri`,
-    /// geometric normal `n_g`): found once, then read from the cache. All open for an
-    /// object without a cache.
-    pub fn verdicts(&self, object: usize, id: u32, tri: [Vec3; 3], n_g: Vec3) -> TriangleVerdicts {
+    /// geometric normal `n_g`): found once, then read from the cache. A triangle not
+    /// `worth` judging yet (small on the screen) is judged the second time it is asked
+    /// for — the next frame drawn with these maps, or another piece of it — so a frame
+    /// drawn once pays only for its large triangles and kept maps cover every one. All
+    /// open for an object without a cache.
+    pub fn verdicts(
+        &self,
+        object: usize,
+        id: u32,
+        (tri, n_g): ([Vec3; 3], Vec3),
+        worth: bool,
+    ) -> TriangleVerdicts {
         let cells = self.verdicts.objects.get(object);
         let Some(cell) = cells.and_then(|c| c.get(id as usize)) else {
             return TriangleVerdicts::default();
         };
         let mut bits = cell.load(Ordering::Relaxed);
+        if bits & Verdicts::FOUND == 0 && !worth && bits & Verdicts::SEEN == 0 {
+            cell.store(Verdicts::SEEN, Ordering::Relaxed);
+            return TriangleVerdicts::default();
+        }
         if bits & Verdicts::FOUND == 0 {
             // Racing threads find the same bits: no ordering is needed.
             bits = Verdicts::FOUND;
@@ -211,7 +225,7 @@ impl ShadowMaps {
             }
             cell.store(bits, Ordering::Relaxed);
         }
-        TriangleVerdicts { lit: bits as u16, dark: (bits >> 16) as u16 & 0x7fff }
+        TriangleVerdicts { lit: bits as u16 & 0x7fff, dark: (bits >> 16) as u16 & 0x7fff }
     }
 
     /// The same maps without triangle verdicts: every pixel asks its map (what the

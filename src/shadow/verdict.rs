@@ -27,9 +27,9 @@
 //! the triangle's largest coordinate measured, [`POSITION_SLACK`] allowed), and the test
 //! rounds its sums: the bounds are widened by what `δ` moves each term and by
 //! [`ROUNDING`] of the terms' magnitudes, so a verdict is what the test says at every
-//! pixel of `T`. A cube map's triangle must lie inside one face's pyramid with room for
-//! `δ` (else each point may pick another face); a triangle edge-on to the light, behind
-//! part of it, or touching more than [`MAX_BLOCKS`] blocks stays open.
+//! pixel of `T`. A cube map's triangle is judged in every face one of its points may
+//! pick, and each must say the same; a triangle edge-on to the light, behind part of it,
+//! or touching more than [`MAX_BLOCKS`] blocks stays open.
 
 use super::lookup::{Bias, MAX_SLOPE};
 use super::map::{Face, LightMap, MapKind};
@@ -70,38 +70,40 @@ impl LightMap {
         let largest = |p: &Vec3| p.abs().max_element() as f64;
         let coordinate = tri.iter().map(largest).fold(0.0, f64::max);
         let delta = POSITION_SLACK * coordinate + ROUNDING * largest(&self.origin);
-        let face = match self.kind {
-            MapKind::Cube => match common_face(tri.map(|p| wide(p) - wide(self.origin)), delta) {
-                Some(f) => f,
-                None => return Verdict::Open,
-            },
-            MapKind::Perspective | MapKind::Directional => 0,
-        };
-        self.faces[face].verdict(tri, n_g, delta, &self.settings_in_world())
+        let bias = self.settings_in_world();
+        if self.kind != MapKind::Cube {
+            return self.faces[0].verdict(tri, n_g, delta, &bias);
+        }
+        // Each face a point of the triangle may pick must say the same.
+        let q = tri.map(|p| wide(p) - wide(self.origin));
+        let mut said = None;
+        for face in (0..6).filter(|&f| may_pick(q, f, delta)) {
+            let verdict = self.faces[face].verdict(tri, n_g, delta, &bias);
+            if verdict == Verdict::Open || said.is_some_and(|s| s != verdict) {
+                return Verdict::Open;
+            }
+            said = Some(verdict);
+        }
+        said.unwrap_or(Verdict::Open)
     }
 }
 
-/// The cube face whose pyramid holds every `q` (a vertex less the light's position) with
-/// room for `delta`: the choice of [`super::frustum::cube_face`] for every point near
-/// the triangle.
-fn common_face(q: [DVec3; 3], delta: f64) -> Option<usize> {
-    let face = |q: DVec3| {
-        let a = q.abs();
-        let axis = if a.x >= a.y && a.x >= a.z {
-            0
-        } else if a.y >= a.z {
-            1
-        } else {
-            2
-        };
-        let others = (0..3).filter(|&i| i != axis).map(|i| a[i]).fold(0.0, f64::max);
-        let room = 2.0 * delta + ROUNDING * a[axis];
-        (a[axis] - others > room).then_some(2 * axis + usize::from(q[axis] < 0.0))
+/// Whether a point within `delta` of the triangle with corners `q` (less the light's
+/// position) may pick cube face `face` ([`super::frustum::cube_face`]: axis `a` and sign
+/// `s`, where `s q_a ≥ |q_b|` and `s q_a ≥ |q_c|`). `s q_a − |q_b|` is at most
+/// `s q_a − σ q_b` for either sign `σ`, whose greatest value over the triangle is at a
+/// corner: a face is ruled out when the least such bound lies below zero by the room
+/// for `delta` and rounding.
+fn may_pick(q: [DVec3; 3], face: usize, delta: f64) -> bool {
+    let (a, s) = (face / 2, if face % 2 == 0 { 1.0 } else { -1.0 });
+    let largest = q.iter().map(|q| q.abs().max_element()).fold(0.0, f64::max);
+    let room = 2.0 * delta + ROUNDING * largest;
+    let bound = |b: usize, sigma: f64| {
+        q.iter().map(|q| s * q[a] - sigma * q[b]).fold(f64::NEG_INFINITY, f64::max)
     };
-    match q.map(face) {
-        [Some(a), Some(b), Some(c)] if a == b && b == c => Some(a),
-        _ => None,
-    }
+    let others = (0..3).filter(|&b| b != a);
+    let least = others.flat_map(|b| [bound(b, 1.0), bound(b, -1.0)]).fold(f64::INFINITY, f64::min);
+    least >= -room
 }
 
 /// A vertex seen from the light: its depth, map position and the test's depth gradient.
