@@ -324,16 +324,18 @@ impl Face {
 
 /// What the filter's taps compare: `d_tap = d − b + ∇d · (c − (u, v))` at each texel
 /// centre `c` within `k` texels of the centre texel, against the stored depth there.
-struct Taps<R> {
+#[derive(Clone, Copy, Debug)]
+pub struct Taps<R> {
     /// `d − b`.
-    d_minus_b: R,
-    /// `∇d`.
-    grad_u: R,
-    grad_v: R,
+    pub d_minus_b: R,
+    /// `∂d/∂u`.
+    pub grad_u: R,
+    /// `∂d/∂v`.
+    pub grad_v: R,
     /// `(u, v)`.
-    at: (R, R),
+    pub at: (R, R),
     /// The centre texel (column, row): `(u, v)` truncated.
-    centre: (R, R),
+    pub centre: (R, R),
 }
 
 impl<R: MapReal> Taps<R> {
@@ -349,7 +351,7 @@ impl<R: MapReal> Taps<R> {
     /// The lit fraction of the taps within `reach`, each read from `window` (every lane's
     /// kernel on the map).
     #[inline(always)]
-    fn lit_inside(&self, window: &R::Window<'_>, reach: usize) -> R {
+    pub fn lit_inside(&self, window: &R::Window<'_>, reach: usize) -> R {
         // The usual radii with constant bounds, so that the loops unroll and the taps'
         // reads overlap.
         match reach {
@@ -377,7 +379,7 @@ impl<R: MapReal> Taps<R> {
     /// [`Taps::lit_inside`] anywhere on a `size`-texel map: each read clamped into it, and
     /// each tap off it lit.
     #[inline(always)]
-    fn lit_clamped(&self, map: &Grid, size: u32, reach: usize) -> R {
+    pub fn lit_clamped(&self, map: &Grid, size: u32, reach: usize) -> R {
         let (zero, one, last) = (R::splat(0.0), R::splat(1.0), R::splat(size as f32 - 1.0));
         let (mut lit, k) = (zero, reach as f32);
         for dr in 0..=2 * reach {
@@ -430,71 +432,5 @@ fn receiver_gradient<R: MapReal>(view: &View, e: [R; 3], n: Vec3, texel: R) -> G
         x: R::select(within, gx, sx),
         y: R::select(within, gy, sy),
         length: R::select(within, length, steep),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::simd::LANES;
-
-    /// Numbers in `[0, 1)` from a fixed seed.
-    struct Lcg(u64);
-
-    impl Lcg {
-        fn next(&mut self) -> f32 {
-            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (self.0 >> 40) as f32 / (1u64 << 24) as f32
-        }
-        fn lanes(&mut self, scale: f32, offset: f32) -> F32s {
-            F32s::from_array(std::array::from_fn(|_| self.next() * scale + offset))
-        }
-    }
-
-    /// Wherever every lane's kernel lies on the map, the filter read through the window
-    /// gives, bit for bit, what the filter with clamped reads and edge tests gives (the
-    /// reference), in lanes and in the scalar form: random depths (some empty), planes and
-    /// centres, the kernels at the map's edges having no window.
-    #[test]
-    fn the_windowed_filter_gives_what_the_clamped_one_gives() {
-        let (size, mut rng) = (32u32, Lcg(3));
-        let depth: Vec<f32> = (0..size * size)
-            .map(|i| if i % 17 == 0 { f32::INFINITY } else { 5.0 + rng.next() })
-            .collect();
-        let map = Grid::square(&depth, size as usize).unwrap();
-        let (mut windows, mut fractional) = (0, 0);
-        for reach in 0..=3 {
-            for _ in 0..3000 {
-                let (u, v) = (rng.lanes(size as f32, 0.0), rng.lanes(size as f32, 0.0));
-                let grad = (rng.lanes(0.2, -0.1), rng.lanes(0.2, -0.1));
-                let taps = Taps {
-                    d_minus_b: rng.lanes(1.0, 5.0),
-                    grad_u: grad.0,
-                    grad_v: grad.1,
-                    at: (u, v),
-                    centre: (u.trunc(), v.trunc()),
-                };
-                let Some(window) = map.window(v.trunc(), u.trunc(), reach as usize) else {
-                    continue;
-                };
-                windows += 1;
-                let inside = taps.lit_inside(&window, reach as usize).to_array();
-                let clamped = taps.lit_clamped(&map, size, reach as usize).to_array();
-                assert_eq!(inside.map(f32::to_bits), clamped.map(f32::to_bits), "reach {reach}");
-                fractional += inside.iter().filter(|&&x| x > 0.0 && x < 1.0).count();
-                let k = (windows * 5) % LANES;
-                let one = Taps {
-                    d_minus_b: taps.d_minus_b.lane(k),
-                    grad_u: grad.0.lane(k),
-                    grad_v: grad.1.lane(k),
-                    at: (u.lane(k), v.lane(k)),
-                    centre: (u.lane(k).trunc(), v.lane(k).trunc()),
-                };
-                let w = map.window_one(v.lane(k).trunc(), u.lane(k).trunc(), reach as usize);
-                let scalar = one.lit_inside(&w.expect("lane k's kernel is inside"), reach as usize);
-                assert_eq!(scalar.to_bits(), inside[k].to_bits(), "reach {reach} lane {k}");
-            }
-        }
-        assert!(windows > 4000 && fractional > 1000, "{windows} windows, {fractional} fractional");
     }
 }

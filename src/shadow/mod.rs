@@ -43,7 +43,7 @@ pub mod spare;
 pub mod verdict;
 
 pub use map::{Face, LightMap, MapKind};
-pub use verdict::Verdict;
+pub use verdict::{Effort, Verdict};
 
 use crate::lighting::ShadowSettings;
 use crate::scene::Scene;
@@ -62,7 +62,8 @@ pub struct ShadowMaps {
 
 /// Per object, per triangle: the lights (of index below [`Verdicts::LIGHTS`]) that light
 /// all of it, and those that light none of it. Bit 31 set: found; bits `i` and `16 + i`:
-/// light `i` lit or dark; bit 15 alone: asked for once, not judged.
+/// light `i` lit or dark; bit 15: judged by the blocks only (with bit 31), or asked for
+/// once and not judged (alone).
 #[derive(Debug, Default)]
 struct Verdicts {
     objects: Vec<Vec<AtomicU32>>,
@@ -192,11 +193,12 @@ impl ShadowMaps {
     }
 
     /// Every light's verdict on triangle `id` of object `object` (world vertices `tri`,
-    /// geometric normal `n_g`): found once, then read from the cache. A triangle not
-    /// `worth` judging yet (small on the screen) is judged the second time it is asked
-    /// for — the next frame drawn with these maps, or another piece of it — so a frame
-    /// drawn once pays only for its large triangles and kept maps cover every one. All
-    /// open for an object without a cache.
+    /// geometric normal `n_g`), kept once found. Judging pays only when its pixels are
+    /// shaded again: the first time a triangle is asked for it is judged by the blocks
+    /// alone if `worth` it (large on the screen), else not at all; the second time — the
+    /// next frame drawn with these maps, or another piece of it — fully
+    /// ([`verdict::Effort`]). So a frame drawn once pays little and kept maps judge every
+    /// triangle as well as they can. All open for an object without a cache.
     pub fn verdicts(
         &self,
         object: usize,
@@ -208,16 +210,22 @@ impl ShadowMaps {
         let Some(cell) = cells.and_then(|c| c.get(id as usize)) else {
             return TriangleVerdicts::default();
         };
+        let (found, seen) = (Verdicts::FOUND, Verdicts::SEEN);
         let mut bits = cell.load(Ordering::Relaxed);
-        if bits & Verdicts::FOUND == 0 && !worth && bits & Verdicts::SEEN == 0 {
-            cell.store(Verdicts::SEEN, Ordering::Relaxed);
-            return TriangleVerdicts::default();
-        }
-        if bits & Verdicts::FOUND == 0 {
+        let effort = match (bits & found != 0, bits & seen != 0) {
+            (true, false) => None,
+            (false, false) if !worth => {
+                cell.store(seen, Ordering::Relaxed);
+                return TriangleVerdicts::default();
+            }
+            (false, false) => Some(Effort::Blocks),
+            (_, true) => Some(Effort::Texels),
+        };
+        if let Some(effort) = effort {
             // Racing threads find the same bits: no ordering is needed.
-            bits = Verdicts::FOUND;
+            bits = found | if effort == Effort::Blocks { seen } else { 0 };
             for (i, map) in self.lights.iter().enumerate().take(Verdicts::LIGHTS) {
-                match map.as_ref().map(|m| m.verdict(tri, n_g)) {
+                match map.as_ref().map(|m| m.verdict_with(tri, n_g, effort)) {
                     Some(Verdict::Lit) => bits |= 1 << i,
                     Some(Verdict::Dark) => bits |= 1 << (16 + i),
                     _ => {}

@@ -23,7 +23,15 @@
 //!   `d` (`∝ d²`, or `∝ d` where [`MAX_SLOPE`] clamps it), so `b = b₀ + s |∇d|` and
 //!   `M_B`, convex in `ψ`, are extreme at the vertices of least and greatest `d`.
 //!
-//! A shaded point lies within `δ` of `T` (the interpolation's rounding: ≤ 1.1 × 10⁻⁶ of
+//! Where the blocks leave `T` open — a block holding two surfaces, or a curved one —
+//! its taps are judged one by one ([`Effort::Texels`], for a footprint of at most
+//! [`MAX_TEXELS`] taps). With an unclamped gradient `∇d` is the exact derivative of the
+//! plane's depth `D(u, v)` (`c / ℓ(u, v)`, `ℓ` affine: convex), so a tap's
+//! `d + ∇d · (t − (u, v))` is `D`'s tangent at the point, at most `D(t)` and at least
+//! `D(t) − (∇d · Δ)²/D`: every tap at `t` is lit when `D(t) − b ≤ d_map(t)` and in shadow
+//! when `D(t) − b − (∇d · Δ)²/D > d_map(t)`, whichever point of `T` takes it.
+//!
+//! A shaded point lies within `δ` of `T` (the interpolation's rounding: at most 7 × 10⁻⁷ of
 //! the triangle's largest coordinate measured, [`POSITION_SLACK`] allowed), and the test
 //! rounds its sums: the bounds are widened by what `δ` moves each term and by
 //! [`ROUNDING`] of the terms' magnitudes, so a verdict is what the test says at every
@@ -48,13 +56,27 @@ pub enum Verdict {
     Dark,
 }
 
-/// `δ`, as a fraction of the triangle's largest coordinate: 2⁻¹⁵ ≈ 3 × 10⁻⁵, about 30
-/// times the distance of any shaded point from its triangle measured on the gallery.
+/// How hard a triangle is judged.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Effort {
+    /// By the blocks' bounds only: a few operations a block.
+    Blocks,
+    /// Where the blocks leave it open, by every tap its points may take (up to
+    /// [`MAX_TEXELS`]): about a microsecond a triangle.
+    Texels,
+}
+
+/// `δ`, as a fraction of the triangle's largest coordinate: 2⁻¹⁵ ≈ 3 × 10⁻⁵, about 40
+/// times the farthest any shaded point lay from its triangle's plane in the default scene
+/// and on a two-triangle floor at 3000 × 2000 (5 × 10⁻⁷ and 7 × 10⁻⁷).
 pub const POSITION_SLACK: f64 = 1.0 / 32768.0;
 
 /// The test's rounding allowed, relative to the magnitudes of its terms: 2⁻¹⁶, far above
 /// the few operations of 2⁻²⁴ each it takes.
 pub const ROUNDING: f64 = 1.0 / 65536.0;
+
+/// The most taps judging a triangle texel by texel ([`Effort::Texels`]) reads.
+pub const MAX_TEXELS: usize = 1024;
 
 /// The most blocks a triangle's footprint may touch (a larger one stays open: its pixels
 /// are better judged one group at a time).
@@ -64,6 +86,11 @@ impl LightMap {
     /// The verdict on the triangle with world vertices `tri` and geometric normal `n_g`
     /// (the one the shaders pass to [`LightMap::visibility`]).
     pub fn verdict(&self, tri: [Vec3; 3], n_g: Vec3) -> Verdict {
+        self.verdict_with(tri, n_g, Effort::Texels)
+    }
+
+    /// [`LightMap::verdict`] with `effort`.
+    pub fn verdict_with(&self, tri: [Vec3; 3], n_g: Vec3, effort: Effort) -> Verdict {
         if !(tri.iter().all(|p| p.is_finite()) && n_g.is_finite()) {
             return Verdict::Open;
         }
@@ -72,13 +99,13 @@ impl LightMap {
         let delta = POSITION_SLACK * coordinate + ROUNDING * largest(&self.origin);
         let bias = self.settings_in_world();
         if self.kind != MapKind::Cube {
-            return self.faces[0].verdict(tri, n_g, delta, &bias);
+            return self.faces[0].verdict(tri, n_g, (delta, effort), &bias);
         }
         // Each face a point of the triangle may pick must say the same.
         let q = tri.map(|p| wide(p) - wide(self.origin));
         let mut said = None;
         for face in (0..6).filter(|&f| may_pick(q, f, delta)) {
-            let verdict = self.faces[face].verdict(tri, n_g, delta, &bias);
+            let verdict = self.faces[face].verdict(tri, n_g, (delta, effort), &bias);
             if verdict == Verdict::Open || said.is_some_and(|s| s != verdict) {
                 return Verdict::Open;
             }
@@ -95,7 +122,7 @@ impl LightMap {
 /// corner: a face is ruled out when the least such bound lies below zero by the room
 /// for `delta` and rounding.
 fn may_pick(q: [DVec3; 3], face: usize, delta: f64) -> bool {
-    let (a, s) = (face / 2, if face % 2 == 0 { 1.0 } else { -1.0 });
+    let (a, s) = (face / 2, if face.is_multiple_of(2) { 1.0 } else { -1.0 });
     let largest = q.iter().map(|q| q.abs().max_element()).fold(0.0, f64::max);
     let room = 2.0 * delta + ROUNDING * largest;
     let bound = |b: usize, sigma: f64| {
@@ -120,11 +147,15 @@ struct Corner {
     ratio: f64,
     /// `n · e`: the plane's offset from the light, the same at every point of it.
     offset: f64,
+    /// Whether `|∇d|` is at (or within rounding of) its limit [`MAX_SLOPE`].
+    clamped: bool,
 }
 
 /// What a triangle's corners say, for every block.
 struct Footprint {
     corners: [Corner; 3],
+    /// The plane's normal in light eye space.
+    normal: DVec3,
     /// How far `(u, v)` may move for `δ` and rounding, texels.
     slack_uv: f64,
     /// How far the gradient's factor `ψ` may move, relative.
@@ -133,7 +164,13 @@ struct Footprint {
 
 impl Face {
     /// The verdict on `tri` in this face (see the module documentation).
-    fn verdict(&self, tri: [Vec3; 3], n_g: Vec3, delta: f64, bias: &Bias) -> Verdict {
+    fn verdict(
+        &self,
+        tri: [Vec3; 3],
+        n_g: Vec3,
+        (delta, effort): (f64, Effort),
+        bias: &Bias,
+    ) -> Verdict {
         let Some(blocks) = self.blocks.as_ref().filter(|b| b.reach >= bias.pcf) else {
             return Verdict::Open;
         };
@@ -150,9 +187,10 @@ impl Face {
             }
         }
         let n = wide(self.view.eye_direction(n_g));
-        match self.footprint(e, n, delta) {
-            Some(f) => self.judge(&f, blocks, delta, bias),
-            None => Verdict::Open,
+        let Some(f) = self.footprint(e, n, delta) else { return Verdict::Open };
+        match self.judge(&f, blocks, delta, bias) {
+            Verdict::Open if effort == Effort::Texels => self.judge_texels(&f, delta, bias),
+            verdict => verdict,
         }
     }
 
@@ -193,7 +231,7 @@ impl Face {
             }
         };
         let slack_uv = slack_uv + ROUNDING * size;
-        Some(Footprint { corners, slack_uv, slack_psi })
+        Some(Footprint { corners, normal: n, slack_uv, slack_psi })
     }
 
     /// [`Corner`] of eye-space point `e` on a plane with eye-space normal `n`: the
@@ -226,7 +264,9 @@ impl Face {
             ((0.0, 0.0), 0.0)
         };
         let (u, v) = ((x * 0.5 + 0.5) * size, (0.5 - y * 0.5) * size);
-        Corner { d: e.z, u, v, grad, length, ratio, offset: n.dot(e) }
+        // NaN counts as clamped.
+        let clamped = length.is_nan() || length > limit * (1.0 - 1.0 / 1024.0);
+        Corner { d: e.z, u, v, grad, length, ratio, offset: n.dot(e), clamped }
     }
 
     /// Lit, dark or open, block by block over the footprint's bounding box.
@@ -261,6 +301,142 @@ impl Face {
             (false, true) => Verdict::Dark,
             (false, false) => Verdict::Open,
         }
+    }
+
+    /// Lit, dark or open, texel by texel over every tap a point of the triangle may take
+    /// (see the module documentation): each stored depth against the plane's own depth
+    /// `D(t)` at the tap, less the bias. For a footprint of at most [`MAX_TEXELS`] taps
+    /// and an unclamped gradient.
+    fn judge_texels(&self, f: &Footprint, delta: f64, bias: &Bias) -> Verdict {
+        let (c, k, size) = (&f.corners, bias.pcf as i64, self.size as i64);
+        if c.iter().any(|c| c.clamped) {
+            return Verdict::Open;
+        }
+        let (u_lo, u_hi) = spread(c.map(|c| c.u), f.slack_uv);
+        let (v_lo, v_hi) = spread(c.map(|c| c.v), f.slack_uv);
+        let span = |lo: f64, hi: f64| (lo.floor() as i64 - k, hi.floor() as i64 + k);
+        let (cols, rows) = (span(u_lo, u_hi), span(v_lo, v_hi));
+        let on = |(a, b): (i64, i64)| a >= 0 && b < size;
+        let all_on = on(cols) && on(rows) && u_lo >= 0.0 && v_lo >= 0.0;
+        let clip = |(a, b): (i64, i64)| (a.max(0), b.min(size - 1));
+        let (cols, rows) = (clip(cols), clip(rows));
+        let count = (cols.1 - cols.0 + 1).max(0) * (rows.1 - rows.0 + 1).max(0);
+        if count == 0 || count as usize > MAX_TEXELS {
+            return Verdict::Open;
+        }
+        let Some(plane) = PlaneDepth::of(self, f, delta, (cols, rows)) else {
+            return Verdict::Open;
+        };
+        let parts = Parts::of(f, delta, bias);
+        let slack =
+            plane.moved + ROUNDING * (plane.most + parts.b.1 + parts.grad * (parts.reach + 1.0));
+        // The tap's depth lies below the plane's tangent at the point by at most this much.
+        let bend = plane.bend * (parts.grad * parts.reach).powi(2);
+        let (mut lit, mut dark) = (true, all_on);
+        for row in rows.0..=rows.1 {
+            for col in cols.0..=cols.1 {
+                let stored = self.depth[(row * size + col) as usize] as f64;
+                let (lo, hi) = plane.at(self, col, row);
+                lit = lit && hi - parts.b.0 + slack <= stored;
+                dark = dark && lo - parts.b.1 - bend - slack > stored;
+                if !(lit || dark) {
+                    return Verdict::Open;
+                }
+            }
+        }
+        match (lit, dark) {
+            (true, _) => Verdict::Lit,
+            (false, true) => Verdict::Dark,
+            (false, false) => Verdict::Open,
+        }
+    }
+}
+
+/// The triangle's plane `n · e = c` seen from the light: its depth at a texel centre for
+/// the least and greatest `c` of the corners.
+struct PlaneDepth {
+    normal: DVec3,
+    offset: (f64, f64),
+    /// How far a point within `δ` of the plane moves its depth, at most.
+    moved: f64,
+    /// The greatest depth at the corners (for the rounding).
+    most: f64,
+    /// The factor of `(|∇d| (k + ½))²`, the corners' gradient, bounding the tangent's
+    /// distance below the plane at a tap, `(∇d · Δ)²/D` (perspective; zero orthographic).
+    bend: f64,
+}
+
+impl PlaneDepth {
+    /// `None` where the plane runs behind the light (or edge-on) within the texels.
+    fn of(
+        face: &Face,
+        f: &Footprint,
+        delta: f64,
+        (cols, rows): ((i64, i64), (i64, i64)),
+    ) -> Option<Self> {
+        let c = &f.corners;
+        let (lo, hi) = spread(c.map(|c| c.offset), 0.0);
+        let most = spread(c.map(|c| c.d), 0.0).1;
+        let plane = PlaneDepth { normal: f.normal, offset: (lo, hi), moved: 0.0, most, bend: 0.0 };
+        match face.view.projection {
+            Projection::Perspective { .. } => {
+                // `D = c / ℓ(t)`, `ℓ` affine: one sign over the rectangle if at its corners.
+                let corners =
+                    [(cols.0, rows.0), (cols.1, rows.0), (cols.0, rows.1), (cols.1, rows.1)];
+                let ell = corners.map(|(col, row)| plane.ell(face, col, row));
+                let side = |x: f64| x * lo > 0.0 && x * hi > 0.0;
+                if !(lo * hi > 0.0 && ell.iter().all(|&l| side(l))) {
+                    return None;
+                }
+                let least_ell = ell.iter().map(|l| l.abs()).fold(f64::INFINITY, f64::min);
+                let most_ell = ell.iter().map(|l| l.abs()).fold(0.0, f64::max);
+                let (c_lo, c_hi) = (lo.abs().min(hi.abs()), lo.abs().max(hi.abs()));
+                let (deepest, shallowest) = (c_hi / least_ell, c_lo / most_ell);
+                let nearest = spread(c.map(|c| c.d), 0.0).0;
+                // `|∇d| ∝ d²`: over the taps at most `(deepest / nearest)²` times the
+                // corners' greatest; `D` at least `shallowest`.
+                let bend = (deepest / nearest).powi(4) / shallowest;
+                let moved = delta * deepest / c_lo;
+                Some(PlaneDepth { moved, most: most.max(deepest), bend, ..plane })
+            }
+            Projection::Orthographic { .. } => {
+                Some(PlaneDepth { moved: delta / f.normal.z.abs(), ..plane })
+            }
+        }
+    }
+
+    /// `ℓ(t)` at texel `(col, row)`'s centre (perspective): `n · (x tan, y tan, 1)`.
+    fn ell(&self, face: &Face, col: i64, row: i64) -> f64 {
+        let (x, y) = face.map_xy(col, row);
+        let Projection::Perspective { tan_half } = face.view.projection else { return 1.0 };
+        let t = tan_half as f64;
+        self.normal.x * x * t + self.normal.y * y * t + self.normal.z
+    }
+
+    /// The plane's depth at texel `(col, row)`'s centre, for the least and greatest `c`.
+    fn at(&self, face: &Face, col: i64, row: i64) -> (f64, f64) {
+        let (n, (lo, hi)) = (self.normal, self.offset);
+        match face.view.projection {
+            Projection::Perspective { .. } => {
+                let ell = self.ell(face, col, row);
+                let (a, b) = (lo / ell, hi / ell);
+                (a.min(b), a.max(b))
+            }
+            Projection::Orthographic { half } => {
+                let (x, y) = face.map_xy(col, row);
+                let along = n.x * x * half as f64 + n.y * y * half as f64;
+                let (a, b) = ((lo - along) / n.z, (hi - along) / n.z);
+                (a.min(b), a.max(b))
+            }
+        }
+    }
+}
+
+impl Face {
+    /// The map coordinates `(x, y)` in `[−1, 1]` of texel `(col, row)`'s centre.
+    fn map_xy(&self, col: i64, row: i64) -> (f64, f64) {
+        let size = self.size as f64;
+        (2.0 * (col as f64 + 0.5) / size - 1.0, 1.0 - 2.0 * (row as f64 + 0.5) / size)
     }
 }
 

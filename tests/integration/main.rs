@@ -40,6 +40,7 @@ mod shadow;
 mod shadow_lookup;
 mod shadow_verdict;
 mod simd;
+mod span;
 mod spectral;
 mod trace;
 mod trace_adc;

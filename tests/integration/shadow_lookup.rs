@@ -1,12 +1,13 @@
-//! The shadow test's two paths and its shortcut: the SIMD lookup of `LANES` points
-//! against the scalar one, bit for bit, and the block bounds that skip the filter
-//! against the taps they stand for.
+//! The shadow test's two paths and its shortcuts: the SIMD lookup of `LANES` points
+//! against the scalar one, bit for bit; the block bounds that skip the filter against
+//! the taps they stand for; and the taps read through a window against clamped reads.
 
 use glam::Vec3;
 use illum::scene::{parse, Format, DEFAULT_SCENE};
 use illum::shadow::blocks::Blocks;
+use illum::shadow::lookup::Taps;
 use illum::shadow::{LightMap, MapKind};
-use illum::simd::{Mask, Vec3s, LANES};
+use illum::simd::{F32s, Grid, Mask, Vec3s, LANES};
 use std::path::Path;
 
 /// A directional light over the default scene's objects, with `pcf`.
@@ -38,6 +39,9 @@ impl Lcg {
     fn next(&mut self) -> f32 {
         self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
         (self.0 >> 40) as f32 / (1u64 << 24) as f32
+    }
+    fn lanes(&mut self, scale: f32, offset: f32) -> F32s {
+        F32s::from_array(std::array::from_fn(|_| self.next() * scale + offset))
     }
     fn in_box(&mut self, half: Vec3, centre: Vec3) -> Vec3 {
         centre
@@ -211,4 +215,51 @@ fn on_a_sloped_receiver_the_bounds_follow_its_plane() {
             assert!(bound.greatest - bound.least < 1e-3, "block {b}: {bound:?}");
         }
     }
+}
+
+/// Wherever every lane's kernel lies on the map, the filter read through the window
+/// gives, bit for bit, what the filter with clamped reads and edge tests gives (the
+/// reference), in lanes and in the scalar form: random depths (some empty), planes and
+/// centres, the kernels at the map's edges having no window.
+#[test]
+fn the_windowed_filter_gives_what_the_clamped_one_gives() {
+    let (size, mut rng) = (32u32, Lcg(3));
+    let depth: Vec<f32> = (0..size * size)
+        .map(|i| if i % 17 == 0 { f32::INFINITY } else { 5.0 + rng.next() })
+        .collect();
+    let map = Grid::square(&depth, size as usize).unwrap();
+    let (mut windows, mut fractional) = (0, 0);
+    for reach in 0..=3 {
+        for _ in 0..3000 {
+            let (u, v) = (rng.lanes(size as f32, 0.0), rng.lanes(size as f32, 0.0));
+            let grad = (rng.lanes(0.2, -0.1), rng.lanes(0.2, -0.1));
+            let taps = Taps {
+                d_minus_b: rng.lanes(1.0, 5.0),
+                grad_u: grad.0,
+                grad_v: grad.1,
+                at: (u, v),
+                centre: (u.trunc(), v.trunc()),
+            };
+            let Some(window) = map.window(v.trunc(), u.trunc(), reach as usize) else {
+                continue;
+            };
+            windows += 1;
+            let inside = taps.lit_inside(&window, reach as usize).to_array();
+            let clamped = taps.lit_clamped(&map, size, reach as usize).to_array();
+            assert_eq!(inside.map(f32::to_bits), clamped.map(f32::to_bits), "reach {reach}");
+            fractional += inside.iter().filter(|&&x| x > 0.0 && x < 1.0).count();
+            let k = (windows * 5) % LANES;
+            let one = Taps {
+                d_minus_b: taps.d_minus_b.lane(k),
+                grad_u: grad.0.lane(k),
+                grad_v: grad.1.lane(k),
+                at: (u.lane(k), v.lane(k)),
+                centre: (u.lane(k).trunc(), v.lane(k).trunc()),
+            };
+            let w = map.window_one(v.lane(k).trunc(), u.lane(k).trunc(), reach as usize);
+            let scalar = one.lit_inside(&w.expect("lane k's kernel is inside"), reach as usize);
+            assert_eq!(scalar.to_bits(), inside[k].to_bits(), "reach {reach} lane {k}");
+        }
+    }
+    assert!(windows > 4000 && fractional > 1000, "{windows} windows, {fractional} fractional");
 }

@@ -1,11 +1,12 @@
 //! Whole-triangle verdicts (`illum::shadow::verdict`) against the per-point shadow test
-//! they stand for: every point of a triangle judged lit (dark) is lit (dark) by the test,
-//! and frames drawn with verdicts equal frames drawn without, pixel for pixel.
+//! they stand for: every point of a triangle judged lit (dark) — by the blocks' bounds
+//! alone or also texel by texel — is lit (dark) by the test, and frames drawn with
+//! verdicts equal frames drawn without, pixel for pixel.
 
 use glam::Vec3;
 use illum::scene::{parse, Format, Scene, Shading, DEFAULT_SCENE};
 use illum::shade::{render, Request};
-use illum::shadow::{LightMap, ShadowMaps, Verdict};
+use illum::shadow::{Effort, LightMap, ShadowMaps, Verdict};
 use std::path::Path;
 
 /// The default scene with a directional light added (so every kind of map is judged:
@@ -36,7 +37,7 @@ impl Lcg {
 
 /// Points of triangle `t` a shader may shade: its corners, edge midpoints, centroid and
 /// random interior points, each moved by up to 2⁻²⁰ of its largest coordinate (more than
-/// the interpolation's rounding, ≤ 1.1 × 10⁻⁶ measured).
+/// the interpolation's rounding, at most 7 × 10⁻⁷ measured).
 fn points_of(t: [Vec3; 3], rng: &mut Lcg) -> Vec<Vec3> {
     let mut weights = vec![Vec3::X, Vec3::Y, Vec3::Z, Vec3::splat(1.0 / 3.0)];
     weights.extend([Vec3::new(0.5, 0.5, 0.0), Vec3::new(0.0, 0.5, 0.5), Vec3::new(0.5, 0.0, 0.5)]);
@@ -62,8 +63,13 @@ fn check_every_receiver(scene: &Scene, map: &LightMap, rng: &mut Lcg) -> [usize;
         for (id, tri) in mesh.triangles.iter().enumerate() {
             let t = tri.map(|v| mesh.positions[v as usize]);
             let n_g = (t[1] - t[0]).cross(t[2] - t[0]).normalize_or_zero();
+            let by_blocks = map.verdict_with(t, n_g, Effort::Blocks);
             let verdict = map.verdict(t, n_g);
             counts[verdict as usize] += 1;
+            assert!(
+                by_blocks == Verdict::Open || by_blocks == verdict,
+                "{by_blocks:?}, {verdict:?}"
+            );
             let expected = match verdict {
                 Verdict::Lit => 1.0,
                 Verdict::Dark => 0.0,
@@ -73,8 +79,8 @@ fn check_every_receiver(scene: &Scene, map: &LightMap, rng: &mut Lcg) -> [usize;
                 let v = map.visibility(p, n_g);
                 assert_eq!(
                     v, expected,
-                    "{} triangle {id} {t:?}: {verdict:?}, but the test gives {v} at {p:?} \
-                     ({:?} map)",
+                    "{} triangle {id} {t:?}: {verdict:?} (by the blocks {by_blocks:?}), but \
+                     the test gives {v} at {p:?} ({:?} map)",
                     object.name, map.kind
                 );
             }
@@ -135,14 +141,17 @@ fn stray_triangles_get_their_verdicts_from_the_test_too() {
 #[test]
 fn frames_drawn_with_verdicts_equal_frames_drawn_without() {
     let scene = scene(1, 400, 300);
-    let maps = ShadowMaps::build(&scene);
-    let without = maps.clone().without_verdicts();
+    let without = ShadowMaps::build(&scene).without_verdicts();
     for method in [Shading::Phong, Shading::FastPhong, Shading::Gouraud, Shading::Flat] {
         let s = scene.with_shading(method);
         let frame = |maps| render(&s, &Request { maps: Some(maps), ..Request::default() });
-        let (a, b) = (frame(&maps).unwrap(), frame(&without).unwrap());
-        let (a, b) = (a.pixels(), b.pixels());
-        let differ = a.iter().zip(&b).filter(|(x, y)| x != y).count();
-        assert_eq!(differ, 0, "{method:?}: {differ} pixels differ");
+        let reference = frame(&without).unwrap().pixels();
+        // The first frame with fresh maps judges by the blocks, the second texel by texel.
+        let fresh = ShadowMaps::build(&s);
+        for pass in ["first", "second"] {
+            let drawn = frame(&fresh).unwrap().pixels();
+            let differ = drawn.iter().zip(&reference).filter(|(x, y)| x != y).count();
+            assert_eq!(differ, 0, "{method:?}, {pass} frame: {differ} pixels differ");
+        }
     }
 }

@@ -1,0 +1,39 @@
+//! Each row's covered pixels found from the edge functions without a division
+//! (`raster::span::Steps::covered`), against testing every pixel.
+
+use illum::raster::edge::{Edges, ONE};
+use illum::raster::span::Steps;
+
+/// The covered range by testing every pixel, the definition.
+fn by_testing(step: [i64; 3], w: [i64; 3], len: usize) -> Option<(usize, usize)> {
+    let inside = |k: usize| (0..3).all(|i| w[i] + k as i64 * step[i] >= 0);
+    let first = (0..len).find(|&k| inside(k))?;
+    let last = (0..len).rev().find(|&k| inside(k))?;
+    Some((first, last))
+}
+
+#[test]
+fn covered_is_every_pixel_inside_all_edges() {
+    // A small deterministic generator: steps and values of every sign and size,
+    // including exact multiples (a pixel centre on an edge).
+    let mut x = 0x9E37_79B9_7F4A_7C15u64;
+    let mut next = |m: i64| {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        (x % (2 * m as u64 + 1)) as i64 - m
+    };
+    for case in 0..200_000 {
+        let scale = [1, 7, ONE, 1 << 14, 1 << 20][case % 5];
+        let a = [0, 1, 2].map(|_| next(scale));
+        let step = a.map(|a| a * ONE);
+        let len = 1 + (next(32) + 32) as usize % 64;
+        let w = [0, 1, 2].map(|i| match next(3) {
+            0 => -step[i] * next(70), // on an edge at some pixel
+            _ => next(scale * ONE * 70),
+        });
+        let edges = Edges { a, b: [0; 3], c: [0; 3] };
+        let got = Steps::new(&edges).covered(w, len);
+        assert_eq!(got, by_testing(step, w, len), "steps {step:?}, w {w:?}, len {len}");
+    }
+}
