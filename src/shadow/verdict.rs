@@ -59,10 +59,10 @@ pub enum Verdict {
 /// How hard a triangle is judged.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Effort {
-    /// By the blocks' bounds only: a few operations a block.
+    /// By the blocks' bounds only: a few operations a block its footprint touches.
     Blocks,
-    /// Where the blocks leave it open, by every tap its points may take (up to
-    /// [`MAX_TEXELS`]): about a microsecond a triangle.
+    /// Where the blocks leave it open, also by every tap its points may take (at most
+    /// [`MAX_TEXELS`] of them, a few operations each).
     Texels,
 }
 
@@ -286,21 +286,9 @@ impl Face {
             return Verdict::Open;
         }
         let parts = Parts::of(f, delta, bias);
-        let (mut lit, mut dark) = (true, on_map);
-        for row in rows.0..=rows.1 {
-            for col in cols.0..=cols.1 {
-                let (l, d) = parts.block(blocks, col, row, f);
-                (lit, dark) = (lit && l, dark && d);
-                if !(lit || dark) {
-                    return Verdict::Open;
-                }
-            }
-        }
-        match (lit, dark) {
-            (true, _) => Verdict::Lit,
-            (false, true) => Verdict::Dark,
-            (false, false) => Verdict::Open,
-        }
+        let signed = |(a, b): (usize, usize)| (a as i64, b as i64);
+        let judge = |col: i64, row: i64| parts.block(blocks, col as usize, row as usize, f);
+        every(signed(rows), signed(cols), on_map, judge)
     }
 
     /// Lit, dark or open, texel by texel over every tap a point of the triangle may take
@@ -332,23 +320,11 @@ impl Face {
             plane.moved + ROUNDING * (plane.most + parts.b.1 + parts.grad * (parts.reach + 1.0));
         // The tap's depth lies below the plane's tangent at the point by at most this much.
         let bend = plane.bend * (parts.grad * parts.reach).powi(2);
-        let (mut lit, mut dark) = (true, all_on);
-        for row in rows.0..=rows.1 {
-            for col in cols.0..=cols.1 {
-                let stored = self.depth[(row * size + col) as usize] as f64;
-                let (lo, hi) = plane.at(self, col, row);
-                lit = lit && hi - parts.b.0 + slack <= stored;
-                dark = dark && lo - parts.b.1 - bend - slack > stored;
-                if !(lit || dark) {
-                    return Verdict::Open;
-                }
-            }
-        }
-        match (lit, dark) {
-            (true, _) => Verdict::Lit,
-            (false, true) => Verdict::Dark,
-            (false, false) => Verdict::Open,
-        }
+        every(rows, cols, all_on, |col, row| {
+            let stored = self.depth[(row * size + col) as usize] as f64;
+            let (lo, hi) = plane.at(self, col, row);
+            (hi - parts.b.0 + slack <= stored, lo - parts.b.1 - bend - slack > stored)
+        })
     }
 }
 
@@ -486,6 +462,31 @@ impl Parts {
         let lit = greatest_f + margin + slack <= bound.least as f64;
         let dark = least_f - margin - slack > bound.greatest as f64;
         (lit, dark)
+    }
+}
+
+/// Lit if `each` finds every cell of the rectangle lit, dark if it finds every one dark
+/// (and `may_be_dark`), else open — stopping at the first cell that rules out both.
+fn every(
+    rows: (i64, i64),
+    cols: (i64, i64),
+    may_be_dark: bool,
+    mut each: impl FnMut(i64, i64) -> (bool, bool),
+) -> Verdict {
+    let (mut lit, mut dark) = (true, may_be_dark);
+    for row in rows.0..=rows.1 {
+        for col in cols.0..=cols.1 {
+            let (l, d) = each(col, row);
+            (lit, dark) = (lit && l, dark && d);
+            if !(lit || dark) {
+                return Verdict::Open;
+            }
+        }
+    }
+    match (lit, dark) {
+        (true, _) => Verdict::Lit,
+        (false, true) => Verdict::Dark,
+        (false, false) => Verdict::Open,
     }
 }
 
