@@ -1,7 +1,8 @@
 //! The number types the model is evaluated in, so that each law is written once: one
 //! `f32` (the scalar path and the ray tracer), [`LANES`](crate::simd::LANES) of them at
-//! once ([`F32s`], the SIMD path), and second-order jets (fast Phong's Taylor expansions,
-//! `crate::shade::jet`) — as pbrt-v4 writes its scattering functions once for every
+//! once ([`F32s`], the SIMD path), second-order jets (fast Phong's Taylor expansions,
+//! `crate::shade::jet`), and `f64` (the shadow verdicts' bounds on a whole triangle,
+//! `crate::shadow::verdict`) — as pbrt-v4 writes its scattering functions once for every
 //! integrator.
 //!
 //! [`Real`] is the arithmetic a law needs of a number: `+ − ×`, `1/x`, `min`, and
@@ -11,7 +12,7 @@
 //! path's one approximation), a jet carries its derivatives through the chain rule.
 
 use crate::simd::{F32s, Mask, Vec3s};
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 use std::ops::{Add, BitAnd, Mul, Neg, Not, Sub};
 
 /// A number type a law of the model is evaluated in.
@@ -229,5 +230,81 @@ impl Lanewise for F32s {
         let values = self.to_array().map(f);
         let channel = |c: usize| F32s::from_array(std::array::from_fn(|k| values[k][c]));
         Vec3s { x: channel(0), y: channel(1), z: channel(2) }
+    }
+}
+
+impl Real for f64 {
+    type Mask = bool;
+    type V = DVec3;
+
+    #[inline(always)]
+    fn splat(v: f32) -> Self {
+        v as f64
+    }
+    #[inline(always)]
+    fn recip(self) -> f64 {
+        1.0 / self
+    }
+    #[inline(always)]
+    fn min(self, other: f64) -> f64 {
+        f64::min(self, other)
+    }
+    #[inline(always)]
+    fn gt(self, other: f64) -> bool {
+        self > other
+    }
+    #[inline(always)]
+    fn lt(self, other: f64) -> bool {
+        self < other
+    }
+    #[inline(always)]
+    fn le(self, other: f64) -> bool {
+        self <= other
+    }
+    #[inline(always)]
+    fn all() -> bool {
+        true
+    }
+    #[inline(always)]
+    fn any(m: bool) -> bool {
+        m
+    }
+    #[inline(always)]
+    fn select(m: bool, a: f64, b: f64) -> f64 {
+        if m {
+            a
+        } else {
+            b
+        }
+    }
+}
+
+impl Vector for DVec3 {
+    type S = f64;
+
+    #[inline(always)]
+    fn splat(v: Vec3) -> DVec3 {
+        v.as_dvec3()
+    }
+    #[inline(always)]
+    fn dot(self, o: DVec3) -> f64 {
+        DVec3::dot(self, o)
+    }
+    #[inline(always)]
+    fn dot_splat(self, o: Vec3) -> f64 {
+        DVec3::dot(self, o.as_dvec3())
+    }
+    #[inline(always)]
+    fn scale(self, s: f64) -> DVec3 {
+        self * s
+    }
+    #[inline(always)]
+    fn unit_and_length(self) -> (DVec3, f64) {
+        let d = self.length();
+        (self / d, d)
+    }
+    #[inline(always)]
+    fn normalize_or_zero(self) -> DVec3 {
+        DVec3::normalize_or_zero(self)
     }
 }

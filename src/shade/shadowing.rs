@@ -97,8 +97,8 @@ pub struct Shadowed<'a> {
 }
 
 /// The screen area (pixels) from which a triangle is judged whole by each light the
-/// first time it is drawn ([`ShadowMaps::verdicts`]; a smaller one the second time):
-/// judging costs about what testing one or two groups of pixels does.
+/// first time it is drawn ([`ShadowMaps::verdicts`]; a smaller one the second time, so
+/// that a frame drawn once does not judge triangles that hold a pixel or two).
 pub const JUDGED_AREA: f32 = 4.0;
 
 /// A triangle's geometric normal `N_g = (P_1 − P_0) × (P_2 − P_0)`, normalised, and what

@@ -42,11 +42,38 @@ use std::ops::Div;
 /// extrapolation and the slope bias would grow without bound.
 pub const MAX_SLOPE: f32 = 20.0;
 
-/// What the shadow test needs of a number type beyond [`Real`]: `/`, `√`, truncation and
-/// reading the depth map.
-pub trait MapReal: Real + Div<Output = Self> {
+/// What the test's geometry — a point's place on the map, the texel's size, the
+/// receiver's gradient — needs of a number type beyond [`Real`]: `/` and `√`. `f64`
+/// too: the verdicts on whole triangles ([`super::verdict`]) take the same laws.
+pub trait PlaneReal: Real + Div<Output = Self> {
     /// `√x`.
     fn sqrt(self) -> Self;
+}
+
+impl PlaneReal for f32 {
+    #[inline(always)]
+    fn sqrt(self) -> f32 {
+        f32::sqrt(self)
+    }
+}
+
+impl PlaneReal for F32s {
+    #[inline(always)]
+    fn sqrt(self) -> F32s {
+        F32s::sqrt(self)
+    }
+}
+
+impl PlaneReal for f64 {
+    #[inline(always)]
+    fn sqrt(self) -> f64 {
+        f64::sqrt(self)
+    }
+}
+
+/// What the shadow test needs of a number type beyond [`PlaneReal`]: truncation and
+/// reading the depth map.
+pub trait MapReal: PlaneReal {
     /// Truncated toward zero (for values within `i32`; the test masks any other).
     fn trunc(self) -> Self;
     /// The stored depth at (`row`, `col`), both clamped into the map.
@@ -62,10 +89,6 @@ pub trait MapReal: Real + Div<Output = Self> {
 }
 
 impl MapReal for f32 {
-    #[inline(always)]
-    fn sqrt(self) -> f32 {
-        f32::sqrt(self)
-    }
     #[inline(always)]
     fn trunc(self) -> f32 {
         f32::trunc(self)
@@ -90,10 +113,6 @@ impl MapReal for f32 {
 }
 
 impl MapReal for F32s {
-    #[inline(always)]
-    fn sqrt(self) -> F32s {
-        F32s::sqrt(self)
-    }
     #[inline(always)]
     fn trunc(self) -> F32s {
         F32s::trunc(self)
@@ -296,7 +315,7 @@ impl Face {
     /// `(u, v)`, the position of eye-space `e` on the map in texels, and where it is on
     /// the map (in front of a perspective light, inside `[0, N)²`; false for NaN).
     #[inline(always)]
-    fn map_position<R: MapReal>(&self, e: [R; 3]) -> (R, R, R::Mask) {
+    pub(super) fn map_position<R: PlaneReal>(&self, e: [R; 3]) -> (R, R, R::Mask) {
         let (x, y, in_front) = match self.view.projection {
             Projection::Perspective { tan_half } => {
                 let s = e[2] * R::splat(tan_half);
@@ -313,7 +332,7 @@ impl Face {
 
     /// [`View::texel_size`] at linear depth `d`.
     #[inline(always)]
-    fn texel_size<R: MapReal>(&self, d: R) -> R {
+    pub(super) fn texel_size<R: PlaneReal>(&self, d: R) -> R {
         let size = self.size as f32;
         match self.view.projection {
             Projection::Perspective { tan_half } => R::splat(2.0 * tan_half) * d / R::splat(size),
@@ -394,10 +413,13 @@ impl<R: MapReal> Taps<R> {
 }
 
 /// `∇d` per texel and its length.
-struct Gradient<R> {
-    x: R,
-    y: R,
-    length: R,
+pub(super) struct Gradient<R> {
+    /// `∂d/∂u`.
+    pub(super) x: R,
+    /// `∂d/∂v`.
+    pub(super) y: R,
+    /// `|∇d|`, limited to `MAX_SLOPE · s`.
+    pub(super) length: R,
 }
 
 /// `∇d = (∂d/∂u, ∂d/∂v)` per texel of the plane through eye-space point `e` with
@@ -406,7 +428,12 @@ struct Gradient<R> {
 /// limited to `MAX_SLOPE · s` (the steepest slope in the same direction); a zero or
 /// non-finite normal gives zero.
 #[inline(always)]
-fn receiver_gradient<R: MapReal>(view: &View, e: [R; 3], n: Vec3, texel: R) -> Gradient<R> {
+pub(super) fn receiver_gradient<R: PlaneReal>(
+    view: &View,
+    e: [R; 3],
+    n: Vec3,
+    texel: R,
+) -> Gradient<R> {
     let den = match view.projection {
         Projection::Perspective { .. } => {
             (R::splat(n.x) * e[0] + R::splat(n.y) * e[1] + R::splat(n.z) * e[2]) / e[2]

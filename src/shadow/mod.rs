@@ -14,8 +14,8 @@
 //!   percentage-closer filtering;
 //! - [`blocks`]: depth bounds per block of a map, with which a lookup far from a shadow
 //!   edge is decided without reading its taps;
-//! - [`verdict`]: whole triangles found lit or in shadow from those bounds, so that
-//!   their pixels skip the test;
+//! - [`verdict`]: whole triangles found lit or in shadow from those bounds (or tap by
+//!   tap where they cannot tell), so that their pixels skip the test;
 //! - [`spare`]: the buffers of dropped maps, kept for the next build (no fresh pages);
 //! - [`dump`]: each map as a PNG (`illum render --dump-shadow-maps DIR`).
 //!
@@ -52,8 +52,9 @@ use glam::Vec3;
 use std::sync::atomic::{AtomicU32, Ordering};
 
 /// The shadow maps of a frame: one optional [`LightMap`] per light of the scene, and
-/// the [`Verdict`]s on the triangles of the objects that receive shadows, found the first
-/// time a shader asks and kept with the maps (the explorer draws many frames with them).
+/// the [`Verdict`]s on the triangles of the objects that receive shadows, found as the
+/// shaders ask for them ([`ShadowMaps::verdicts`]) and kept with the maps (the explorer
+/// draws many frames with them).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ShadowMaps {
     lights: Vec<Option<LightMap>>,
@@ -62,8 +63,8 @@ pub struct ShadowMaps {
 
 /// Per object, per triangle: the lights (of index below [`Verdicts::LIGHTS`]) that light
 /// all of it, and those that light none of it. Bit 31 set: found; bits `i` and `16 + i`:
-/// light `i` lit or dark; bit 15: judged by the blocks only (with bit 31), or asked for
-/// once and not judged (alone).
+/// light `i` lit or dark; bit 15 with bit 31: some light left open by the blocks alone
+/// (judged fully when asked again); bit 15 alone: asked for once, not judged.
 #[derive(Debug, Default)]
 struct Verdicts {
     objects: Vec<Vec<AtomicU32>>,
@@ -223,11 +224,13 @@ impl ShadowMaps {
         };
         if let Some(effort) = effort {
             // Racing threads find the same bits: no ordering is needed.
-            bits = found | if effort == Effort::Blocks { seen } else { 0 };
+            bits = found;
             for (i, map) in self.lights.iter().enumerate().take(Verdicts::LIGHTS) {
                 match map.as_ref().map(|m| m.verdict_with(tri, n_g, effort)) {
                     Some(Verdict::Lit) => bits |= 1 << i,
                     Some(Verdict::Dark) => bits |= 1 << (16 + i),
+                    // Left open by the blocks alone: judged again, fully, next time.
+                    Some(Verdict::Open) if effort == Effort::Blocks => bits |= seen,
                     _ => {}
                 }
             }

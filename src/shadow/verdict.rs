@@ -39,7 +39,7 @@
 //! pick, and each must say the same; a triangle edge-on to the light, behind part of it,
 //! or touching more than [`MAX_BLOCKS`] blocks stays open.
 
-use super::lookup::{Bias, MAX_SLOPE};
+use super::lookup::{receiver_gradient, Bias, MAX_SLOPE};
 use super::map::{Face, LightMap, MapKind};
 use crate::shadow::blocks::{Blocks, BLOCK};
 use crate::shadow::frustum::Projection;
@@ -186,7 +186,7 @@ impl Face {
                 return Verdict::Open;
             }
         }
-        let n = wide(self.view.eye_direction(n_g));
+        let n = self.view.eye_direction(n_g);
         let Some(f) = self.footprint(e, n, delta) else { return Verdict::Open };
         match self.judge(&f, blocks, delta, bias) {
             Verdict::Open if effort == Effort::Texels => self.judge_texels(&f, delta, bias),
@@ -203,7 +203,7 @@ impl Face {
 
     /// The corners of `e` (eye-space normal `n`) and their slack; `None` for a plane
     /// (nearly) edge-on to the light, where `ψ` changes sign or grows without bound.
-    fn footprint(&self, e: [DVec3; 3], n: DVec3, delta: f64) -> Option<Footprint> {
+    fn footprint(&self, e: [DVec3; 3], n: Vec3, delta: f64) -> Option<Footprint> {
         let corners = e.map(|e| self.corner(e, n));
         let size = self.size as f64;
         let (slack_uv, slack_psi) = match self.view.projection {
@@ -231,42 +231,24 @@ impl Face {
             }
         };
         let slack_uv = slack_uv + ROUNDING * size;
-        Some(Footprint { corners, normal: n, slack_uv, slack_psi })
+        Some(Footprint { corners, normal: wide(n), slack_uv, slack_psi })
     }
 
     /// [`Corner`] of eye-space point `e` on a plane with eye-space normal `n`: the
-    /// test's `(u, v)`, `d` and gradient, in `f64`.
-    fn corner(&self, e: DVec3, n: DVec3) -> Corner {
-        let size = self.size as f64;
-        let (x, y, texel, den, ratio) = match self.view.projection {
-            Projection::Perspective { tan_half } => {
-                let t = tan_half as f64;
-                let ratio = e.x.abs().max(e.y.abs()) / e.z;
-                (e.x / (e.z * t), e.y / (e.z * t), 2.0 * t * e.z / size, n.dot(e) / e.z, ratio)
-            }
-            Projection::Orthographic { half } => {
-                let h = half as f64;
-                (e.x / h, e.y / h, 2.0 * h / size, n.z, 0.0)
-            }
-        };
-        let (tx, ty) = (-n.x, n.y);
-        let s = texel / den;
-        let (gx, gy) = (tx * s, ty * s);
-        let length = (gx * gx + gy * gy).sqrt();
+    /// test's own `(u, v)`, texel size and gradient ([`super::lookup`]), in `f64`.
+    fn corner(&self, e: DVec3, n: Vec3) -> Corner {
+        let (u, v, _) = self.map_position([e.x, e.y, e.z]);
+        let texel = self.texel_size(e.z);
+        let g = receiver_gradient(&self.view, [e.x, e.y, e.z], n, texel);
         let limit = MAX_SLOPE as f64 * texel;
-        let t = (tx * tx + ty * ty).sqrt();
-        let (grad, length) = if length <= limit {
-            ((gx, gy), length)
-        } else if t > 0.0 {
-            let sign = if den < 0.0 { -1.0 } else { 1.0 };
-            ((tx / t * limit * sign, ty / t * limit * sign), limit)
-        } else {
-            ((0.0, 0.0), 0.0)
-        };
-        let (u, v) = ((x * 0.5 + 0.5) * size, (0.5 - y * 0.5) * size);
         // NaN counts as clamped.
-        let clamped = length.is_nan() || length > limit * (1.0 - 1.0 / 1024.0);
-        Corner { d: e.z, u, v, grad, length, ratio, offset: n.dot(e), clamped }
+        let clamped = g.length.is_nan() || g.length > limit * (1.0 - 1.0 / 1024.0);
+        let ratio = match self.view.projection {
+            Projection::Perspective { .. } => e.x.abs().max(e.y.abs()) / e.z,
+            Projection::Orthographic { .. } => 0.0,
+        };
+        let (grad, length, offset) = ((g.x, g.y), g.length, wide(n).dot(e));
+        Corner { d: e.z, u, v, grad, length, ratio, offset, clamped }
     }
 
     /// Lit, dark or open, block by block over the footprint's bounding box.

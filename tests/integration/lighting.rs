@@ -224,10 +224,10 @@ fn cos_power_is_zero_beyond_90_degrees_and_one_for_ns_zero() {
 fn attenuation_matches_inverse_quadratic_at_several_distances() {
     let f = Attenuation { a0: 1.0, a1: 0.5, a2: 0.25, clamp: true };
     // 1/(1 + 0.5 d + 0.25 d²)
-    for (d, want) in [(0.0, 1.0), (1.0, 1.0 / 1.75), (2.0, 1.0 / 3.0), (4.0, 1.0 / 7.0)] {
+    for (d, want) in [(0.0f32, 1.0), (1.0, 1.0 / 1.75), (2.0, 1.0 / 3.0), (4.0, 1.0 / 7.0)] {
         assert_relative_eq!(f.eval(d), want, max_relative = EPS);
     }
-    assert_relative_eq!(f.eval(10.0), 1.0 / 31.0, max_relative = EPS);
+    assert_relative_eq!(f.eval(10.0f32), 1.0 / 31.0, max_relative = EPS);
 }
 
 #[test]
@@ -235,11 +235,11 @@ fn attenuation_clamp_limits_to_one_and_unclamped_exceeds_one() {
     let clamped = Attenuation { a0: 0.25, a1: 0.5, a2: 0.25, clamp: true };
     let open = Attenuation { clamp: false, ..clamped };
     // d = 0: 1/0.25 = 4; d = 0.5: 1/0.5625 = 16/9; d = 1: 1/1 = 1; d = 3: 1/4.
-    assert_relative_eq!(open.eval(0.0), 4.0, max_relative = EPS);
-    assert_relative_eq!(open.eval(0.5), 16.0 / 9.0, max_relative = EPS);
+    assert_relative_eq!(open.eval(0.0f32), 4.0, max_relative = EPS);
+    assert_relative_eq!(open.eval(0.5f32), 16.0 / 9.0, max_relative = EPS);
     assert_eq!(clamped.eval(0.0), 1.0);
     assert_eq!(clamped.eval(0.5), 1.0);
-    for (d, want) in [(1.0, 1.0), (3.0, 0.25)] {
+    for (d, want) in [(1.0f32, 1.0), (3.0, 0.25)] {
         assert_relative_eq!(clamped.eval(d), want, max_relative = EPS);
         assert_relative_eq!(open.eval(d), want, max_relative = EPS);
     }
