@@ -1,24 +1,46 @@
-//! `x^n` on `[0, 1]` by table, for the inner loops' specular and spot powers.
+//! `x^n` on `[0, 1]` for the inner loops' specular and spot powers: by repeated squaring
+//! for a whole exponent, else by table.
 
 use super::real::Real;
 use crate::simd::F32s;
 
-/// Samples of `x^n` at `x = k/SIZE`, read with linear interpolation. For `n ≥ 2` the error
-/// is at most `n(n−1)/(8·SIZE²)` (the interpolation bound with `|f''| ≤ n(n−1)` on
-/// `[0, 1]`): `7.4·10⁻⁵` at `n = 100`, below 1/255 up to `n ≈ 750`. For `n < 2`, where
-/// `f''` is unbounded near 0, `powf` is used instead.
+/// `x^n` for `x` in `[0, 1]`, prepared once per exponent, read the same way in one value
+/// and in lanes:
+///
+/// - a whole `n` in `1..=`[`MAX_SQUARED`] (the usual `n_s = 10, 32, 100`, a spot's
+///   `p = 8`) by repeated squaring, at most `2 log₂ n` multiplications and no memory read.
+///   Each product rounds once, so the relative error is at most about `(n − 1)·2⁻²⁴`
+///   (`6·10⁻⁶` at `n = 100`); below `2^(−126/n)`, where `x^n` would leave the normal
+///   range, it gives 0 (an error under `1.2·10⁻³⁸`).
+/// - any other `n ≥ 2` from samples of `x^n` at `x = k/SIZE`, read with linear
+///   interpolation. The error is at most `n(n−1)/(8·SIZE²)` (the interpolation bound with
+///   `|f''| ≤ n(n−1)` on `[0, 1]`): `7.4·10⁻⁵` at `n = 100`, below 1/255 up to `n ≈ 750`.
+/// - `n < 2`, where `f''` is unbounded near 0: `powf`.
 pub struct PowTable {
     n: f32,
-    table: Vec<f32>,
+    form: Form,
 }
 
-/// Intervals in the table (the table has `SIZE + 2` entries, 16 KiB).
+/// How a [`PowTable`] raises to its power.
+enum Form {
+    /// `powf` at every read.
+    Powf,
+    /// Samples at `k/SIZE`, `SIZE + 2` of them.
+    Table(Vec<f32>),
+    /// Repeated squaring by the whole exponent; `x < cut` gives 0.
+    Squares { n: u32, cut: f32 },
+}
+
+/// Intervals in a table (it has `SIZE + 2` entries, 16 KiB).
 pub const SIZE: usize = 4096;
+
+/// The largest whole exponent raised by repeated squaring (at most 32 multiplications).
+pub const MAX_SQUARED: u32 = 1 << 16;
 
 impl PowTable {
     /// No table: `x^n` by `powf` at every read, the exact reference of the tabled model.
     pub fn exact(n: f32) -> Self {
-        PowTable { n, table: Vec::new() }
+        PowTable { n, form: Form::Powf }
     }
 
     /// The exponent `n`.
@@ -26,14 +48,19 @@ impl PowTable {
         self.n
     }
 
-    /// The table for exponent `n ≥ 0`.
+    /// `x^n` for exponent `n ≥ 0`, in the cheapest of the three forms that holds its bound.
     pub fn new(n: f32) -> Self {
-        let table = if n < 2.0 {
-            Vec::new()
+        let form = if n.fract() == 0.0 && (1.0..=MAX_SQUARED as f32).contains(&n) {
+            // 2^(−126/n): the least x whose n-th power is a normal f32.
+            Form::Squares { n: n as u32, cut: (-126.0 / n as f64).exp2() as f32 }
+        } else if n < 2.0 {
+            Form::Powf
         } else {
-            (0..=SIZE + 1).map(|k| (k.min(SIZE) as f32 / SIZE as f32).powf(n)).collect()
+            Form::Table(
+                (0..=SIZE + 1).map(|k| (k.min(SIZE) as f32 / SIZE as f32).powf(n)).collect(),
+            )
         };
-        PowTable { n, table }
+        PowTable { n, form }
     }
 
     /// `x^n`, with `x` clamped to `[0, 1]` (0 for `x ≤ 0`, as the model cuts off).
@@ -42,17 +69,22 @@ impl PowTable {
         if x <= 0.0 {
             return 0.0;
         }
-        if self.table.is_empty() {
-            return x.min(1.0).powf(self.n);
+        let x = x.min(1.0);
+        match &self.form {
+            Form::Powf => x.powf(self.n),
+            Form::Table(table) => {
+                let t = x * SIZE as f32;
+                let k = t as usize;
+                let frac = t - k as f32;
+                let (a, b) = (table[k], table[k + 1]);
+                a + (b - a) * frac
+            }
+            Form::Squares { n, cut } if x < *cut => 0.0,
+            Form::Squares { n, .. } => power_by_squaring(x, *n),
         }
-        let t = x.min(1.0) * SIZE as f32;
-        let k = t as usize;
-        let frac = t - k as f32;
-        let (a, b) = (self.table[k], self.table[k + 1]);
-        a + (b - a) * frac
     }
 
-    /// `x^n` by table ([`PowTable::eval`]) in all lanes, lane for lane the same arithmetic.
+    /// `x^n` ([`PowTable::eval`]) in all lanes, lane for lane the same arithmetic.
     #[inline(always)]
     pub fn eval_wide(&self, x: F32s) -> F32s {
         let zero = F32s::splat(0.0);
@@ -62,12 +94,37 @@ impl PowTable {
             return zero;
         }
         let x = x.min(F32s::splat(1.0)); // NaN lanes become 1 here
-        if self.table.is_empty() {
-            return positive.select(F32s::from_array(x.to_array().map(|x| x.powf(self.n))), zero);
-        }
-        let t = x.max(zero) * F32s::splat(SIZE as f32);
-        positive.select(F32s::lerp_table(&self.table, t), zero)
+        let power = match &self.form {
+            Form::Powf => F32s::from_array(x.to_array().map(|x| x.powf(self.n))),
+            Form::Table(table) => F32s::lerp_table(table, x.max(zero) * F32s::splat(SIZE as f32)),
+            Form::Squares { n, cut } => {
+                x.lt(F32s::splat(*cut)).select(zero, power_by_squaring(x, *n))
+            }
+        };
+        positive.select(power, zero)
     }
+}
+
+/// `x^n` by repeated squaring (`n ≥ 1`): `x^(2^j)` for each bit `j` of `n`, the set ones
+/// multiplied together from the lowest up — the same products in the same order in every
+/// number type.
+#[inline(always)]
+fn power_by_squaring<T: Real>(x: T, n: u32) -> T {
+    let (mut square, mut rest) = (x, n);
+    while rest & 1 == 0 {
+        square = square * square;
+        rest >>= 1;
+    }
+    let mut power = square;
+    rest >>= 1;
+    while rest != 0 {
+        square = square * square;
+        if rest & 1 == 1 {
+            power = power * square;
+        }
+        rest >>= 1;
+    }
+    power
 }
 
 /// A number type a [`PowTable`] is read in: one value ([`PowTable::eval`]) or lanes

@@ -1,9 +1,10 @@
 //! The model with its powers read from tables: [`TabledSurface`], what every shading
 //! method evaluates per pixel. The equation is [`Surface::sum`]'s, the same code as the
 //! exact reference ([`Surface::eval`]); only `(N·H)^n_s` and each spot's `cos^p γ` are
-//! read from a [`PowTable`] built once per frame for the material (and each spot) instead
-//! of computed by `powf`. The difference from the reference is bounded by the tables'
-//! interpolation error ([`PowTable`]) and tested.
+//! raised by a [`PowTable`] prepared once per frame for the material (and each spot) —
+//! by repeated squaring for a whole exponent, else from a table — instead of by `powf`.
+//! The difference from the reference is bounded by those forms' errors ([`PowTable`])
+//! and tested.
 
 use super::model::Powers;
 use super::pow_table::{PowTable, TableRead};

@@ -3,7 +3,7 @@
 
 use glam::Vec3;
 use illum::lighting::attenuation::Attenuation;
-use illum::lighting::pow_table::{PowTable, SIZE};
+use illum::lighting::pow_table::{PowTable, MAX_SQUARED, SIZE};
 use illum::lighting::spot::{Flaps, LightFrame, Range, WarnSpot};
 use illum::lighting::{Illumination, Light, Material, Rgb, SpecularForm, TabledSurface};
 use proptest::prelude::*;
@@ -70,4 +70,37 @@ proptest! {
         let t = PowTable::new(n);
         prop_assert!((t.eval(x) - x.powf(n)).abs() <= bound(n) + 1e-6);
     }
+
+    /// A whole exponent is raised by repeated squaring: within `n·2⁻²⁴` of `x^n` relative
+    /// (one rounding a product, at most `n − 1` of them in effect), or 0 where `x^n` is
+    /// below the normal range.
+    #[test]
+    fn whole_powers_within_their_bound(
+        x in prop_oneof![0.0f32..0.01, 0.0f32..1.0, 0.99f32..1.0],
+        n in prop_oneof![1u32..=64, 1u32..=2000, Just(MAX_SQUARED)],
+    ) {
+        let want = (x as f64).powi(n as i32);
+        let got = PowTable::new(n as f32).eval(x) as f64;
+        let tol = want * n as f64 * f64::from(f32::EPSILON) / 2.0 + f64::from(f32::MIN_POSITIVE);
+        prop_assert!((got - want).abs() <= tol, "{}^{}: {} vs {}", x, n, got, want);
+    }
+}
+
+/// Repeated squaring is exact where the products are (powers of two, down to `2⁻¹²⁶`),
+/// gives 0 below the cut `2^(−126/n)` and the normal value just above it.
+#[test]
+fn whole_powers_exact_on_powers_of_two_and_cut_below_the_normal_range() {
+    for n in [1u32, 2, 3, 8, 32, 100, 126] {
+        let t = PowTable::new(n as f32);
+        assert_eq!(t.eval(0.5), 0.5f32.powi(n as i32), "0.5^{n}");
+        assert_eq!(t.eval(1.0), 1.0);
+        assert_eq!(t.eval(2.0), 1.0, "x clamped to 1");
+        assert_eq!(t.eval(-0.5), 0.0);
+    }
+    assert_eq!(PowTable::new(127.0).eval(0.5), 0.0, "2^-127 is subnormal");
+    let t = PowTable::new(32.0);
+    let cut = (-126.0f64 / 32.0).exp2() as f32;
+    assert_eq!(t.eval(cut * 0.999), 0.0);
+    let above = t.eval(cut * 1.001);
+    assert!(above >= f32::MIN_POSITIVE && above < 1.1 * f32::MIN_POSITIVE, "{above}");
 }

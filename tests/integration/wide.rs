@@ -158,7 +158,7 @@ proptest! {
     #[test]
     fn pow_table_wide_matches_scalar(
         x in prop::array::uniform8(prop_oneof![-0.5f32..1.5, 0.0f32..0.01, Just(f32::NAN)]),
-        n in prop_oneof![0.0f32..2.0, 2.0f32..500.0],
+        n in prop_oneof![0.0f32..2.0, 2.0f32..500.0, (1u32..300).prop_map(|n| n as f32)],
     ) {
         let t = PowTable::new(n);
         let got = t.eval_wide(F32s::from_array(std::array::from_fn(|k| x[k]))).to_array();
