@@ -102,5 +102,5 @@ fn whole_powers_exact_on_powers_of_two_and_cut_below_the_normal_range() {
     let cut = (-126.0f64 / 32.0).exp2() as f32;
     assert_eq!(t.eval(cut * 0.999), 0.0);
     let above = t.eval(cut * 1.001);
-    assert!(above >= f32::MIN_POSITIVE && above < 1.1 * f32::MIN_POSITIVE, "{above}");
+    assert!((f32::MIN_POSITIVE..1.1 * f32::MIN_POSITIVE).contains(&above), "{above}");
 }
