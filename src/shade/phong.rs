@@ -106,7 +106,7 @@ impl<S: Shadowing> TriangleShader for Phong<'_, S> {
     /// [`Phong::shade`] for [`crate::simd::LANES`] pixels, one per lane: the interpolants
     /// of pixel `k` are the cursor's plus `k` steps (a multiply instead of `k` additions,
     /// so they may differ from the scalar path's by a few ulps), then the same model.
-    #[inline]
+    #[inline(always)]
     fn shade_wide(&self, s: &Self::Setup, c: &Cursor, mask: Mask) -> Vec3s {
         let k = F32s::lane_index();
         let inv_w = F32s::splat(c.inv_w) + k * F32s::splat(s.inv_w.a);
