@@ -19,6 +19,7 @@ pub mod attr;
 pub mod clip;
 pub mod edge;
 pub mod framebuffer;
+mod gather;
 pub mod phases;
 pub mod pipeline;
 pub mod scratch;
@@ -99,6 +100,25 @@ pub trait TriangleShader: Sync {
     #[inline]
     fn shade_wide(&self, setup: &Self::Setup, cursor: &Self::Cursor, mask: Mask) -> Vec3s {
         shade_lanes(self, setup, cursor, mask)
+    }
+
+    /// Whether the rasterizer should gather the covered pixels of narrow spans (narrower
+    /// than a group of [`LANES`]: a fine mesh's triangles a pixel or two across), from any
+    /// of a tile's triangles, and shade them [`LANES`] at a time
+    /// ([`TriangleShader::shade_gathered`]) instead of one by one. Only for opaque draws on
+    /// the fast path.
+    const GATHER: bool = false;
+
+    /// The intensities of up to [`LANES`] pixels, lane `k` that of `pixels[k]`, given by
+    /// its triangle's setup and its cursor (the state at the pixel). By default,
+    /// [`TriangleShader::shade`] pixel by pixel.
+    #[inline]
+    fn shade_gathered(&self, pixels: &[(&Self::Setup, Self::Cursor)]) -> Vec3s {
+        let mut out = [Rgb::ZERO; LANES];
+        for (o, (setup, cursor)) in out.iter_mut().zip(pixels) {
+            *o = self.shade(setup, cursor);
+        }
+        Vec3s::from_lanes(out)
     }
 
     /// Advances the state `pixels` to the right.

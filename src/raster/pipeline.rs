@@ -4,6 +4,7 @@
 use super::clip::{clip_triangle, outcode, ClipVertex};
 use super::edge::{snap, Edges, HALF, ONE};
 use super::framebuffer::Fragment;
+use super::gather::Gathered;
 use super::phases::{self, Phase};
 use super::span::Steps;
 use super::{Frame, Gradients, Plane, ScreenTriangle, ScreenVertex, Tile, TriangleShader, TILE};
@@ -146,6 +147,7 @@ fn draw_into<S: TriangleShader>(
         false if S::WIDE => Path::Wide,
         false => Path::Covered,
     };
+    let gather = S::GATHER && path == Path::Wide && matches!(sink, Sink::Opaque);
     let tiles_x = frame.tiles_x as usize;
     let (first_row, end_row) = (chunks.iter().filter(|c| c.rows.0 < c.rows.1))
         .fold((usize::MAX, 0), |(lo, hi), c| (lo.min(c.rows.0), hi.max(c.rows.1)));
@@ -153,11 +155,14 @@ fn draw_into<S: TriangleShader>(
         let band = &mut frame.tiles[first_row * tiles_x..end_row * tiles_x];
         for_each_in_parallel(band, &|i, tile| {
             let (t, row) = (first_row * tiles_x + i, first_row + i / tiles_x);
+            let mut gathered = Gathered::new(gather);
             for chunk in &chunks {
                 for &k in chunk.in_tile(t, row, tiles_x) {
-                    raster_triangle(tile, &chunk.tris[k as usize], shader, (sink, path));
+                    let tri = &chunk.tris[k as usize];
+                    raster_triangle(tile, tri, shader, (sink, path), &mut gathered);
                 }
             }
+            gathered.shade(tile, shader);
         });
     }
     phases::record(Phase::Raster, start);
@@ -343,11 +348,12 @@ fn bin<S>(chunk: &mut Chunk<S>, vp: Viewport) {
 
 /// Walks the part of a triangle inside one tile: per row the edge functions, depth and
 /// shader state are set up once, then advanced by additions pixel by pixel.
-fn raster_triangle<S: TriangleShader>(
+fn raster_triangle<'a, S: TriangleShader>(
     tile: &mut Tile,
-    t: &Prepared<S::Setup>,
+    t: &'a Prepared<S::Setup>,
     shader: &S,
     (sink, path): (Sink, Path),
+    gathered: &mut Gathered<'a, S>,
 ) {
     let c0 = t.bounds[0].max(tile.x0);
     let c1 = t.bounds[2].min(tile.x0 + tile.width - 1);
@@ -367,17 +373,19 @@ fn raster_triangle<S: TriangleShader>(
         _ => Path::Reference,
     };
     if path == Path::Reference {
-        return rows
-            .each(tile, t, shader, |tile, span, c| raster_span(tile, t, shader, sink, span, c));
+        return rows.each(tile, t, shader, |tile, span, c| {
+            raster_span(tile, (t, shader, sink), span, c, gathered)
+        });
     }
     let steps = Steps::new(&t.edges);
     if path == Path::Wide {
+        gathered.shade(tile, shader); // its pixels' colours before any written directly
         rows.each(tile, t, shader, |tile, span, c| {
             raster_span_wide(tile, t, shader, sink, span, &steps, c)
         })
     } else {
         rows.each(tile, t, shader, |tile, span, c| {
-            raster_span_covered(tile, t, shader, sink, span, &steps, c)
+            raster_span_covered(tile, (t, shader, sink), (span, &steps), c, gathered)
         })
     }
 }
@@ -445,48 +453,48 @@ struct Span {
 
 /// A span pixel by pixel, each tested against the edges: the reference.
 #[inline(always)]
-fn raster_span<S: TriangleShader>(
+fn raster_span<'a, S: TriangleShader>(
     tile: &mut Tile,
-    t: &Prepared<S::Setup>,
-    shader: &S,
-    sink: Sink,
+    drawing: Drawing<'a, '_, S>,
     span: Span,
     cursor: S::Cursor,
+    gathered: &mut Gathered<'a, S>,
 ) {
-    walk_pixels::<S, true>(tile, t, shader, sink, span, (0, span.len - 1), cursor);
+    walk_pixels::<S, true>(tile, drawing, span, (0, span.len - 1), cursor, gathered);
 }
+
+/// What a span is drawn with: the triangle, the shader and where its pixels go.
+type Drawing<'a, 's, S> = (&'a Prepared<<S as TriangleShader>::Setup>, &'s S, Sink);
 
 /// A span's covered pixels ([`Steps::covered`]) pixel by pixel: what [`raster_span`]
 /// does, the same depths formed the same way and the cursor stepped over the same pixels,
 /// without testing the pixels outside.
 #[inline(always)]
-fn raster_span_covered<S: TriangleShader>(
+fn raster_span_covered<'a, S: TriangleShader>(
     tile: &mut Tile,
-    t: &Prepared<S::Setup>,
-    shader: &S,
-    sink: Sink,
-    span: Span,
-    steps: &Steps,
+    drawing: Drawing<'a, '_, S>,
+    (span, steps): (Span, &Steps),
     mut cursor: S::Cursor,
+    gathered: &mut Gathered<'a, S>,
 ) {
     let Some(covered) = steps.covered(span.w, span.len) else { return };
-    shader.advance(&t.setup, &mut cursor, covered.0 as u32);
-    walk_pixels::<S, false>(tile, t, shader, sink, span, covered, cursor);
+    drawing.1.advance(&drawing.0.setup, &mut cursor, covered.0 as u32);
+    walk_pixels::<S, false>(tile, drawing, span, covered, cursor, gathered);
 }
 
 /// Pixels `first..=last` of a span, the cursor on pixel `first`: each depth-tested
 /// (`z₀ + k ∂z/∂x`, as the wide path forms it, so all paths agree exactly), shaded and
 /// stored if nearer. With `TEST_EDGES` (and `first = 0`) each is first tested against the
-/// edges; without, all are known to be inside.
+/// edges; without, all are known to be inside. A gathering draw gathers the pixels that
+/// pass instead of shading them one by one.
 #[inline(always)]
-fn walk_pixels<S: TriangleShader, const TEST_EDGES: bool>(
+fn walk_pixels<'a, S: TriangleShader, const TEST_EDGES: bool>(
     tile: &mut Tile,
-    t: &Prepared<S::Setup>,
-    shader: &S,
-    sink: Sink,
+    (t, shader, sink): Drawing<'a, '_, S>,
     span: Span,
     (first, last): (usize, usize),
     mut cursor: S::Cursor,
+    gathered: &mut Gathered<'a, S>,
 ) {
     let step = t.edges.a.map(|a| a * ONE);
     let (mut w, mut k) = (span.w, first as f32);
@@ -495,8 +503,12 @@ fn walk_pixels<S: TriangleShader, const TEST_EDGES: bool>(
         // Inside all three edges (no sign bit set) and nearer than what is there.
         let inside = !TEST_EDGES || (w[0] | w[1] | w[2]) >= 0;
         if inside && z < tile.depth[i] {
-            let colour = shader.shade(&t.setup, &cursor);
-            write(tile, sink, i, z, colour);
+            if S::GATHER && gathered.on {
+                gathered.push(tile, shader, (i, z), (&t.setup, cursor));
+            } else {
+                let colour = shader.shade(&t.setup, &cursor);
+                write(tile, sink, i, z, colour);
+            }
         }
         if TEST_EDGES {
             w = [w[0] + step[0], w[1] + step[1], w[2] + step[2]];

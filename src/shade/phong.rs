@@ -9,7 +9,7 @@ use super::shadowing::{Shadowing, Unshadowed};
 use super::ObjectView;
 use crate::lighting::Rgb;
 use crate::raster::{Gradients, Plane, ScreenTriangle, TriangleShader};
-use crate::simd::{F32s, Mask, Vec3s};
+use crate::simd::{F32s, Mask, Vec3s, LANES};
 use glam::Vec3;
 
 /// Phong shading of one object; `S` says whether shadows are tested.
@@ -119,6 +119,23 @@ impl<S: Shadowing> TriangleShader for Phong<'_, S> {
         self.view.intensity_wide_with(p, n, mask, |i, p, lit| {
             self.shadow.visibility_wide(&s.face, i, p, lit)
         })
+    }
+
+    /// Unshadowed, the pixels of narrow spans are gathered: their cursors hold all a pixel
+    /// needs. (A shadowed pixel's test needs its own triangle's face in every lane.)
+    const GATHER: bool = !S::ENABLED;
+
+    /// [`Phong::shade`] for up to [`crate::simd::LANES`] pixels of any triangles, one per
+    /// lane, by the same model as [`Phong::shade_wide`].
+    #[inline(always)]
+    fn shade_gathered(&self, pixels: &[(&Self::Setup, Cursor)]) -> Vec3s {
+        let lane = |k: usize| pixels.get(k).unwrap_or(&pixels[0]).1; // unused lanes: pixel 0
+        let cursors: [Cursor; LANES] = std::array::from_fn(lane);
+        let w = F32s::splat(1.0) / F32s::from_array(cursors.map(|c| c.inv_w));
+        let n = Vec3s::from_lanes(cursors.map(|c| c.normal)).normalize_or_zero();
+        let p = Vec3s::from_lanes(cursors.map(|c| c.position)).scale(w);
+        let mask = Mask::from_bits((1 << pixels.len()) - 1);
+        self.view.intensity_wide(p, n, mask)
     }
 
     #[inline]

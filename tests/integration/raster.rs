@@ -234,10 +234,12 @@ fn buffers_come_back_by_type_with_their_capacity() {
 /// Paints pixel `(x, y)` of triangle `id` with `(x + step count, y, id)`: the colour tells
 /// which triangle drew a pixel and whether the cursor reached it by the right number of
 /// steps. `WIDE` hands it to the rasterizer's group path (with the default, pixel-by-pixel
-/// `shade_wide` and `advance`, so every path should give exactly the same frame).
-struct Ramp<const WIDE: bool>;
+/// `shade_wide` and `advance`, so every path should give exactly the same frame); `GATHER`
+/// has the pixels of narrow spans gathered across triangles and shaded by groups (the
+/// default `shade_gathered`), whose colours must land in the same order as if written at once.
+struct Ramp<const WIDE: bool, const GATHER: bool = false>;
 
-impl<const WIDE: bool> TriangleShader for Ramp<WIDE> {
+impl<const WIDE: bool, const GATHER: bool> TriangleShader for Ramp<WIDE, GATHER> {
     type Setup = f32;
     type Cursor = (f32, f32);
     fn setup(&self, tri: &ScreenTriangle, _: &Gradients) -> Option<f32> {
@@ -253,6 +255,7 @@ impl<const WIDE: bool> TriangleShader for Ramp<WIDE> {
         Rgb::new(c.0, c.1, *id)
     }
     const WIDE: bool = WIDE;
+    const GATHER: bool = GATHER;
 }
 
 /// Triangles with corners anywhere in (and somewhat beyond) the view, sized from a
@@ -299,18 +302,19 @@ proptest! {
         w in 40u32..200, h in 30u32..150,
     ) {
         let soup = soup(&corners, &sizes);
-        for wide in [false, true] {
-            let (fast, reference) = if wide {
-                (drawn(&Ramp::<true>, (w, h), &soup, false), drawn(&Ramp::<true>, (w, h), &soup, true))
-            } else {
-                (drawn(&Ramp::<false>, (w, h), &soup, false), drawn(&Ramp::<false>, (w, h), &soup, true))
+        let both = |f: &dyn Fn(bool) -> Frame| (f(false), f(true));
+        for path in ["covered", "wide", "wide, gathered"] {
+            let (fast, reference) = match path {
+                "covered" => both(&|r| drawn(&Ramp::<false>, (w, h), &soup, r)),
+                "wide" => both(&|r| drawn(&Ramp::<true>, (w, h), &soup, r)),
+                _ => both(&|r| drawn(&Ramp::<true, true>, (w, h), &soup, r)),
             };
             let bits = |f: &Frame| f.depths().iter().map(|d| d.to_bits()).collect::<Vec<_>>();
-            prop_assert!(bits(&fast) == bits(&reference), "wide {}: depths differ", wide);
+            prop_assert!(bits(&fast) == bits(&reference), "{}: depths differ", path);
             let covered = reference.depths().iter().filter(|d| d.is_finite()).count();
             prop_assert!(covered > 0, "the soup covers nothing");
             let same = fast.pixels().iter().zip(reference.pixels()).all(|(a, b)| *a == b);
-            prop_assert!(same, "wide {}: colours differ", wide);
+            prop_assert!(same, "{}: colours differ", path);
         }
     }
 }

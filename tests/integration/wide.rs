@@ -211,6 +211,14 @@ fn wide_phong_matches_scalar_on_the_benchmark_sphere() {
     }
 }
 
+/// A sphere of 32,768 triangles at 480×270, about two pixels each: nearly every span is
+/// narrow, so unshadowed Phong gathers their pixels across triangles, eight at a time.
+#[test]
+fn gathered_phong_matches_scalar_on_a_fine_sphere() {
+    let scene = sphere_scene(128, 128, 480, 270);
+    assert_wide_matches_scalar(&scene, Shading::Phong, "fine sphere");
+}
+
 /// With `specular_fresnel` (glass floor and sphere, a gold sphere; the highlight at
 /// grazing incidence, weights up to ~10).
 #[test]
