@@ -48,7 +48,7 @@ use super::shadowing::{Shadowing, Unshadowed};
 use super::ObjectView;
 use crate::lighting::{specular, Light, Rgb, Source};
 use crate::raster::{shade_lanes, Gradients, ScreenTriangle, TriangleShader};
-use crate::simd::{F32s, Mask, Vec3s};
+use crate::simd::{F32s, Mask, Vec3s, LANES};
 use glam::{Vec2, Vec3};
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -319,6 +319,17 @@ fn clamp_is_uniform(light: &Light, corners: &[Vec3; 3], p_c: Vec3) -> bool {
         && corners.iter().all(|&q| clamped(q) == at_centre)
 }
 
+/// A gathered pixel's exact-Phong planes and cursor, if its triangle fell back to exact
+/// Phong.
+fn exact_input<'s, const L: usize, P, F, C>(
+    (setup, cursor): &(&'s Setup<L, P, F>, Cursor<L, C>),
+) -> Option<(&'s phong::Setup<F>, phong::Cursor)> {
+    match (setup, cursor) {
+        (Setup::Exact(planes), Cursor::Exact(e)) => Some((planes, *e)),
+        _ => None,
+    }
+}
+
 /// The triangle's area in pixels.
 fn screen_area(tri: &ScreenTriangle) -> f32 {
     let [a, b, c] = tri.v.map(|v| Vec2::new(v.x, v.y));
@@ -427,6 +438,31 @@ impl<const L: usize, S: Shadowing> TriangleShader for FastPhong<'_, L, S> {
             }
             _ => shade_lanes(self, s, c, mask),
         }
+    }
+
+    /// As Phong's: unshadowed, narrow spans' pixels are gathered.
+    const GATHER: bool = !S::ENABLED;
+
+    /// The exact-Phong fallback's pixels through Phong's own gathered path (so that they
+    /// match plain Phong's), the Taylor triangles' pixels one by one.
+    #[inline]
+    fn shade_gathered(&self, pixels: &[(&Self::Setup, Self::Cursor)]) -> Vec3s {
+        let exact_of = exact_input;
+        let mut out = [Rgb::ZERO; LANES];
+        let Some(first) = pixels.iter().find_map(exact_of) else {
+            pixels.iter().zip(&mut out).for_each(|((s, c), o)| *o = self.shade(s, c));
+            return Vec3s::from_lanes(out);
+        };
+        let (mut inputs, mut lanes, mut m) = ([first; LANES], [0; LANES], 0);
+        for (k, pixel) in pixels.iter().enumerate() {
+            match exact_of(pixel) {
+                Some(input) => ((inputs[m], lanes[m]), m) = ((input, k), m + 1),
+                None => out[k] = self.shade(pixel.0, &pixel.1),
+            }
+        }
+        let colours = self.exact.shade_gathered(&inputs[..m]).to_lanes();
+        (0..m).for_each(|j| out[lanes[j]] = colours[j]);
+        Vec3s::from_lanes(out)
     }
 
     #[inline]
