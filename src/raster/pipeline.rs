@@ -439,7 +439,7 @@ enum Path {
 const COVERED_MIN: usize = 8;
 
 /// The narrowest span (within a tile) a wide shader is handed by groups of [`LANES`].
-const WIDE_MIN: usize = LANES / 2;
+const WIDE_MIN: usize = 4;
 
 /// One row of a triangle within a tile: the edge functions and depth at its first pixel,
 /// and where it lies in the tile.
@@ -550,8 +550,8 @@ fn raster_span_wide<S: TriangleShader>(
     }
 }
 
-/// Stores the lanes of `pass` (bit `k`: pixel `i + k`) that passed the depth test: a
-/// whole group of an opaque surface as two slice copies, else lane by lane.
+/// Stores the lanes of `pass` (bit `k`: pixel `i + k`) that passed the depth test: a run
+/// from the first lane of an opaque surface as two slice copies, else lane by lane.
 #[inline(always)]
 fn write_group(
     tile: &mut Tile,
@@ -561,9 +561,12 @@ fn write_group(
     z: [f32; LANES],
     colours: [crate::lighting::Rgb; LANES],
 ) {
-    if pass == (1 << LANES) - 1 && matches!(sink, Sink::Opaque) {
-        tile.depth[i..i + LANES].copy_from_slice(&z);
-        tile.color[i..i + LANES].copy_from_slice(&colours);
+    // The lanes that passed are most often a run from the first: the whole group, or a
+    // span's last pixels.
+    let run = pass.trailing_ones() as usize;
+    if pass >> run == 0 && matches!(sink, Sink::Opaque) {
+        tile.depth[i..i + run].copy_from_slice(&z[..run]);
+        tile.color[i..i + run].copy_from_slice(&colours[..run]);
         return;
     }
     for k in (0..LANES).filter(|k| pass & (1 << k) != 0) {
@@ -574,14 +577,7 @@ fn write_group(
 /// Up to [`LANES`] depths, padded with `−∞` (which no depth is nearer than).
 #[inline(always)]
 fn load_depths(depth: &[f32]) -> F32s {
-    match <[f32; LANES]>::try_from(depth) {
-        Ok(full) => F32s::from_array(full),
-        Err(_) => {
-            let mut d = [f32::NEG_INFINITY; LANES];
-            d[..depth.len()].copy_from_slice(depth);
-            F32s::from_array(d)
-        }
-    }
+    F32s::load_or(depth, f32::NEG_INFINITY)
 }
 
 /// Stores a shaded pixel that passed the depth test.

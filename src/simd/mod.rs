@@ -1,6 +1,7 @@
 //! Several-lane `f32` arithmetic for the per-pixel loops, the one place that touches the
-//! instruction set: 8 lanes of AVX2 where the build targets it, else 4 of SSE2 on x86_64
-//! (part of its baseline, so always present), plain arrays of 4 elsewhere. `+ − × ÷ √` are
+//! instruction set: 16 lanes of AVX-512 where the build targets it, else 8 of AVX2, else 4
+//! of SSE2 on x86_64 (part of its baseline, so always present), plain arrays of 4
+//! elsewhere. `+ − × ÷ √` are
 //! the IEEE operations of each lane, rounding exactly as the scalar ones do; the one
 //! approximation is [`F32s::rsqrt`] (relative error about 2⁻²²), used for normalising. A
 //! wide path built from these differs from the scalar path by that and by any reordering of
@@ -13,16 +14,21 @@
 //!
 //! | backend    | file          | lanes | built when                                              |
 //! |------------|---------------|-------|---------------------------------------------------------|
-//! | AVX2       | `avx2.rs`     | 8     | x86_64 with `target_feature = "avx2"`, neither feature   |
+//! | AVX-512    | `avx512.rs`   | 16    | x86_64 with `target_feature = "avx512f"`, no feature     |
+//! | AVX2       | `avx2.rs`     | 8     | x86_64 with `avx2` but not `avx512f`, or with `simd-avx2` |
 //! | SSE2       | `sse2.rs`     | 4     | x86_64 otherwise, or with the feature `simd-sse2`       |
 //! | portable   | `portable.rs` | 4     | other architectures, or with the feature `simd-portable` |
 //!
-//! (`x86.rs` writes the two x86 backends from one macro.) `.cargo/config.toml` builds with
-//! `-C target-cpu=native`, so a CPU with AVX2 gets the AVX2 backend by default. The cargo
+//! (`x86.rs` writes the AVX2 and SSE2 backends from one macro; AVX-512's conditions are
+//! bit masks rather than vectors, so it is its own file.) `.cargo/config.toml` builds with
+//! `-C target-cpu=native`, so a CPU with AVX-512 gets the 16-lane backend by default, one
+//! with AVX2 the 8-lane one. The cargo
 //! features exist mainly for testing, as tiny-skia's `simd` feature does: they compile a
 //! backend this CPU's build would not, with the same compiler flags, so the dependencies
 //! already built are reused (changing `RUSTFLAGS` instead rebuilds all of them).
 //!
+//! - `simd-avx2`: the 8-lane AVX2 backend even where the build has AVX-512 — what a build
+//!   for a CPU without it gets. Without AVX2 it has no effect.
 //! - `simd-sse2`: the 4-lane SSE2 backend even where the build has AVX2 — what a build for
 //!   any x86_64 (`-C target-cpu=x86-64`) gets. Off x86_64 it has no effect (there is no
 //!   SSE2 there): the portable backend is built as without it.
@@ -52,20 +58,40 @@
 use glam::Vec3;
 use std::ops::{Add, AddAssign, Neg, Sub};
 
-// The backend selection. The three conditions are mutually exclusive and cover every
-// target; `simd-portable` takes precedence over `simd-sse2`, which takes it over AVX2.
-#[cfg(all(target_arch = "x86_64", not(feature = "simd-portable")))]
+// The backend selection. The four conditions are mutually exclusive and cover every
+// target; `simd-portable` takes precedence over `simd-sse2`, which takes it over
+// `simd-avx2`, which takes it over AVX-512.
+#[cfg(all(
+    target_arch = "x86_64",
+    target_feature = "avx512f",
+    not(any(feature = "simd-avx2", feature = "simd-sse2", feature = "simd-portable"))
+))]
+mod avx512;
+#[cfg(all(
+    target_arch = "x86_64",
+    target_feature = "avx512f",
+    not(any(feature = "simd-avx2", feature = "simd-sse2", feature = "simd-portable"))
+))]
+use avx512 as backend;
+
+#[cfg(all(
+    target_arch = "x86_64",
+    not(feature = "simd-portable"),
+    any(feature = "simd-sse2", not(target_feature = "avx512f"), feature = "simd-avx2")
+))]
 mod x86;
 
 #[cfg(all(
     target_arch = "x86_64",
     target_feature = "avx2",
+    any(not(target_feature = "avx512f"), feature = "simd-avx2"),
     not(any(feature = "simd-sse2", feature = "simd-portable"))
 ))]
 mod avx2;
 #[cfg(all(
     target_arch = "x86_64",
     target_feature = "avx2",
+    any(not(target_feature = "avx512f"), feature = "simd-avx2"),
     not(any(feature = "simd-sse2", feature = "simd-portable"))
 ))]
 use avx2 as backend;
@@ -90,11 +116,12 @@ use portable as backend;
 
 use backend::{Lanes, MaskLanes};
 
-/// Lanes per vector: 8 for the AVX2 backend (the default where the build targets AVX2, as
-/// `-C target-cpu=native` on a CPU that has it does), 4 for SSE2 and portable.
+/// Lanes per vector: 16 for the AVX-512 backend, 8 for AVX2 (the default where the build
+/// targets one of them, as `-C target-cpu=native` on a CPU that has it does), 4 for SSE2
+/// and portable.
 pub const LANES: usize = backend::LANES;
 
-/// The backend built: `"AVX2"`, `"SSE2"` or `"portable"` (see the module doc).
+/// The backend built: `"AVX-512"`, `"AVX2"`, `"SSE2"` or `"portable"` (see the module doc).
 pub const BACKEND: &str = backend::NAME;
 
 /// The bits of a full mask, `2^LANES − 1`.
@@ -168,6 +195,26 @@ impl F32s {
     pub fn trunc(self) -> F32s {
         self.trunc_and_index().0
     }
+
+    /// The first `values.len()` lanes from `values` (at most [`LANES`] of them), the
+    /// others `fill`.
+    #[inline(always)]
+    pub fn load_or(values: &[f32], fill: f32) -> F32s {
+        match <[f32; LANES]>::try_from(values) {
+            Ok(full) => F32s::from_array(full),
+            Err(_) => F32s::load_partial(&values[..values.len().min(LANES)], fill),
+        }
+    }
+}
+
+/// `values` (fewer than [`LANES`]) padded with `fill`: the partial load of the backends
+/// without masked loads.
+#[cfg_attr(all(target_arch = "x86_64", target_feature = "avx512f"), allow(dead_code))]
+#[inline(always)]
+fn padded(values: &[f32], fill: f32) -> [f32; LANES] {
+    let mut lanes = [fill; LANES];
+    lanes[..values.len()].copy_from_slice(values);
+    lanes
 }
 
 /// A row-major grid of `f32` (a depth map) checked once for [`Grid::read`]: whole rows,

@@ -30,6 +30,11 @@ impl F32s {
     pub fn from_array(a: [f32; LANES]) -> Self {
         F32s(a)
     }
+    /// `values` (fewer than LANES) in the first lanes, `fill` in the others.
+    #[inline(always)]
+    pub(super) fn load_partial(values: &[f32], fill: f32) -> Self {
+        F32s(super::padded(values, fill))
+    }
     /// The lanes as an array.
     #[inline(always)]
     pub fn to_array(self) -> [f32; LANES] {

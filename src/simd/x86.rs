@@ -29,6 +29,11 @@ macro_rules! x86_backend {
                 // vector, LANES f32, from `a`, which holds exactly LANES f32.
                 F32s(unsafe { $loadu(a.as_ptr()) })
             }
+            /// `values` (fewer than LANES) in the first lanes, `fill` in the others.
+            #[inline(always)]
+            pub(super) fn load_partial(values: &[f32], fill: f32) -> Self {
+                F32s::from_array(super::padded(values, fill))
+            }
             /// The lanes as an array.
             #[inline(always)]
             pub fn to_array(self) -> [f32; LANES] {

@@ -229,8 +229,10 @@ fn the_windowed_filter_gives_what_the_clamped_one_gives() {
         .collect();
     let map = Grid::square(&depth, size as usize).unwrap();
     let (mut windows, mut fractional) = (0, 0);
+    // With more lanes fewer groups have every kernel on the map: more groups are drawn.
+    let groups = 3000 * LANES.max(8) / 8;
     for reach in 0..=3 {
-        for _ in 0..3000 {
+        for _ in 0..groups {
             let (u, v) = (rng.lanes(size as f32, 0.0), rng.lanes(size as f32, 0.0));
             let grad = (rng.lanes(0.2, -0.1), rng.lanes(0.2, -0.1));
             let taps = Taps {

@@ -1,11 +1,11 @@
 //! The SIMD lanes (`illum::simd`) against the scalar `f32` operations and glam, through
 //! the public API: whichever backend the build selects (`cargo test` for this CPU,
-//! `--features simd-sse2` or `--features simd-portable` for the others).
+//! `--features simd-avx2`, `simd-sse2` or `simd-portable` for the others).
 
 use glam::Vec3;
 use illum::simd::{F32s, Mask, Vec3s, ALL_LANES, BACKEND, LANES};
 
-/// The lanes `v[k % v.len()]`, so that one list of cases fills 4 or 8 lanes.
+/// The lanes `v[k % v.len()]`, so that one list of cases fills 4, 8 or 16 lanes.
 fn lanes(v: &[f32]) -> F32s {
     F32s::from_array(std::array::from_fn(|k| v[k % v.len()]))
 }
@@ -16,11 +16,16 @@ fn the_features_select_the_backend() {
         "portable"
     } else if cfg!(feature = "simd-sse2") || !cfg!(target_feature = "avx2") {
         "SSE2"
-    } else {
+    } else if cfg!(feature = "simd-avx2") || !cfg!(target_feature = "avx512f") {
         "AVX2"
+    } else {
+        "AVX-512"
     };
     assert_eq!(BACKEND, want);
-    assert_eq!(LANES, if BACKEND == "AVX2" { 8 } else { 4 });
+    assert_eq!(
+        LANES,
+        [("AVX-512", 16), ("AVX2", 8)].iter().find(|b| b.0 == BACKEND).map_or(4, |b| b.1)
+    );
     assert_eq!(ALL_LANES, (1 << LANES) - 1);
 }
 
@@ -53,12 +58,12 @@ fn lanes_are_the_scalar_operations() {
 
 #[test]
 fn masks_combine_and_select() {
-    let m = Mask::from_bits(0b0101_0101 & ALL_LANES);
-    let n = Mask::from_bits(0b0011_0011 & ALL_LANES);
-    assert_eq!(m.bits(), 0b0101_0101 & ALL_LANES);
-    assert_eq!((m & n).bits(), 0b0001_0001 & ALL_LANES);
-    assert_eq!((m | n).bits(), 0b0111_0111 & ALL_LANES);
-    assert_eq!((!m).bits(), 0b1010_1010 & ALL_LANES);
+    let m = Mask::from_bits(0x5555_5555 & ALL_LANES);
+    let n = Mask::from_bits(0x3333_3333 & ALL_LANES);
+    assert_eq!(m.bits(), 0x5555_5555 & ALL_LANES);
+    assert_eq!((m & n).bits(), 0x1111_1111 & ALL_LANES);
+    assert_eq!((m | n).bits(), 0x7777_7777 & ALL_LANES);
+    assert_eq!((!m).bits(), 0xAAAA_AAAA & ALL_LANES);
     assert_eq!(Mask::all_set().bits(), ALL_LANES);
     assert!(!(m & !m).any());
     let s = m.select(F32s::splat(1.0), F32s::splat(-1.0)).to_array();

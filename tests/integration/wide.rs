@@ -97,7 +97,7 @@ fn fresnel_slack(illum: &Illumination, m: &Material, p: Vec3) -> f32 {
     lit.map(|(light, i)| 150.0 * 2e-6 * k_s * light.intensity.max_element() * i.factor).sum()
 }
 
-fn lanes(v: [f32; 24]) -> [Vec3; LANES] {
+fn lanes(v: Vec<f32>) -> [Vec3; LANES] {
     std::array::from_fn(|k| Vec3::new(v[3 * k], v[3 * k + 1], v[3 * k + 2]))
 }
 
@@ -106,8 +106,8 @@ proptest! {
 
     #[test]
     fn wide_evaluator_matches_the_scalar_one(
-        p in prop::array::uniform24(-1.5f32..1.5),
-        n in prop::array::uniform24(-1.0f32..1.0),
+        p in prop::collection::vec(-1.5f32..1.5, 3 * LANES),
+        n in prop::collection::vec(-1.0f32..1.0, 3 * LANES),
         n_s in prop_oneof![0.0f32..2.0, 2.0f32..300.0],
         exponent in prop_oneof![Just(0.0f32), 0.5f32..2.0, 2.0f32..40.0],
         (clamp, cone, flaps, phong_form, zero_normal) in any::<(bool, bool, bool, bool, bool)>(),
@@ -129,12 +129,12 @@ proptest! {
         }
         let eye = Vec3::new(0.0, 1.0, 4.0);
         let v = p.map(|p| (eye - p).normalize_or_zero());
-        let asked = Cell::new(0u32); // light-by-lane bits the wide path asked about
+        let asked = Cell::new(0u64); // light-by-lane bits the wide path asked about
         let got = fast.eval_with_wide(
             Vec3s::from_lanes(p), Vec3s::from_lanes(n), Vec3s::from_lanes(v),
             Mask::from_bits(wanted),
             |i, p, lit| {
-                asked.set(asked.get() | lit.bits() << (LANES * i));
+                asked.set(asked.get() | u64::from(lit.bits()) << (LANES * i));
                 let p = p.to_lanes();
                 F32s::from_array(std::array::from_fn(|k| visibility(i, p[k])))
             },
@@ -152,12 +152,12 @@ proptest! {
             let wide_asked = (0..3).filter(|i| asked.get() & (1 << (LANES * i + k)) != 0);
             prop_assert_eq!(wide_asked.fold(0, |b, i| b | 1 << i), scalar_asked.get(), "lane {}", k);
         }
-        prop_assert_eq!(asked.get() & !(0..3).fold(0, |b, i| b | wanted << (LANES * i)), 0);
+        prop_assert_eq!(asked.get() & !(0..3).fold(0, |b, i| b | u64::from(wanted) << (LANES * i)), 0);
     }
 
     #[test]
     fn pow_table_wide_matches_scalar(
-        x in prop::array::uniform8(prop_oneof![-0.5f32..1.5, 0.0f32..0.01, Just(f32::NAN)]),
+        x in prop::collection::vec(prop_oneof![-0.5f32..1.5, 0.0f32..0.01, Just(f32::NAN)], LANES),
         n in prop_oneof![0.0f32..2.0, 2.0f32..500.0, (1u32..300).prop_map(|n| n as f32)],
     ) {
         let t = PowTable::new(n);
