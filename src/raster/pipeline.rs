@@ -550,8 +550,8 @@ fn raster_span_wide<S: TriangleShader>(
     }
 }
 
-/// Stores the lanes of `pass` (bit `k`: pixel `i + k`) that passed the depth test: a run
-/// from the first lane of an opaque surface as two slice copies, else lane by lane.
+/// Stores the lanes of `pass` (bit `k`: pixel `i + k`) that passed the depth test: a
+/// whole group of an opaque surface as two slice copies, else lane by lane.
 #[inline(always)]
 fn write_group(
     tile: &mut Tile,
@@ -561,12 +561,9 @@ fn write_group(
     z: [f32; LANES],
     colours: [crate::lighting::Rgb; LANES],
 ) {
-    // The lanes that passed are most often a run from the first: the whole group, or a
-    // span's last pixels.
-    let run = pass.trailing_ones() as usize;
-    if pass >> run == 0 && matches!(sink, Sink::Opaque) {
-        tile.depth[i..i + run].copy_from_slice(&z[..run]);
-        tile.color[i..i + run].copy_from_slice(&colours[..run]);
+    if pass == (1 << LANES) - 1 && matches!(sink, Sink::Opaque) {
+        tile.depth[i..i + LANES].copy_from_slice(&z);
+        tile.color[i..i + LANES].copy_from_slice(&colours);
         return;
     }
     for k in (0..LANES).filter(|k| pass & (1 << k) != 0) {
