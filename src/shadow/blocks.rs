@@ -193,21 +193,12 @@ fn chunk_starts(len: usize) -> impl Iterator<Item = usize> {
     (0..full).step_by(LANES).chain(std::iter::once(full))
 }
 
-/// The `LANES` texels of `row` from `start` and their indices in the row (one vector load
-/// where they exist; a short row repeats its last texel, with its index).
+/// The `LANES` texels of `row` from `start` and their indices in the row (one vector load;
+/// a short row repeats its last texel, with its index).
 #[inline(always)]
 fn lanes_from(row: &[f32], start: usize) -> (F32s, F32s) {
-    match row.get(start..start + LANES) {
-        Some(chunk) => (
-            F32s::from_array(chunk.try_into().expect("LANES texels")),
-            F32s::splat(start as f32) + F32s::lane_index(),
-        ),
-        None => {
-            let i = |k: usize| (start + k).min(row.len() - 1);
-            (
-                F32s::from_array(std::array::from_fn(|k| row[i(k)])),
-                F32s::from_array(std::array::from_fn(|k| i(k) as f32)),
-            )
-        }
-    }
+    let part = &row[start..(start + LANES).min(row.len())];
+    let last = part.len() - 1;
+    let index = F32s::lane_index().min(F32s::splat(last as f32)) + F32s::splat(start as f32);
+    (F32s::load_or(part, part[last]), index)
 }
