@@ -440,8 +440,8 @@ impl<const L: usize, S: Shadowing> TriangleShader for FastPhong<'_, L, S> {
         }
     }
 
-    /// As Phong's: unshadowed, narrow spans' pixels are gathered.
-    const GATHER: bool = !S::ENABLED;
+    /// As Phong's, narrow spans' pixels are gathered.
+    const GATHER: bool = true;
 
     /// The exact-Phong fallback's pixels through Phong's own gathered path (so that they
     /// match plain Phong's), the Taylor triangles' pixels one by one.

@@ -121,21 +121,32 @@ impl<S: Shadowing> TriangleShader for Phong<'_, S> {
         })
     }
 
-    /// Unshadowed, the pixels of narrow spans are gathered: their cursors hold all a pixel
-    /// needs. (A shadowed pixel's test needs its own triangle's face in every lane.)
-    const GATHER: bool = !S::ENABLED;
+    /// The pixels of narrow spans are gathered: their cursors hold all a pixel needs.
+    const GATHER: bool = true;
 
     /// [`Phong::shade`] for up to [`crate::simd::LANES`] pixels of any triangles, one per
-    /// lane, by the same model as [`Phong::shade_wide`].
+    /// lane, by the same model as [`Phong::shade_wide`]; with shadows, each lane's light
+    /// is tested against its own triangle's face (by the scalar test: the lanes' faces
+    /// differ).
     #[inline(always)]
     fn shade_gathered(&self, pixels: &[(&Self::Setup, Cursor)]) -> Vec3s {
-        let lane = |k: usize| pixels.get(k).unwrap_or(&pixels[0]).1; // unused lanes: pixel 0
-        let cursors: [Cursor; LANES] = std::array::from_fn(lane);
-        let w = F32s::splat(1.0) / F32s::from_array(cursors.map(|c| c.inv_w));
-        let n = Vec3s::from_lanes(cursors.map(|c| c.normal)).normalize_or_zero();
-        let p = Vec3s::from_lanes(cursors.map(|c| c.position)).scale(w);
+        let lane = |k: usize| *pixels.get(k).unwrap_or(&pixels[0]); // unused lanes: pixel 0
+        let lanes: [(&Self::Setup, Cursor); LANES] = std::array::from_fn(lane);
+        let w = F32s::splat(1.0) / F32s::from_array(lanes.map(|(_, c)| c.inv_w));
+        let n = Vec3s::from_lanes(lanes.map(|(_, c)| c.normal)).normalize_or_zero();
+        let p = Vec3s::from_lanes(lanes.map(|(_, c)| c.position)).scale(w);
         let mask = Mask::from_bits((1 << pixels.len()) - 1);
-        self.view.intensity_wide(p, n, mask)
+        if !S::ENABLED {
+            return self.view.intensity_wide(p, n, mask);
+        }
+        self.view.intensity_wide_with(p, n, mask, |i, p, lit| {
+            let (p, lit) = (p.to_lanes(), lit.bits());
+            let visible = |k: usize| match lit & (1 << k) {
+                0 => 0.0,
+                _ => self.shadow.visibility(&lanes[k].0.face, i, p[k]),
+            };
+            F32s::from_array(std::array::from_fn(visible))
+        })
     }
 
     #[inline]
