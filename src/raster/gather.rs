@@ -1,6 +1,6 @@
 //! The covered pixels of narrow spans, gathered across a tile's triangles and shaded
 //! [`LANES`] at a time ([`TriangleShader::GATHER`]). A million-triangle mesh's triangles
-//! are a pixel or two across: one triangle's row would fill one lane of a group, but eight
+//! are a pixel or two across: one triangle's row would fill one lane of a group, but
 //! pixels of neighbouring triangles fill them all.
 //!
 //! Each gathered pixel's depth is written when it passes the depth test, its colour when
@@ -15,17 +15,14 @@ use crate::simd::LANES;
 /// Up to [`LANES`] gathered pixels of one tile: where each lies in the tile, and its
 /// triangle's setup and cursor.
 pub(super) struct Gathered<'a, S: TriangleShader> {
-    /// Whether this draw gathers (an opaque draw on the fast path, by a gathering shader).
-    pub on: bool,
     pixels: Vec<usize>,
     inputs: Vec<(&'a S::Setup, S::Cursor)>,
 }
 
 impl<'a, S: TriangleShader> Gathered<'a, S> {
-    /// An empty group; gathering only if `on`.
-    pub fn new(on: bool) -> Self {
-        let capacity = if on { LANES } else { 0 };
-        Gathered { on, pixels: Vec::with_capacity(capacity), inputs: Vec::with_capacity(capacity) }
+    /// An empty group.
+    pub fn new() -> Self {
+        Gathered { pixels: Vec::with_capacity(LANES), inputs: Vec::with_capacity(LANES) }
     }
 
     /// Gathers pixel `i` of `tile` at depth `z` (which it has passed), shading the group

@@ -155,14 +155,16 @@ fn draw_into<S: TriangleShader>(
         let band = &mut frame.tiles[first_row * tiles_x..end_row * tiles_x];
         for_each_in_parallel(band, &|i, tile| {
             let (t, row) = (first_row * tiles_x + i, first_row + i / tiles_x);
-            let mut gathered = Gathered::new(gather);
-            for chunk in &chunks {
-                for &k in chunk.in_tile(t, row, tiles_x) {
-                    let tri = &chunk.tris[k as usize];
-                    raster_triangle(tile, tri, shader, (sink, path), &mut gathered);
-                }
+            let tris = chunks
+                .iter()
+                .flat_map(|c| c.in_tile(t, row, tiles_x).iter().map(|&k| &c.tris[k as usize]));
+            if S::GATHER && gather {
+                let mut gathered = Gathered::new();
+                tris.for_each(|tri| raster_triangle(tile, tri, shader, path, &mut gathered));
+                gathered.shade(tile, shader);
+            } else {
+                tris.for_each(|tri| raster_triangle(tile, tri, shader, path, &mut Direct(sink)));
             }
-            gathered.shade(tile, shader);
         });
     }
     phases::record(Phase::Raster, start);
@@ -348,12 +350,12 @@ fn bin<S>(chunk: &mut Chunk<S>, vp: Viewport) {
 
 /// Walks the part of a triangle inside one tile: per row the edge functions, depth and
 /// shader state are set up once, then advanced by additions pixel by pixel.
-fn raster_triangle<'a, S: TriangleShader>(
+fn raster_triangle<'a, S: TriangleShader, P: Passing<'a, S>>(
     tile: &mut Tile,
     t: &'a Prepared<S::Setup>,
     shader: &S,
-    (sink, path): (Sink, Path),
-    gathered: &mut Gathered<'a, S>,
+    path: Path,
+    passing: &mut P,
 ) {
     let c0 = t.bounds[0].max(tile.x0);
     let c1 = t.bounds[2].min(tile.x0 + tile.width - 1);
@@ -374,19 +376,81 @@ fn raster_triangle<'a, S: TriangleShader>(
     };
     if path == Path::Reference {
         return rows.each(tile, t, shader, |tile, span, c| {
-            raster_span(tile, (t, shader, sink), span, c, gathered)
+            walk_pixels::<S, true>(tile, (t, shader), span, (0, span.len - 1), c, passing)
         });
     }
     let steps = Steps::new(&t.edges);
     if path == Path::Wide {
-        gathered.shade(tile, shader); // its pixels' colours before any written directly
+        passing.before_direct_writes(tile, shader);
+        let sink = passing.sink();
         rows.each(tile, t, shader, |tile, span, c| {
             raster_span_wide(tile, t, shader, sink, span, &steps, c)
         })
     } else {
-        rows.each(tile, t, shader, |tile, span, c| {
-            raster_span_covered(tile, (t, shader, sink), (span, &steps), c, gathered)
+        rows.each(tile, t, shader, |tile, span, mut c| {
+            let Some(covered) = steps.covered(span.w, span.len) else { return };
+            shader.advance(&t.setup, &mut c, covered.0 as u32);
+            walk_pixels::<S, false>(tile, (t, shader), span, covered, c, passing)
         })
+    }
+}
+
+/// What becomes of a pixel of a narrow span that passes the depth test.
+trait Passing<'a, S: TriangleShader> {
+    /// Pixel `at.0` of `tile` at depth `at.1`, of triangle `t`, with the cursor `c` on it.
+    fn pass(
+        &mut self,
+        tile: &mut Tile,
+        t: &'a Prepared<S::Setup>,
+        shader: &S,
+        at: (usize, f32),
+        c: &S::Cursor,
+    );
+    /// Called before a triangle's pixels are written directly (the wide path).
+    fn before_direct_writes(&mut self, _tile: &mut Tile, _shader: &S) {}
+    /// Where the directly written pixels go.
+    fn sink(&self) -> Sink;
+}
+
+/// Each pixel shaded and written at once.
+struct Direct(Sink);
+
+impl<'a, S: TriangleShader> Passing<'a, S> for Direct {
+    #[inline(always)]
+    fn pass(
+        &mut self,
+        tile: &mut Tile,
+        t: &'a Prepared<S::Setup>,
+        shader: &S,
+        (i, z): (usize, f32),
+        c: &S::Cursor,
+    ) {
+        write(tile, self.0, i, z, shader.shade(&t.setup, c));
+    }
+    fn sink(&self) -> Sink {
+        self.0
+    }
+}
+
+/// Pixels gathered across triangles ([`Gathered`]), for an opaque draw.
+impl<'a, S: TriangleShader> Passing<'a, S> for Gathered<'a, S> {
+    #[inline(always)]
+    fn pass(
+        &mut self,
+        tile: &mut Tile,
+        t: &'a Prepared<S::Setup>,
+        shader: &S,
+        (i, z): (usize, f32),
+        c: &S::Cursor,
+    ) {
+        self.push(tile, shader, (i, z), (&t.setup, *c));
+    }
+    #[inline(always)]
+    fn before_direct_writes(&mut self, tile: &mut Tile, shader: &S) {
+        self.shade(tile, shader); // the gathered pixels' colours before any written directly
+    }
+    fn sink(&self) -> Sink {
+        Sink::Opaque
     }
 }
 
@@ -451,50 +515,19 @@ struct Span {
     len: usize,
 }
 
-/// A span pixel by pixel, each tested against the edges: the reference.
-#[inline(always)]
-fn raster_span<'a, S: TriangleShader>(
-    tile: &mut Tile,
-    drawing: Drawing<'a, '_, S>,
-    span: Span,
-    cursor: S::Cursor,
-    gathered: &mut Gathered<'a, S>,
-) {
-    walk_pixels::<S, true>(tile, drawing, span, (0, span.len - 1), cursor, gathered);
-}
-
-/// What a span is drawn with: the triangle, the shader and where its pixels go.
-type Drawing<'a, 's, S> = (&'a Prepared<<S as TriangleShader>::Setup>, &'s S, Sink);
-
-/// A span's covered pixels ([`Steps::covered`]) pixel by pixel: what [`raster_span`]
-/// does, the same depths formed the same way and the cursor stepped over the same pixels,
-/// without testing the pixels outside.
-#[inline(always)]
-fn raster_span_covered<'a, S: TriangleShader>(
-    tile: &mut Tile,
-    drawing: Drawing<'a, '_, S>,
-    (span, steps): (Span, &Steps),
-    mut cursor: S::Cursor,
-    gathered: &mut Gathered<'a, S>,
-) {
-    let Some(covered) = steps.covered(span.w, span.len) else { return };
-    drawing.1.advance(&drawing.0.setup, &mut cursor, covered.0 as u32);
-    walk_pixels::<S, false>(tile, drawing, span, covered, cursor, gathered);
-}
-
 /// Pixels `first..=last` of a span, the cursor on pixel `first`: each depth-tested
-/// (`z₀ + k ∂z/∂x`, as the wide path forms it, so all paths agree exactly), shaded and
-/// stored if nearer. With `TEST_EDGES` (and `first = 0`) each is first tested against the
-/// edges; without, all are known to be inside. A gathering draw gathers the pixels that
-/// pass instead of shading them one by one.
+/// (`z₀ + k ∂z/∂x`, as the wide path forms it, so all paths agree exactly) and, if
+/// nearer, passed on ([`Passing`]). With `TEST_EDGES` (and `first = 0`) each is first
+/// tested against the edges (the reference); without, all are known to be inside (the
+/// covered pixels of [`Steps::covered`], the cursor advanced to the first of them).
 #[inline(always)]
 fn walk_pixels<'a, S: TriangleShader, const TEST_EDGES: bool>(
     tile: &mut Tile,
-    (t, shader, sink): Drawing<'a, '_, S>,
+    (t, shader): (&'a Prepared<S::Setup>, &S),
     span: Span,
     (first, last): (usize, usize),
     mut cursor: S::Cursor,
-    gathered: &mut Gathered<'a, S>,
+    passing: &mut impl Passing<'a, S>,
 ) {
     let step = t.edges.a.map(|a| a * ONE);
     let (mut w, mut k) = (span.w, first as f32);
@@ -503,12 +536,7 @@ fn walk_pixels<'a, S: TriangleShader, const TEST_EDGES: bool>(
         // Inside all three edges (no sign bit set) and nearer than what is there.
         let inside = !TEST_EDGES || (w[0] | w[1] | w[2]) >= 0;
         if inside && z < tile.depth[i] {
-            if S::GATHER && gathered.on {
-                gathered.push(tile, shader, (i, z), (&t.setup, cursor));
-            } else {
-                let colour = shader.shade(&t.setup, &cursor);
-                write(tile, sink, i, z, colour);
-            }
+            passing.pass(tile, t, shader, (i, z), &cursor);
         }
         if TEST_EDGES {
             w = [w[0] + step[0], w[1] + step[1], w[2] + step[2]];
