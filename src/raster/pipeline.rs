@@ -594,8 +594,11 @@ fn write_group(
         tile.color[i..i + LANES].copy_from_slice(&colours);
         return;
     }
-    for k in (0..LANES).filter(|k| pass & (1 << k) != 0) {
+    let mut lanes = pass;
+    while lanes != 0 {
+        let k = lanes.trailing_zeros() as usize; // the set bits only, lowest first
         write(tile, sink, i + k, z[k], colours[k]);
+        lanes &= lanes - 1;
     }
 }
 
