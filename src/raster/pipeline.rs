@@ -158,7 +158,7 @@ fn draw_into<S: TriangleShader>(
             let tris = chunks
                 .iter()
                 .flat_map(|c| c.in_tile(t, row, tiles_x).iter().map(|&k| &c.tris[k as usize]));
-            if S::GATHER && gather {
+            if gather {
                 let mut gathered = Gathered::new();
                 tris.for_each(|tri| raster_triangle(tile, tri, shader, path, &mut gathered));
                 gathered.shade(tile, shader);
@@ -502,7 +502,9 @@ enum Path {
 /// pixel costs less than finding the range of a span of a few.
 const COVERED_MIN: usize = 8;
 
-/// The narrowest span (within a tile) a wide shader is handed by groups of [`LANES`].
+/// The narrowest span (within a tile) a wide shader is handed by groups of [`LANES`]: 4
+/// pixels whatever the lane count (with 16 lanes, half a group would send spans of 4 to 7
+/// pixels one by one).
 const WIDE_MIN: usize = 4;
 
 /// One row of a triangle within a tile: the edge functions and depth at its first pixel,

@@ -447,16 +447,19 @@ impl<const L: usize, S: Shadowing> TriangleShader for FastPhong<'_, L, S> {
     /// match plain Phong's), the Taylor triangles' pixels one by one.
     #[inline]
     fn shade_gathered(&self, pixels: &[(&Self::Setup, Self::Cursor)]) -> Vec3s {
-        let exact_of = exact_input;
         let mut out = [Rgb::ZERO; LANES];
-        let Some(first) = pixels.iter().find_map(exact_of) else {
+        let Some(first) = pixels.iter().find_map(exact_input) else {
             pixels.iter().zip(&mut out).for_each(|((s, c), o)| *o = self.shade(s, c));
             return Vec3s::from_lanes(out);
         };
+        // The exact pixels packed into the first `m` lanes; `lanes[j]` is where each goes.
         let (mut inputs, mut lanes, mut m) = ([first; LANES], [0; LANES], 0);
         for (k, pixel) in pixels.iter().enumerate() {
-            match exact_of(pixel) {
-                Some(input) => ((inputs[m], lanes[m]), m) = ((input, k), m + 1),
+            match exact_input(pixel) {
+                Some(input) => {
+                    (inputs[m], lanes[m]) = (input, k);
+                    m += 1;
+                }
                 None => out[k] = self.shade(pixel.0, &pixel.1),
             }
         }
