@@ -8,7 +8,7 @@ use super::gather::Gathered;
 use super::phases::{self, Phase};
 use super::span::Steps;
 use super::{Frame, Gradients, Plane, ScreenTriangle, ScreenVertex, Tile, TriangleShader, TILE};
-use crate::simd::{F32s, Mask, LANES};
+use crate::simd::{F32s, Mask, Vec3s, LANES};
 use glam::{Vec2, Vec4};
 use rayon::prelude::*;
 use std::time::Instant;
@@ -575,27 +575,27 @@ fn raster_span_wide<S: TriangleShader>(
         }
         shader.advance(&t.setup, &mut cursor, (g - at) as u32);
         at = g;
-        let colours = shader.shade_wide(&t.setup, &cursor, Mask::from_bits(pass)).to_lanes();
-        write_group(tile, sink, i, pass, z.to_array(), colours);
+        let colours = shader.shade_wide(&t.setup, &cursor, Mask::from_bits(pass));
+        write_group(tile, sink, i, pass, z, colours);
     }
 }
 
 /// Stores the lanes of `pass` (bit `k`: pixel `i + k`) that passed the depth test: a
-/// whole group of an opaque surface as two slice copies, else lane by lane.
+/// whole group of an opaque surface as two slice copies, part of one by masked stores
+/// where the backend has them, other sinks lane by lane.
 #[inline(always)]
-fn write_group(
-    tile: &mut Tile,
-    sink: Sink,
-    i: usize,
-    pass: u32,
-    z: [f32; LANES],
-    colours: [crate::lighting::Rgb; LANES],
-) {
-    if pass == (1 << LANES) - 1 && matches!(sink, Sink::Opaque) {
-        tile.depth[i..i + LANES].copy_from_slice(&z);
-        tile.color[i..i + LANES].copy_from_slice(&colours);
+fn write_group(tile: &mut Tile, sink: Sink, i: usize, pass: u32, z: F32s, colours: Vec3s) {
+    if matches!(sink, Sink::Opaque) {
+        if pass == (1 << LANES) - 1 {
+            tile.depth[i..i + LANES].copy_from_slice(&z.to_array());
+            tile.color[i..i + LANES].copy_from_slice(&colours.to_lanes());
+        } else {
+            z.store_where(&mut tile.depth[i..], pass);
+            colours.store_where(&mut tile.color[i..], pass);
+        }
         return;
     }
+    let (z, colours) = (z.to_array(), colours.to_lanes());
     let mut lanes = pass;
     while lanes != 0 {
         let k = lanes.trailing_zeros() as usize; // the set bits only, lowest first

@@ -185,3 +185,77 @@ impl std::ops::Not for Mask {
         Mask(!self.0)
     }
 }
+
+impl F32s {
+    /// [`F32s::store_where`] with `mask` non-zero and `out` long enough: one masked store.
+    #[inline(always)]
+    pub(super) fn store_where_unchecked(self, out: &mut [f32], mask: u32) {
+        // SAFETY: also, the masked store writes only the lanes of `mask`, each below
+        // `out.len()` (checked by `store_where`); a masked-off lane's memory is not
+        // accessed.
+        unsafe { _mm512_mask_storeu_ps(out.as_mut_ptr(), mask as u16, self.0) };
+    }
+}
+
+impl super::Vec3s {
+    /// [`super::Vec3s::store_where`] with `mask` non-zero and `out` long enough: the lanes
+    /// interleaved into `x₀ y₀ z₀ x₁ …` in registers (two permutes for each 16 floats),
+    /// then three masked stores, lane `k`'s bit spread over its three floats.
+    #[inline(always)]
+    pub(super) fn store_where_unchecked(self, out: &mut [glam::Vec3], mask: u32) {
+        let spread = spread_three(mask);
+        let dst = out.as_mut_ptr().cast::<f32>();
+        for (j, (xy, tz)) in INTERLEAVE.iter().enumerate() {
+            let part = (spread >> (16 * j)) as u16;
+            if part == 0 {
+                continue;
+            }
+            // SAFETY: also, the index loads read 16 i32 from arrays of 16; `Vec3` is three
+            // `f32` (`repr(C)`), so `out` holds 3·len floats, and the masked store writes
+            // only the floats of set lanes, each within `out` (`store_where` checked the
+            // highest lane): the offset `16j` is at or before a set float, so within
+            // `out`, and no masked-off float is accessed.
+            unsafe {
+                let (xy, tz) = (
+                    _mm512_loadu_si512(xy.as_ptr().cast()),
+                    _mm512_loadu_si512(tz.as_ptr().cast()),
+                );
+                let t = _mm512_permutex2var_ps(self.x.0, xy, self.y.0);
+                let v = _mm512_permutex2var_ps(t, tz, self.z.0);
+                _mm512_mask_storeu_ps(dst.add(16 * j), part, v);
+            }
+        }
+    }
+}
+
+/// For each 16 floats `j` of the interleaved `x₀ y₀ z₀ x₁ …` (float `f = 16j + p` is
+/// component `f mod 3` of lane `f / 3`): the indices taking `x` (0–15) or `y` (16–31), then
+/// those keeping that (0–15) or taking `z` (16–31).
+const INTERLEAVE: [([i32; 16], [i32; 16]); 3] = {
+    let mut table = [([0; 16], [0; 16]); 3];
+    let mut f = 0;
+    while f < 48 {
+        let (j, p, k) = (f / 16, f % 16, (f / 3) as i32);
+        table[j].0[p] = match f % 3 {
+            0 => k,
+            1 => 16 + k,
+            _ => 0,
+        };
+        table[j].1[p] = if f % 3 == 2 { 16 + k } else { p as i32 };
+        f += 1;
+    }
+    table
+};
+
+/// Each bit `k` of `mask` (below 16) copied to bits `3k`, `3k + 1` and `3k + 2`: lane `k`'s
+/// three floats. The bits land 3 apart (one deposit), and `× 7` fills each with its two
+/// neighbours without carries.
+#[inline(always)]
+fn spread_three(mask: u32) -> u64 {
+    #[cfg(target_feature = "bmi2")]
+    // SAFETY: BMI2 is enabled (this cfg).
+    let spaced = unsafe { _pdep_u64(u64::from(mask), 0x2492_4924_9249) };
+    #[cfg(not(target_feature = "bmi2"))]
+    let spaced = (0..LANES).fold(0u64, |m, k| m | u64::from(mask >> k & 1) << (3 * k));
+    spaced * 7
+}

@@ -207,6 +207,52 @@ impl F32s {
     }
 }
 
+impl F32s {
+    /// Lane `k` written to `out[k]` for each set bit `k` of `mask`, the other entries left
+    /// as they are (a group's passing depths into a tile). `out` must reach the highest
+    /// set lane.
+    #[inline(always)]
+    pub fn store_where(self, out: &mut [f32], mask: u32) {
+        let mask = mask & ALL_LANES;
+        if mask != 0 {
+            assert!(out.len() > highest_lane(mask), "a lane beyond the slice");
+            self.store_where_unchecked(out, mask);
+        }
+    }
+}
+
+impl Vec3s {
+    /// Lane `k` written to `out[k]` for each set bit `k` of `mask`, the other entries left
+    /// as they are (a group's passing colours into a tile). `out` must reach the highest
+    /// set lane.
+    #[inline(always)]
+    pub fn store_where(self, out: &mut [Vec3], mask: u32) {
+        let mask = mask & ALL_LANES;
+        if mask != 0 {
+            assert!(out.len() > highest_lane(mask), "a lane beyond the slice");
+            self.store_where_unchecked(out, mask);
+        }
+    }
+}
+
+/// The highest set bit of a non-zero `mask`.
+#[inline(always)]
+fn highest_lane(mask: u32) -> usize {
+    (31 - mask.leading_zeros()) as usize
+}
+
+/// The stores of the backends without masked stores: the set lanes one by one.
+#[cfg_attr(all(target_arch = "x86_64", target_feature = "avx512f"), allow(dead_code))]
+#[inline(always)]
+fn store_set_lanes<T: Copy>(values: &[T; LANES], out: &mut [T], mask: u32) {
+    let mut lanes = mask;
+    while lanes != 0 {
+        let k = lanes.trailing_zeros() as usize; // the set bits only, lowest first
+        out[k] = values[k];
+        lanes &= lanes - 1;
+    }
+}
+
 /// `values` (fewer than [`LANES`]) padded with `fill`: the partial load of the backends
 /// without masked loads.
 #[cfg_attr(all(target_arch = "x86_64", target_feature = "avx512f"), allow(dead_code))]

@@ -115,3 +115,41 @@ fn lerp_table_interpolates_and_clamps() {
         assert_eq!(got.lane(k), want[k % 8], "lane {k}");
     }
 }
+
+/// `store_where` writes exactly the lanes of its mask, in F32s and Vec3s, whatever the
+/// slice's length past the highest one (the masked stores must not touch the others).
+#[test]
+fn store_where_writes_exactly_the_set_lanes() {
+    let values = F32s::from_array(std::array::from_fn(|k| k as f32 + 1.0));
+    let colours = Vec3s::from_lanes(std::array::from_fn(|k| Vec3::new(k as f32, -(k as f32), 0.5)));
+    let masks = [1u32, 0b1010, ALL_LANES, ALL_LANES >> 1, 1 << (LANES - 1), 0x5555 & ALL_LANES];
+    for mask in masks {
+        let len = 32 - mask.leading_zeros() as usize; // exactly reaching the highest lane
+        for extra in [0, 3] {
+            let mut depth = vec![-7.0f32; len + extra];
+            let mut colour = vec![Vec3::splat(-7.0); len + extra];
+            values.store_where(&mut depth, mask);
+            colours.store_where(&mut colour, mask);
+            for k in 0..len + extra {
+                let set = k < LANES && mask & (1 << k) != 0;
+                assert_eq!(
+                    depth[k],
+                    if set { k as f32 + 1.0 } else { -7.0 },
+                    "mask {mask:b} lane {k}"
+                );
+                let want = if set { colours.lane(k) } else { Vec3::splat(-7.0) };
+                assert_eq!(colour[k], want, "mask {mask:b} lane {k}");
+            }
+        }
+    }
+    let mut none = vec![0.0f32; 2];
+    values.store_where(&mut none, 0); // no lane: nothing written, no length needed
+    assert_eq!(none, [0.0, 0.0]);
+}
+
+#[test]
+#[should_panic(expected = "a lane beyond the slice")]
+fn store_where_refuses_a_slice_short_of_its_highest_lane() {
+    let mut short = vec![0.0f32; 1];
+    F32s::splat(1.0).store_where(&mut short, 0b10);
+}
