@@ -502,10 +502,11 @@ enum Path {
 /// pixel costs less than finding the range of a span of a few.
 const COVERED_MIN: usize = 8;
 
-/// The narrowest span (within a tile) a wide shader is handed by groups of [`LANES`]: 4
-/// pixels whatever the lane count (with 16 lanes, half a group would send spans of 4 to 7
-/// pixels one by one).
-const WIDE_MIN: usize = 4;
+/// The narrowest span (within a tile) a wide shader is handed by groups of [`LANES`]:
+/// narrower ones go pixel by pixel, or to a gathering shader's groups. Measured with 16
+/// lanes on the 1M sphere, 4 instead of 8 made Gouraud (wide, not gathering) 9% slower and
+/// Phong (gathering the spans of 4 to 7) 15% slower.
+const WIDE_MIN: usize = 8;
 
 /// One row of a triangle within a tile: the edge functions and depth at its first pixel,
 /// and where it lies in the tile.

@@ -17,7 +17,7 @@ use super::ObjectView;
 use crate::lighting::Rgb;
 use crate::mesh::Mesh;
 use crate::raster::{Gradients, Plane, ScreenTriangle, TriangleShader};
-use crate::simd::{Mask, Vec3s, LANES};
+use crate::simd::{F32s, Mask, Vec3s, LANES};
 use glam::Vec3;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU8, Ordering};
@@ -134,6 +134,30 @@ impl<const PERSPECTIVE: bool> TriangleShader for Gouraud<'_, PERSPECTIVE> {
             c.i / c.inv_w
         } else {
             c.i
+        }
+    }
+
+    const WIDE: bool = true;
+
+    /// [`Gouraud::shade`] for [`LANES`] pixels: pixel `k`'s `I/w` and `1/w` are the
+    /// cursor's plus `k` steps (a multiply instead of `k` additions), then the same
+    /// division per lane.
+    #[inline]
+    fn shade_wide(&self, s: &Setup, c: &Cursor, _: Mask) -> Vec3s {
+        let i = Vec3s::ramp(c.i, c.di_dx);
+        if !PERSPECTIVE {
+            return i;
+        }
+        let inv_w = F32s::splat(c.inv_w) + F32s::lane_index() * F32s::splat(s.inv_w.a);
+        Vec3s { x: i.x / inv_w, y: i.y / inv_w, z: i.z / inv_w }
+    }
+
+    #[inline]
+    fn advance(&self, s: &Setup, c: &mut Cursor, pixels: u32) {
+        let k = pixels as f32;
+        c.i += c.di_dx * k;
+        if PERSPECTIVE {
+            c.inv_w += s.inv_w.a * k;
         }
     }
 }
