@@ -137,7 +137,10 @@ impl<const PERSPECTIVE: bool> TriangleShader for Gouraud<'_, PERSPECTIVE> {
         }
     }
 
-    const WIDE: bool = true;
+    // Groups of pixels only where a partial group's pixels are stored by masked stores:
+    // with AVX2, stored one by one, the wide path made 5k Gouraud slower (2.14 against
+    // 1.46 ms), with AVX-512 faster (1.50 against 1.74).
+    const WIDE: bool = crate::simd::MASKED_STORES;
 
     /// [`Gouraud::shade`] for [`LANES`] pixels: pixel `k`'s `I/w` and `1/w` are the
     /// cursor's plus `k` steps (a multiply instead of `k` additions), then the same

@@ -11,6 +11,8 @@ use std::arch::x86_64::*;
 
 /// Lanes per vector.
 pub(super) const LANES: usize = 16;
+/// Whether a partial group is stored by masked stores ([`super::F32s::store_where`]).
+pub(super) const MASKED_STORES: bool = true;
 /// The backend's name, for [`super::BACKEND`].
 pub(super) const NAME: &str = "AVX-512";
 /// The vector of lanes.

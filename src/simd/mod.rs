@@ -124,6 +124,10 @@ pub const LANES: usize = backend::LANES;
 /// The backend built: `"AVX-512"`, `"AVX2"`, `"SSE2"` or `"portable"` (see the module doc).
 pub const BACKEND: &str = backend::NAME;
 
+/// Whether the backend stores a partial group's lanes by masked stores (AVX-512) rather
+/// than one by one: what makes a wide path pay for spans of a few pixels.
+pub const MASKED_STORES: bool = backend::MASKED_STORES;
+
 /// The bits of a full mask, `2^LANES − 1`.
 pub const ALL_LANES: u32 = (1 << LANES) - 1;
 

@@ -7,6 +7,8 @@ use std::ops::{Add, BitAnd, BitOr, Div, Mul, Not, Sub};
 
 /// Lanes per vector.
 pub(super) const LANES: usize = 4;
+/// Whether a partial group is stored by masked stores ([`super::F32s::store_where`]).
+pub(super) const MASKED_STORES: bool = false;
 /// The backend's name, for [`super::BACKEND`].
 pub(super) const NAME: &str = "portable";
 /// The lanes.

@@ -236,9 +236,10 @@ fn wide_phong_matches_scalar_on_the_gallery_scenes() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
     // Shadow maps (shadows, default), a spot with flaps (spotlight), transparency; at
     // their own sizes.
-    // Gouraud's wide path divides `I/w` by `1/w` for a group at once (and, with shadow
-    // maps, tests each pixel's visibility); its vertices are lit a group at a time by the
-    // wide evaluator too (a few 1e-6 at most).
+    // Gouraud's wide path divides `I/w` by `1/w` for a group at once (unshadowed, only on
+    // backends with masked stores; with shadow maps on all, testing each pixel's
+    // visibility); its vertices are lit a group at a time by the wide evaluator too (a few
+    // 1e-6 at most).
     for name in ["default", "shadows", "spotlight", "transparency"] {
         let scene = scene::load(&root.join(format!("{name}.toml"))).expect(name);
         for method in [Shading::Flat, Shading::Phong, Shading::FastPhong, Shading::Gouraud] {
