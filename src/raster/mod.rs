@@ -103,7 +103,7 @@ pub trait TriangleShader: Sync {
     }
 
     /// Whether the rasterizer should gather the covered pixels of narrow spans (narrower
-    /// than a group of [`LANES`]: a fine mesh's triangles a pixel or two across), from any
+    /// than half a group of [`LANES`]: a fine mesh's triangles a pixel or two across), from any
     /// of a tile's triangles, and shade them [`LANES`] at a time
     /// ([`TriangleShader::shade_gathered`]) instead of one by one. Only for opaque draws on
     /// the fast path.
