@@ -217,9 +217,7 @@ impl F32s {
     /// set lane.
     #[inline(always)]
     pub fn store_where(self, out: &mut [f32], mask: u32) {
-        let mask = mask & ALL_LANES;
-        if mask != 0 {
-            assert!(out.len() > highest_lane(mask), "a lane beyond the slice");
+        if let Some(mask) = lanes_within(mask, out.len()) {
             self.store_where_unchecked(out, mask);
         }
     }
@@ -231,21 +229,53 @@ impl Vec3s {
     /// set lane.
     #[inline(always)]
     pub fn store_where(self, out: &mut [Vec3], mask: u32) {
-        let mask = mask & ALL_LANES;
-        if mask != 0 {
-            assert!(out.len() > highest_lane(mask), "a lane beyond the slice");
+        if let Some(mask) = lanes_within(mask, out.len()) {
             self.store_where_unchecked(out, mask);
         }
     }
 }
 
-/// The highest set bit of a non-zero `mask`.
+/// `mask`'s lanes, if it has any, checked to lie within a slice of `len` entries (the
+/// precondition of the backends' `store_where_unchecked`).
 #[inline(always)]
-fn highest_lane(mask: u32) -> usize {
-    (31 - mask.leading_zeros()) as usize
+fn lanes_within(mask: u32, len: usize) -> Option<u32> {
+    let mask = mask & ALL_LANES;
+    (mask != 0).then(|| {
+        let highest = mask.ilog2() as usize;
+        assert!(len > highest, "a lane beyond the slice");
+        mask
+    })
 }
 
-/// The stores of the backends without masked stores: the set lanes one by one.
+// The stores of the backends without masked stores (all but AVX-512): the set lanes one
+// by one, lowest first.
+#[cfg(not(all(
+    target_arch = "x86_64",
+    target_feature = "avx512f",
+    not(any(feature = "simd-avx2", feature = "simd-sse2", feature = "simd-portable"))
+)))]
+impl F32s {
+    /// [`F32s::store_where`] with `mask` non-zero and `out` long enough: lane by lane.
+    #[inline(always)]
+    fn store_where_unchecked(self, out: &mut [f32], mask: u32) {
+        store_set_lanes(&self.to_array(), out, mask);
+    }
+}
+
+#[cfg(not(all(
+    target_arch = "x86_64",
+    target_feature = "avx512f",
+    not(any(feature = "simd-avx2", feature = "simd-sse2", feature = "simd-portable"))
+)))]
+impl Vec3s {
+    /// [`Vec3s::store_where`] with `mask` non-zero and `out` long enough: lane by lane.
+    #[inline(always)]
+    fn store_where_unchecked(self, out: &mut [Vec3], mask: u32) {
+        store_set_lanes(&self.to_lanes(), out, mask);
+    }
+}
+
+/// `out[k] = values[k]` for each set bit `k` of `mask`.
 #[cfg_attr(all(target_arch = "x86_64", target_feature = "avx512f"), allow(dead_code))]
 #[inline(always)]
 fn store_set_lanes<T: Copy>(values: &[T; LANES], out: &mut [T], mask: u32) {

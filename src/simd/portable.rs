@@ -145,20 +145,3 @@ impl Not for Mask {
         Mask(self.0.map(|b| !b))
     }
 }
-
-impl F32s {
-    /// [`F32s::store_where`] with `mask` non-zero and `out` long enough: lane by lane.
-    #[inline(always)]
-    pub(super) fn store_where_unchecked(self, out: &mut [f32], mask: u32) {
-        super::store_set_lanes(&self.to_array(), out, mask);
-    }
-}
-
-impl super::Vec3s {
-    /// [`super::Vec3s::store_where`] with `mask` non-zero and `out` long enough: lane by
-    /// lane.
-    #[inline(always)]
-    pub(super) fn store_where_unchecked(self, out: &mut [glam::Vec3], mask: u32) {
-        super::store_set_lanes(&self.to_lanes(), out, mask);
-    }
-}

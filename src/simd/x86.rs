@@ -143,24 +143,6 @@ macro_rules! x86_backend {
             }
         }
 
-        impl F32s {
-            /// [`F32s::store_where`] with `mask` non-zero and `out` long enough: lane by
-            /// lane (no masked stores before AVX-512).
-            #[inline(always)]
-            pub(super) fn store_where_unchecked(self, out: &mut [f32], mask: u32) {
-                super::store_set_lanes(&self.to_array(), out, mask);
-            }
-        }
-
-        impl super::Vec3s {
-            /// [`super::Vec3s::store_where`] with `mask` non-zero and `out` long enough:
-            /// lane by lane.
-            #[inline(always)]
-            pub(super) fn store_where_unchecked(self, out: &mut [glam::Vec3], mask: u32) {
-                super::store_set_lanes(&self.to_lanes(), out, mask);
-            }
-        }
-
         x86_backend!(@binary Add, add, $add, F32s);
         x86_backend!(@binary Sub, sub, $sub, F32s);
         x86_backend!(@binary Mul, mul, $mul, F32s);
