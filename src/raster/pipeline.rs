@@ -505,7 +505,8 @@ const COVERED_MIN: usize = 8;
 /// The narrowest span (within a tile) a wide shader is handed by groups of [`LANES`]:
 /// half a group. Narrower ones go pixel by pixel, or to a gathering shader's groups.
 /// Measured with 16 lanes on the 1M sphere, 4 instead of 8 made Gouraud (wide, not
-/// gathering) 9% slower and Phong (which then gathers the spans of 4 to 7) 15% slower.
+/// gathering) 9% slower and Phong (shading the spans of 4 to 7 by groups of 16 rather
+/// than gathering them) 17% slower.
 const WIDE_MIN: usize = LANES / 2;
 
 /// One row of a triangle within a tile: the edge functions and depth at its first pixel,
