@@ -583,17 +583,22 @@ fn raster_span_wide<S: TriangleShader>(
 }
 
 /// Stores the lanes of `pass` (bit `k`: pixel `i + k`) that passed the depth test: a
-/// whole group of an opaque surface as two slice copies, part of one by masked stores
-/// where the backend has them, other sinks lane by lane.
+/// whole group of an opaque surface (or of a depth map) as slice copies, part of one by
+/// masked stores where the backend has them, fragments lane by lane.
 #[inline(always)]
 fn write_group(tile: &mut Tile, sink: Sink, i: usize, pass: u32, z: F32s, colours: Vec3s) {
-    if matches!(sink, Sink::Opaque) {
+    if let Sink::Opaque | Sink::Depth = sink {
+        let colour = matches!(sink, Sink::Opaque);
         if pass == (1 << LANES) - 1 {
             tile.depth[i..i + LANES].copy_from_slice(&z.to_array());
-            tile.color[i..i + LANES].copy_from_slice(&colours.to_lanes());
+            if colour {
+                tile.color[i..i + LANES].copy_from_slice(&colours.to_lanes());
+            }
         } else {
             z.store_where(&mut tile.depth[i..], pass);
-            colours.store_where(&mut tile.color[i..], pass);
+            if colour {
+                colours.store_where(&mut tile.color[i..], pass);
+            }
         }
         return;
     }

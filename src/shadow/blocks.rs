@@ -57,19 +57,27 @@ impl Blocks {
     /// The bounds of a `size × size` map of `depth` for kernels of radius `reach`.
     pub fn of(depth: &[f32], size: u32, reach: u32) -> Blocks {
         let side = size.div_ceil(BLOCK);
-        let bounds: Vec<Bound> = (0..side * side)
-            .into_par_iter()
-            .map(|b| block_bound(depth, size, reach, (b % side, b / side)))
-            .collect();
-        let pick = |f: fn(&Bound) -> f32| bounds.iter().map(f).collect();
-        Blocks {
+        let n = (side * side) as usize;
+        let mut blocks = Blocks {
             reach,
             side,
-            slope_u: pick(|b| b.slope.0),
-            slope_v: pick(|b| b.slope.1),
-            least: pick(|b| b.least),
-            greatest: pick(|b| b.greatest),
-        }
+            slope_u: vec![0.0; n],
+            slope_v: vec![0.0; n],
+            least: vec![0.0; n],
+            greatest: vec![0.0; n],
+        };
+        // One row of blocks a task, written in place: its regions' rows stay in cache.
+        let w = side as usize;
+        let Blocks { slope_u, slope_v, least, greatest, .. } = &mut blocks;
+        let all = (slope_u.par_chunks_mut(w).zip(slope_v.par_chunks_mut(w)))
+            .zip(least.par_chunks_mut(w).zip(greatest.par_chunks_mut(w)));
+        all.enumerate().for_each(|(by, ((g_u, g_v), (lo, hi)))| {
+            for bx in 0..w {
+                let b = block_bound(depth, size, reach, (bx as u32, by as u32));
+                (g_u[bx], g_v[bx], lo[bx], hi[bx]) = (b.slope.0, b.slope.1, b.least, b.greatest);
+            }
+        });
+        blocks
     }
 
     /// Block `b`'s bounds.
@@ -174,9 +182,8 @@ fn residual_bounds(
             (least, greatest) = (least.min(r), greatest.max(r));
         }
     }
-    let across = |x: F32s, f: fn(f32, f32) -> f32| x.to_array().into_iter().fold(x.lane(0), f);
-    let (lo, hi) = (across(lo, f32::min), across(hi, f32::max));
-    let (least, greatest) = (across(least, f32::min), across(greatest, f32::max));
+    let (lo, hi) = (lo.min_across(), hi.max_across());
+    let (least, greatest) = (least.min_across(), greatest.max_across());
     let flat = Bound { slope: (0.0, 0.0), least: lo, greatest: hi };
     let (u_max, v_max) = region.extent();
     let along = g_u.abs() * u_max + g_v.abs() * v_max;

@@ -26,6 +26,7 @@ use crate::lighting::{Light, Rgb, ShadowSettings, Source};
 use crate::mesh::Mesh;
 use crate::raster::{draw_depth, Cull, Frame, Gradients, ScreenTriangle, TriangleShader, TILE};
 use crate::scene::{Object, Scene};
+use crate::simd::{Mask, Vec3s};
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 
@@ -92,6 +93,12 @@ impl TriangleShader for DepthOnly {
     #[inline]
     fn shade(&self, _: &(), _: &()) -> Rgb {
         Rgb::ZERO
+    }
+    // A group at a time: a map's texels are tested and written by vectors.
+    const WIDE: bool = true;
+    #[inline]
+    fn shade_wide(&self, _: &(), _: &(), _: Mask) -> Vec3s {
+        Vec3s::splat(Rgb::ZERO)
     }
 }
 

@@ -54,6 +54,16 @@ impl F32s {
         unsafe { _mm512_storeu_ps(out.as_mut_ptr(), self.0) };
         out
     }
+    /// The least lane (for lanes without NaN, as a map's bounds are).
+    #[inline(always)]
+    pub fn min_across(self) -> f32 {
+        unsafe { _mm512_reduce_min_ps(self.0) }
+    }
+    /// The greatest lane (for lanes without NaN).
+    #[inline(always)]
+    pub fn max_across(self) -> f32 {
+        unsafe { _mm512_reduce_max_ps(self.0) }
+    }
     /// `√x` per lane.
     #[inline(always)]
     pub fn sqrt(self) -> Self {

@@ -5,7 +5,9 @@
 use glam::{Mat4, Vec3, Vec4};
 use illum::lighting::Rgb;
 use illum::raster::scratch::Scratch;
-use illum::raster::{draw, Cull, Fragment, Frame, Gradients, ScreenTriangle, TriangleShader};
+use illum::raster::{
+    draw, draw_depth, Cull, Fragment, Frame, Gradients, ScreenTriangle, TriangleShader,
+};
 use illum::scene::Camera;
 use proptest::prelude::*;
 
@@ -316,5 +318,16 @@ proptest! {
             let same = fast.pixels().iter().zip(reference.pixels()).all(|(a, b)| *a == b);
             prop_assert!(same, "{}: colours differ", path);
         }
+        // A shadow map's draw: depth alone, a group at a time against pixel by pixel.
+        let depth_only = |r| {
+            let mut frame = Frame::new(w, h, Rgb::ZERO);
+            frame.pixel_by_pixel = r;
+            draw_depth(&mut frame, &Ramp::<true>, &soup.0, &soup.1, Cull::None);
+            frame
+        };
+        let (fast, reference) = (depth_only(false), depth_only(true));
+        let bits = |f: &Frame| f.depths().iter().map(|d| d.to_bits()).collect::<Vec<_>>();
+        prop_assert!(bits(&fast) == bits(&reference), "depth only: depths differ");
+        prop_assert!(bits(&reference) == bits(&drawn(&Ramp::<false>, (w, h), &soup, true)));
     }
 }

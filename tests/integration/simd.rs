@@ -57,6 +57,19 @@ fn lanes_are_the_scalar_operations() {
 }
 
 #[test]
+fn min_and_max_across_find_the_extreme_lane_wherever_it_is() {
+    for at in 0..LANES {
+        let mut v: [f32; LANES] = std::array::from_fn(|k| 10.0 + k as f32 * 0.5);
+        v[at] = -3.0;
+        assert_eq!(F32s::from_array(v).min_across(), -3.0, "least in lane {at}");
+        v[at] = f32::INFINITY;
+        assert_eq!(F32s::from_array(v).max_across(), f32::INFINITY, "greatest in lane {at}");
+        let want = v.iter().copied().filter(|x| x.is_finite()).fold(f32::INFINITY, f32::min);
+        assert_eq!(F32s::from_array(v).min_across(), want);
+    }
+}
+
+#[test]
 fn masks_combine_and_select() {
     let m = Mask::from_bits(0x5555_5555 & ALL_LANES);
     let n = Mask::from_bits(0x3333_3333 & ALL_LANES);
