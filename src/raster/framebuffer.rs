@@ -32,6 +32,9 @@ pub struct Tile {
     pub stale: bool,
     /// Window-space depth in [0, 1] per pixel; `+∞` where nothing was drawn.
     pub depth: Vec<f32>,
+    /// Whether a draw call has had a triangle reach this tile since the last clear; if
+    /// not, every depth is `+∞` (code writing `depth` itself must set it).
+    pub drawn: bool,
     /// Transparent fragments awaiting [`Frame::resolve_transparency`] (the A-buffer).
     pub fragments: Vec<Fragment>,
 }
@@ -133,6 +136,7 @@ impl Frame {
                     background,
                     stale: false,
                     depth: vec![f32::INFINITY; n],
+                    drawn: false,
                     fragments: Vec::new(),
                 }
             })
@@ -149,6 +153,7 @@ impl Frame {
             t.background = background;
             t.stale = true;
             t.depth.fill(f32::INFINITY);
+            t.drawn = false;
             t.fragments.clear();
         });
     }

@@ -155,9 +155,11 @@ fn draw_into<S: TriangleShader>(
         let band = &mut frame.tiles[first_row * tiles_x..end_row * tiles_x];
         for_each_in_parallel(band, &|i, tile| {
             let (t, row) = (first_row * tiles_x + i, first_row + i / tiles_x);
-            let tris = chunks
+            let mut tris = chunks
                 .iter()
-                .flat_map(|c| c.in_tile(t, row, tiles_x).iter().map(|&k| &c.tris[k as usize]));
+                .flat_map(|c| c.in_tile(t, row, tiles_x).iter().map(|&k| &c.tris[k as usize]))
+                .peekable();
+            tile.drawn |= tris.peek().is_some();
             if gather {
                 let mut gathered = Gathered::new();
                 tris.for_each(|tri| raster_triangle(tile, tri, shader, path, &mut gathered));

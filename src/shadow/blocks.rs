@@ -53,9 +53,28 @@ pub struct Bound {
     pub greatest: f32,
 }
 
+impl Bound {
+    /// The bounds of a region of `+∞` alone (what [`Blocks::of`] finds there: no finite
+    /// slope, so the depths' own bounds).
+    pub const EMPTY: Bound =
+        Bound { slope: (0.0, 0.0), least: f32::INFINITY, greatest: f32::INFINITY };
+}
+
 impl Blocks {
     /// The bounds of a `size × size` map of `depth` for kernels of radius `reach`.
     pub fn of(depth: &[f32], size: u32, reach: u32) -> Blocks {
+        Blocks::of_known(depth, size, reach, |_| false)
+    }
+
+    /// As [`Blocks::of`], told by `empty` which regions (columns `c0..=c1`, rows
+    /// `r0..=r1`, as `[c0, r0, c1, r1]`) are known to hold `+∞` alone (undrawn tiles),
+    /// whose bounds are then set without reading them.
+    pub fn of_known(
+        depth: &[f32],
+        size: u32,
+        reach: u32,
+        empty: impl Fn([u32; 4]) -> bool + Sync,
+    ) -> Blocks {
         let side = size.div_ceil(BLOCK);
         let n = (side * side) as usize;
         let mut blocks = Blocks {
@@ -73,7 +92,13 @@ impl Blocks {
             .zip(least.par_chunks_mut(w).zip(greatest.par_chunks_mut(w)));
         all.enumerate().for_each(|(by, ((g_u, g_v), (lo, hi)))| {
             for bx in 0..w {
-                let b = block_bound(depth, size, reach, (bx as u32, by as u32));
+                let at = (bx as u32, by as u32);
+                let region = Region::of(size, reach, at);
+                let ((c0, c1), (r0, r1)) = (region.cols, region.rows);
+                let b = match empty([c0, r0, c1, r1].map(|t| t as u32)) {
+                    true => Bound::EMPTY,
+                    false => block_bound(depth, size, reach, at),
+                };
                 (g_u[bx], g_v[bx], lo[bx], hi[bx]) = (b.slope.0, b.slope.1, b.least, b.greatest);
             }
         });

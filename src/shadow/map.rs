@@ -139,18 +139,27 @@ impl Face {
     /// Draws `casters` from `view` into a `size × size` map (both sides of every
     /// triangle: open meshes cast shadows too).
     pub fn render(view: View, size: u32, casters: &[&Mesh]) -> Face {
-        Face::render_with(view, size, casters, &mut Scratch::default())
+        Face::render_with(view, size, casters, &mut Scratch::default(), None)
     }
 
-    /// As [`Face::render`], drawing in `scratch`'s frame.
-    pub fn render_with(view: View, size: u32, casters: &[&Mesh], scratch: &mut Scratch) -> Face {
+    /// As [`Face::render`], drawing in `scratch`'s frame, with the bounds of its blocks
+    /// for kernels of radius `reach` if given.
+    pub fn render_with(
+        view: View,
+        size: u32,
+        casters: &[&Mesh],
+        scratch: &mut Scratch,
+        reach: Option<u32>,
+    ) -> Face {
         let frame = scratch.frame(size);
         let m = view.clip_matrix();
         for mesh in casters {
             let clip: Vec<Vec4> = mesh.positions.par_iter().map(|p| m * p.extend(1.0)).collect();
             draw_depth(frame, &DepthOnly, &clip, &mesh.triangles, Cull::None);
         }
-        Face { view, size, depth: linear_depths(frame, &view), blocks: None }
+        let depth = linear_depths(frame, &view);
+        let blocks = reach.map(|k| Blocks::of_known(&depth, size, k, |r| undrawn(frame, r)));
+        Face { view, size, depth, blocks }
     }
 
     /// The stored depth at texel `(col, row)`.
@@ -158,6 +167,13 @@ impl Face {
     pub fn at(&self, col: u32, row: u32) -> f32 {
         self.depth[(row * self.size + col) as usize]
     }
+}
+
+/// Whether no draw reached any tile of `frame` under columns `c0..=c1`, rows `r0..=r1`.
+fn undrawn(frame: &Frame, [c0, r0, c1, r1]: [u32; 4]) -> bool {
+    let tiles = |a: u32, b: u32| a / TILE..=b / TILE;
+    let tile = |tx: u32, ty: u32| &frame.tiles[(ty * frame.tiles_x + tx) as usize];
+    tiles(r0, r1).all(|ty| tiles(c0, c1).all(|tx| !tile(tx, ty).drawn))
 }
 
 /// The frame's depths row-major, as linear depth along the view.
@@ -173,8 +189,11 @@ fn linear_depths(frame: &Frame, view: &View) -> Vec<f32> {
             for r in 0..tile.height as usize {
                 let src = &tile.depth[r * tile.width as usize..(r + 1) * tile.width as usize];
                 let start = r * width + tile.x0 as usize;
-                for (d, z) in band[start..start + src.len()].iter_mut().zip(src) {
-                    *d = linear(*z);
+                let row = &mut band[start..start + src.len()];
+                if tile.drawn {
+                    row.iter_mut().zip(src).for_each(|(d, z)| *d = linear(*z));
+                } else {
+                    row.fill(f32::INFINITY); // known empty: its depths are not read
                 }
             }
         }
@@ -281,11 +300,7 @@ impl LightMap {
         }
         let (kind, views, origin) = views(light, &geometry, settings)?;
         let size = settings.map_size;
-        let render = |v| {
-            let mut face = Face::render_with(v, size, &geometry.casters, scratch);
-            face.blocks = Some(Blocks::of(&face.depth, size, settings.pcf));
-            face
-        };
+        let render = |v| Face::render_with(v, size, &geometry.casters, scratch, Some(settings.pcf));
         let faces = views.into_iter().map(render).collect();
         Some(LightMap { kind, faces, origin, settings, extent: geometry.extent() })
     }

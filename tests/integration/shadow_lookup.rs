@@ -4,7 +4,7 @@
 
 use glam::Vec3;
 use illum::scene::{parse, Format, DEFAULT_SCENE};
-use illum::shadow::blocks::Blocks;
+use illum::shadow::blocks::{Blocks, Bound};
 use illum::shadow::lookup::Taps;
 use illum::shadow::{LightMap, MapKind};
 use illum::simd::{F32s, Grid, Mask, Vec3s, LANES};
@@ -193,6 +193,22 @@ fn block_bounds_hold_every_texel_of_each_blocks_kernel_reach() {
         check_bounds(&noise, size, reach, &Blocks::of(&noise, size as u32, reach));
         check_bounds(&plane, size, reach, &Blocks::of(&plane, size as u32, reach));
     }
+}
+
+/// A map's blocks, found without reading the regions its undrawn tiles cover, are the
+/// blocks found by reading every texel: on the default scene's cube map (whose faces
+/// toward the sky are empty in whole or part), its spot map and a directional map.
+#[test]
+fn blocks_skipping_undrawn_tiles_are_those_read_texel_by_texel() {
+    let mut empty = 0;
+    for pcf in [0, 2] {
+        for face in maps(pcf).iter().flat_map(|m| &m.faces) {
+            let read = Blocks::of(&face.depth, face.size, pcf);
+            assert!(face.blocks.as_ref() == Some(&read), "pcf {pcf}: the blocks differ");
+            empty += (0..read.least.len()).filter(|&b| read.get(b) == Bound::EMPTY).count();
+        }
+    }
+    assert!(empty > 1000, "the faces have empty regions to skip ({empty} blocks)");
 }
 
 #[test]
