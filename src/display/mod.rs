@@ -99,7 +99,7 @@ pub fn apply_frame(spec: &DisplaySpec, frame: &Frame) -> Result<Image8, DisplayE
         let pixels = tile.color[range.clone()].iter().zip(&tile.depth[range]);
         for (o, (&colour, &depth)) in row.chunks_exact_mut(3).zip(pixels) {
             // What `Tile::colour` shows, written branch-free.
-            let drawn = !tile.stale || depth != f32::INFINITY;
+            let drawn = !tile.stale || (tile.drawn && depth != f32::INFINITY);
             o.copy_from_slice(&quantize3(if drawn { colour } else { tile.background }));
         }
     });

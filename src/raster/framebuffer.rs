@@ -1,10 +1,13 @@
 //! The frame: a linear-intensity colour buffer and a depth buffer, stored tile by tile so
 //! that tiles can be rendered in parallel with plain `&mut` borrows.
 //!
-//! Clearing writes only the depths: a pixel still at infinite depth shows the background,
-//! whatever its colour entry holds (a deferred clear, as GPUs do it). At 1920×1080 this
-//! saves writing 24 MiB of colour per frame; the colour of an undrawn pixel is written
-//! only when transparency is blended over it ([`Tile::resolve_transparency`]).
+//! Clearing writes no pixel (a deferred clear, as GPUs do it): it marks every tile
+//! undrawn, and the first draw call to reach a tile resets its depths to `+∞` then, while
+//! the tile is in cache for its triangles ([`Tile::begin_draw`]); a tile no triangle
+//! reaches is never written. A pixel at infinite depth, or in an undrawn tile, shows the
+//! background whatever its colour entry holds; the colour of an undrawn pixel is written
+//! only when transparency is blended over it ([`Tile::resolve_transparency`]). At
+//! 1920×1080 this saves writing 8 MiB of depth and 24 MiB of colour per frame.
 
 use super::scratch::Scratch;
 use crate::lighting::Rgb;
@@ -30,10 +33,11 @@ pub struct Tile {
     pub background: Rgb,
     /// Whether undrawn pixels' `color` entries are stale (since the last clear).
     pub stale: bool,
-    /// Window-space depth in [0, 1] per pixel; `+∞` where nothing was drawn.
+    /// Window-space depth in [0, 1] per pixel; `+∞` where nothing was drawn. Meaningful
+    /// only if `drawn` ([`Tile::depth_at`]).
     pub depth: Vec<f32>,
     /// Whether a draw call has had a triangle reach this tile since the last clear; if
-    /// not, every depth is `+∞` (code writing `depth` itself must set it).
+    /// not, every pixel is undrawn, at depth `+∞`, whatever `depth` holds.
     pub drawn: bool,
     /// Transparent fragments awaiting [`Frame::resolve_transparency`] (the A-buffer).
     pub fragments: Vec<Fragment>,
@@ -53,13 +57,33 @@ pub struct Fragment {
 }
 
 impl Tile {
+    /// The depth of pixel `i`: its entry, or `+∞` in a tile no draw has reached.
+    #[inline]
+    pub fn depth_at(&self, i: usize) -> f32 {
+        if self.drawn {
+            self.depth[i]
+        } else {
+            f32::INFINITY
+        }
+    }
+
     /// The colour pixel `i` shows: its entry, or the background if it was never drawn.
     #[inline]
     pub fn colour(&self, i: usize) -> Rgb {
-        if self.stale && self.depth[i] == f32::INFINITY {
+        if self.stale && self.depth_at(i) == f32::INFINITY {
             self.background
         } else {
             self.color[i]
+        }
+    }
+
+    /// The deferred clear of a tile a draw call reaches: its depths reset to `+∞` if no
+    /// draw has reached it since the last clear.
+    #[inline]
+    pub fn begin_draw(&mut self) {
+        if !self.drawn {
+            self.depth.fill(f32::INFINITY);
+            self.drawn = true;
         }
     }
 
@@ -67,8 +91,9 @@ impl Tile {
     /// `color` is what its pixel shows.
     pub fn materialise(&mut self) {
         if self.stale {
+            let drawn = self.drawn;
             for (c, d) in self.color.iter_mut().zip(&self.depth) {
-                if *d == f32::INFINITY {
+                if !drawn || *d == f32::INFINITY {
                     *c = self.background;
                 }
             }
@@ -145,17 +170,15 @@ impl Frame {
         Frame { width, height, tiles_x, tiles_y, tiles, scratch, pixel_by_pixel: false }
     }
 
-    /// Clears every pixel to `background` and infinite depth, reusing the memory (writing
-    /// only the depths: see the module's comment).
+    /// Clears every pixel to `background` and infinite depth, reusing the memory and
+    /// writing no pixel (see the module's comment).
     pub fn clear(&mut self, background: Rgb) {
-        use rayon::prelude::*;
-        self.tiles.par_iter_mut().for_each(|t| {
+        for t in &mut self.tiles {
             t.background = background;
             t.stale = true;
-            t.depth.fill(f32::INFINITY);
             t.drawn = false;
             t.fragments.clear();
-        });
+        }
     }
 
     fn locate(&self, col: u32, row: u32) -> (&Tile, usize) {
@@ -172,7 +195,7 @@ impl Frame {
     /// The depth at pixel (col, row).
     pub fn depth_at(&self, col: u32, row: u32) -> f32 {
         let (tile, i) = self.locate(col, row);
-        tile.depth[i]
+        tile.depth_at(i)
     }
 
     /// Blends every tile's transparent fragments (see [`Tile::resolve_transparency`]).
@@ -188,7 +211,7 @@ impl Frame {
 
     /// The depths row-major, row 0 at the top.
     pub fn depths(&self) -> Vec<f32> {
-        self.gather(|t, i| t.depth[i])
+        self.gather(Tile::depth_at)
     }
 
     /// `value(tile, i)` of every pixel (`i` its index in the tile), row-major, row 0 at

@@ -10,7 +10,8 @@ use std::time::{Duration, Instant};
 /// A phase of drawing a frame.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Phase {
-    /// Clearing the frame's depths (and marking its colours stale).
+    /// Clearing the frame: marking its tiles undrawn (their depths are reset as the
+    /// first draw reaches each, in [`Phase::Raster`]).
     Clear,
     /// Projecting every vertex once (outcodes, snapped screen positions).
     Project,

@@ -159,7 +159,9 @@ fn draw_into<S: TriangleShader>(
                 .iter()
                 .flat_map(|c| c.in_tile(t, row, tiles_x).iter().map(|&k| &c.tris[k as usize]))
                 .peekable();
-            tile.drawn |= tris.peek().is_some();
+            if tris.peek().is_some() {
+                tile.begin_draw();
+            }
             if gather {
                 let mut gathered = Gathered::new();
                 tris.for_each(|tri| raster_triangle(tile, tri, shader, path, &mut gathered));

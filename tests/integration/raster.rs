@@ -218,6 +218,34 @@ fn a_cleared_frame_shows_the_new_background_and_blends_over_it() {
     assert_eq!(frame.depth_at(66, 0), f32::INFINITY, "transparency writes no depth");
 }
 
+/// The deferred clear: a frame drawn, cleared and drawn again shows only the second
+/// draw — the first one's nearer depths neither block it nor show, in the tiles the
+/// second reaches and in those it does not.
+#[test]
+fn a_cleared_frame_keeps_nothing_of_the_last_draw() {
+    let quad = |x0: f32, x1: f32, z: f32| {
+        let c = [(x0, -0.9), (x1, -0.9), (x1, 0.9), (x0, 0.9)];
+        let clip: Vec<Vec4> = c.iter().map(|&(x, y)| Vec4::new(x, y, z, 1.0)).collect();
+        (clip, vec![[0, 1, 2], [0, 2, 3]])
+    };
+    let mut frame = Frame::new(200, 80, Rgb::ZERO);
+    let (near, far) = (quad(-1.0, 1.0, -0.5), quad(-1.0, -0.2, 0.5));
+    draw(&mut frame, &Ramp::<true>, &near.0, &near.1, Cull::None);
+    let near_z = frame.depth_at(10, 40);
+    frame.clear(Rgb::ONE);
+    draw(&mut frame, &Ramp::<true>, &far.0, &far.1, Cull::None);
+    assert!(frame.depth_at(10, 40) > near_z, "the far quad passes where the near one was");
+    assert_eq!(frame.at(10, 40).x, 10.5, "and shows its own colour");
+    // Column 100 lies in a tile the far quad (columns 0..80) reaches, 199 in one it does not.
+    for col in [100, 199] {
+        assert_eq!(frame.depth_at(col, 40), f32::INFINITY, "column {col} is undrawn");
+        assert_eq!(frame.at(col, 40), Rgb::ONE, "column {col} shows the background");
+    }
+    let image = illum::display::apply_frame(&Default::default(), &frame).unwrap();
+    let at = |col: usize| &image.data[(40 * 200 + col) * 3..][..3];
+    assert!(at(100) == [255; 3] && at(199) == [255; 3], "and so does the displayed image");
+}
+
 #[test]
 fn buffers_come_back_by_type_with_their_capacity() {
     let mut s = Scratch::default();
