@@ -30,16 +30,14 @@ fn spare() -> std::sync::MutexGuard<'static, Spare> {
     SPARE.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-/// An empty array with room for `n` depths: a kept one of that size if any.
+/// An array of `n` depths holding anything (a kept one of that size, with the old map's
+/// depths, or else zeros), for a caller that writes every entry: a kept one is not
+/// written twice.
 pub fn depths(n: usize) -> Vec<f32> {
     let mut s = spare();
-    match s.depths.iter().position(|d| d.capacity() == n) {
-        Some(i) => {
-            let mut d = s.depths.swap_remove(i);
-            d.clear();
-            d
-        }
-        None => Vec::with_capacity(n),
+    match s.depths.iter().position(|d| d.len() == n) {
+        Some(i) => s.depths.swap_remove(i),
+        None => vec![0.0; n],
     }
 }
 

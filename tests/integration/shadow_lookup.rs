@@ -211,6 +211,20 @@ fn blocks_skipping_undrawn_tiles_are_those_read_texel_by_texel() {
     assert!(empty > 1000, "the faces have empty regions to skip ({empty} blocks)");
 }
 
+/// A build takes the depth arrays of dropped maps with their old depths in them: every
+/// texel is written again, so a map is the same whatever its arrays held.
+#[test]
+fn a_map_built_in_a_dropped_maps_arrays_is_the_same() {
+    let first = maps(1);
+    let copy = first.clone();
+    drop(first);
+    let mut other = parse(DEFAULT_SCENE, Path::new("default.toml"), Format::Toml).unwrap();
+    other.objects.retain(|o| o.name != "teapot"); // other depths, maps of the same sizes
+    let lights = &other.illumination.lights;
+    drop(lights.iter().filter_map(|l| LightMap::build(&other, l)).collect::<Vec<_>>());
+    assert!(maps(1) == copy, "a rebuilt map differs");
+}
+
 #[test]
 fn on_a_sloped_receiver_the_bounds_follow_its_plane() {
     // The floor as a map sees it: depth rising 0.02 a texel along rows, 0.05 down columns.
