@@ -92,12 +92,10 @@ impl Blocks {
             .zip(least.par_chunks_mut(w).zip(greatest.par_chunks_mut(w)));
         all.enumerate().for_each(|(by, ((g_u, g_v), (lo, hi)))| {
             for bx in 0..w {
-                let at = (bx as u32, by as u32);
-                let region = Region::of(size, reach, at);
-                let ((c0, c1), (r0, r1)) = (region.cols, region.rows);
-                let b = match empty([c0, r0, c1, r1].map(|t| t as u32)) {
+                let region = Region::of(size, reach, (bx as u32, by as u32));
+                let b = match empty(region.rect()) {
                     true => Bound::EMPTY,
-                    false => block_bound(depth, size, reach, at),
+                    false => block_bound(depth, size, &region),
                 };
                 (g_u[bx], g_v[bx], lo[bx], hi[bx]) = (b.slope.0, b.slope.1, b.least, b.greatest);
             }
@@ -137,6 +135,12 @@ impl Region {
         Region { cols, rows, off: off_x || off_y, centre }
     }
 
+    /// Its columns `c0..=c1` and rows `r0..=r1` as `[c0, r0, c1, r1]`.
+    fn rect(&self) -> [u32; 4] {
+        let ((c0, c1), (r0, r1)) = (self.cols, self.rows);
+        [c0, r0, c1, r1].map(|t| t as u32)
+    }
+
     /// The depth at (`row`, `col`) of a `size`-wide map.
     fn at(depth: &[f32], size: u32, (row, col): (usize, usize)) -> f32 {
         depth[row * size as usize + col]
@@ -155,12 +159,11 @@ impl Region {
     }
 }
 
-/// Block `(bx, by)`'s bounds: about the plane with the region's slopes where that narrows
-/// them, else of the depths themselves.
-fn block_bound(depth: &[f32], size: u32, reach: u32, at: (u32, u32)) -> Bound {
-    let region = Region::of(size, reach, at);
-    let g = slopes(depth, size, &region).unwrap_or((0.0, 0.0));
-    let (flat, sloped) = residual_bounds(depth, size, &region, g);
+/// The bounds of a block's `region`: about the plane with the region's slopes where that
+/// narrows them, else of the depths themselves.
+fn block_bound(depth: &[f32], size: u32, region: &Region) -> Bound {
+    let g = slopes(depth, size, region).unwrap_or((0.0, 0.0));
+    let (flat, sloped) = residual_bounds(depth, size, region, g);
     let width = |b: &Bound| b.greatest - b.least;
     // An empty texel (+∞) makes the sloped width NaN or +∞: the flat bounds are kept.
     let best = if width(&sloped) < width(&flat) { sloped } else { flat };

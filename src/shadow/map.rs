@@ -179,8 +179,9 @@ fn undrawn(frame: &Frame, [c0, r0, c1, r1]: [u32; 4]) -> bool {
 /// The frame's depths row-major, as linear depth along the view.
 fn linear_depths(frame: &Frame, view: &View) -> Vec<f32> {
     let width = frame.width as usize;
-    let mut depth = spare::depths(width * frame.height as usize); // every entry set below
-                                                                  // One band of tile rows at a time: the tiles of a band fill disjoint rows.
+    // Every entry is set below, so a kept array's old depths need no clearing. One band
+    // of tile rows at a time: the tiles of a band fill disjoint rows.
+    let mut depth = spare::depths(width * frame.height as usize);
     let bands = depth.par_chunks_mut(width * TILE as usize);
     let linear = view.linear_depth_fn();
     bands.zip(frame.tiles.par_chunks(frame.tiles_x as usize)).for_each(|(band, tiles)| {
