@@ -211,41 +211,6 @@ impl F32s {
     }
 }
 
-// The reductions of the backends without their own (all but AVX-512).
-#[cfg(not(all(
-    target_arch = "x86_64",
-    target_feature = "avx512f",
-    not(any(feature = "simd-avx2", feature = "simd-sse2", feature = "simd-portable"))
-)))]
-impl F32s {
-    /// The least lane (for lanes without NaN, as a map's bounds are).
-    #[inline(always)]
-    pub fn min_across(self) -> f32 {
-        pairwise(self.to_array(), f32::min)
-    }
-
-    /// The greatest lane (for lanes without NaN).
-    #[inline(always)]
-    pub fn max_across(self) -> f32 {
-        pairwise(self.to_array(), f32::max)
-    }
-}
-
-/// `f` folded over the lanes pairwise, halving them each step: `log₂ LANES` dependent
-/// steps, not `LANES − 1`.
-#[cfg_attr(all(target_arch = "x86_64", target_feature = "avx512f"), allow(dead_code))]
-#[inline(always)]
-fn pairwise(mut lanes: [f32; LANES], f: impl Fn(f32, f32) -> f32) -> f32 {
-    let mut n = LANES;
-    while n > 1 {
-        n /= 2;
-        for i in 0..n {
-            lanes[i] = f(lanes[i], lanes[i + n]);
-        }
-    }
-    lanes[0]
-}
-
 impl F32s {
     /// Lane `k` written to `out[k]` for each set bit `k` of `mask`, the other entries left
     /// as they are (a group's passing depths into a tile). `out` must reach the highest
@@ -282,8 +247,9 @@ fn lanes_within(mask: u32, len: usize) -> Option<u32> {
     })
 }
 
-// The stores of the backends without masked stores (all but AVX-512): the set lanes one
-// by one, lowest first.
+// The stores and reductions of the backends without masked stores or reduction
+// instructions (all but AVX-512): the set lanes stored one by one, lowest first; the
+// lanes reduced pairwise.
 #[cfg(not(all(
     target_arch = "x86_64",
     target_feature = "avx512f",
@@ -294,6 +260,18 @@ impl F32s {
     #[inline(always)]
     fn store_where_unchecked(self, out: &mut [f32], mask: u32) {
         store_set_lanes(&self.to_array(), out, mask);
+    }
+
+    /// The least lane (for lanes without NaN, as a map's bounds are).
+    #[inline(always)]
+    pub fn min_across(self) -> f32 {
+        pairwise(self.to_array(), f32::min)
+    }
+
+    /// The greatest lane (for lanes without NaN).
+    #[inline(always)]
+    pub fn max_across(self) -> f32 {
+        pairwise(self.to_array(), f32::max)
     }
 }
 
@@ -320,6 +298,21 @@ fn store_set_lanes<T: Copy>(values: &[T; LANES], out: &mut [T], mask: u32) {
         out[k] = values[k];
         lanes &= lanes - 1;
     }
+}
+
+/// `f` folded over the lanes pairwise, halving them each step: `log₂ LANES` dependent
+/// steps, not `LANES − 1`.
+#[cfg_attr(all(target_arch = "x86_64", target_feature = "avx512f"), allow(dead_code))]
+#[inline(always)]
+fn pairwise(mut lanes: [f32; LANES], f: impl Fn(f32, f32) -> f32) -> f32 {
+    let mut n = LANES;
+    while n > 1 {
+        n /= 2;
+        for i in 0..n {
+            lanes[i] = f(lanes[i], lanes[i + n]);
+        }
+    }
+    lanes[0]
 }
 
 /// `values` (fewer than [`LANES`]) padded with `fill`: the partial load of the backends
