@@ -373,6 +373,14 @@ fn raster_triangle<'a, S: TriangleShader, P: Passing<'a, S>>(
     // Within a tile every row of the triangle spans the same columns. Narrow triangles
     // (a million-triangle sphere's are a pixel or two across) would fill a group's lanes
     // with one pixel, and cost more to find the covered pixels of than to test.
+    // A depth map's triangles are small on the map (the default scene's spot map averages
+    // 7.6 texels a row): a row no wider than a group is tested in one, its edges in lanes.
+    if path == Path::Wide && matches!(passing.sink(), Sink::Depth) {
+        let steps = Steps::new(&t.edges);
+        if steps.fit_lanes(len) {
+            return rows.each(tile, t, shader, |tile, span, _| depth_lanes(tile, t, span, &steps));
+        }
+    }
     let path = match path {
         Path::Wide if len >= WIDE_MIN => Path::Wide,
         Path::Wide | Path::Covered if len >= COVERED_MIN => Path::Covered,
@@ -583,6 +591,22 @@ fn raster_span_wide<S: TriangleShader>(
         at = g;
         let colours = shader.shade_wide(&t.setup, &cursor, Mask::from_bits(pass));
         write_group(tile, sink, i, pass, z, colours);
+    }
+}
+
+/// A row of a depth-only draw, no wider than a group, as one group: its pixels inside the
+/// edges found in lanes ([`Steps::covered_lanes`], exact where [`Steps::fit_lanes`]
+/// holds), depth-tested at `z₀ + k ∂z/∂x` as every path forms it, the passing depths
+/// stored.
+#[inline(always)]
+fn depth_lanes<T>(tile: &mut Tile, t: &Prepared<T>, span: Span, steps: &Steps) {
+    let i = span.start;
+    let z = F32s::splat(span.z) + F32s::lane_index() * F32s::splat(t.depth.a);
+    // The padding of `−∞` fails the lanes past the row.
+    let nearer = z.lt(load_depths(&tile.depth[i..i + span.len])).bits();
+    let pass = nearer & steps.covered_lanes(span.w);
+    if pass != 0 {
+        z.store_where(&mut tile.depth[i..], pass);
     }
 }
 

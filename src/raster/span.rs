@@ -10,6 +10,11 @@
 //! and the relative error of the estimate about 2⁻²³.
 
 use super::edge::{Edges, ONE};
+use crate::simd::{F32s, LANES};
+
+/// `2²³`: integers of at most this magnitude, and the sums of two of them, are exact in
+/// `f32`, or (the sums up to `2²⁴ + 1`) rounded without a change of sign.
+const LANE_EXACT: i64 = 1 << 23;
 
 /// A triangle's per-pixel edge steps `s_i` and the reciprocals of their magnitudes.
 #[derive(Clone, Copy, Debug)]
@@ -46,6 +51,29 @@ impl Steps {
             }
         }
         (first <= last).then_some((first as usize, last as usize))
+    }
+
+    /// Whether [`Steps::covered_lanes`] is exact for rows of `len` pixels:
+    /// `(len − 1)|s_i| ≤ 2²³` for every edge, and the row fits a group.
+    #[inline]
+    pub fn fit_lanes(&self, len: usize) -> bool {
+        len <= LANES && self.step.iter().all(|s| s.abs() * (len as i64 - 1) <= LANE_EXACT)
+    }
+
+    /// The pixels `k` of a row (edge values `w` at pixel 0) inside all three edges, as
+    /// bits of a group: `w_i + k s_i ≥ 0` in `f32` lanes, where [`Steps::fit_lanes`]
+    /// holds exactly for the row's `len` pixels (the lanes past them are left for the
+    /// caller to drop). `w_i` is first clamped to `[−2²³ − 1, 2²³]`, which keeps its sign
+    /// and that of `w_i + k s_i` for `k < len`: beyond the clamp `|w_i| > 2²³ ≥ k |s_i|`.
+    #[inline(always)]
+    pub fn covered_lanes(&self, w: [i64; 3]) -> u32 {
+        let k = F32s::lane_index();
+        let inside = |i: usize| {
+            let w = w[i].clamp(-LANE_EXACT - 1, LANE_EXACT) as f32;
+            let s = self.step[i] as f32;
+            (F32s::splat(w) + k * F32s::splat(s)).ge(F32s::splat(0.0)).bits()
+        };
+        inside(0) & inside(1) & inside(2)
     }
 }
 

@@ -359,3 +359,33 @@ proptest! {
         prop_assert!(bits(&reference) == bits(&drawn(&Ramp::<false>, (w, h), &soup, true)));
     }
 }
+
+/// A depth map's narrow rows, tested a group at a time, keep the top-left rule where it
+/// decides: on grids whose vertices lie on pixel centres (cells of 3 and 7 pixels, both
+/// split along a diagonal), so that pixel centres lie exactly on horizontal, vertical and
+/// diagonal edges. The depths drawn the fast way equal those drawn pixel by pixel, bit
+/// for bit.
+#[test]
+fn depth_only_groups_keep_the_fill_rule_on_pixel_centres() {
+    // Over [−63/64, 63/64] a 64-pixel frame's vertices land on the centres of pixels 0
+    // and 63, and the steps (3/32, 7/32) are exact.
+    let extent = 63.0 / 64.0;
+    let (mut clip, mut tris) = grid(21, extent, &[(0.0, 0.0)], 0.5);
+    let (near, near_tris) = grid(9, extent, &[(0.0, 0.0)], 0.2);
+    let base = clip.len() as u32;
+    clip.extend(near);
+    tris.extend(near_tris.iter().map(|t| t.map(|i| i + base)));
+    // The near grid over the left half only, so that both grids' edges are drawn.
+    tris.retain(|t| t[0] < base || clip[t[0] as usize].x < 0.0);
+    let depth_only = |reference| {
+        let mut frame = Frame::new(64, 64, Rgb::ZERO);
+        frame.pixel_by_pixel = reference;
+        draw_depth(&mut frame, &Ramp::<true>, &clip, &tris, Cull::None);
+        frame
+    };
+    let bits = |f: &Frame| f.depths().iter().map(|d| d.to_bits()).collect::<Vec<_>>();
+    let (fast, reference) = (depth_only(false), depth_only(true));
+    let covered = reference.depths().iter().filter(|d| d.is_finite()).count();
+    assert!(covered > 3000, "the grids cover {covered} of 4096 pixels");
+    assert!(bits(&fast) == bits(&reference), "depths differ");
+}
