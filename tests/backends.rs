@@ -1,7 +1,7 @@
 //! The SIMD backends' checks on their own: the lanes' operations (`simd`), the wide paths
-//! against the scalar path (`wide`, `shading`, `shadow_lookup`) and the golden images
-//! (`golden`), the
-//! same modules the integration binary runs. They are a separate, small test binary so
+//! against the scalar path (`wide`, `shading`, `shadow_lookup`), the rasterizer's fast
+//! paths, whose groups are a backend's lanes, against its reference (`raster`, `span`)
+//! and the golden images (`golden`), the same modules the integration binary runs. They are a separate, small test binary so
 //! that `.ci/run` can build them for each backend's feature in seconds
 //! (`cargo test --features simd-sse2 --test backends`) rather than the whole integration
 //! binary; `cargo test` leaves it out (`test = false` in Cargo.toml), since the
@@ -14,11 +14,15 @@
 mod common;
 #[path = "integration/golden.rs"]
 mod golden;
+#[path = "integration/raster.rs"]
+mod raster;
 #[path = "integration/shading.rs"]
 mod shading;
 #[path = "integration/shadow_lookup.rs"]
 mod shadow_lookup;
 #[path = "integration/simd.rs"]
 mod simd;
+#[path = "integration/span.rs"]
+mod span;
 #[path = "integration/wide.rs"]
 mod wide;

@@ -14,17 +14,23 @@ fn by_testing(step: [i64; 3], w: [i64; 3], len: usize) -> Option<(usize, usize)>
     Some((first, last))
 }
 
-#[test]
-fn covered_is_every_pixel_inside_all_edges() {
-    // A small deterministic generator: steps and values of every sign and size,
-    // including exact multiples (a pixel centre on an edge).
-    let mut x = 0x9E37_79B9_7F4A_7C15u64;
-    let mut next = |m: i64| {
+/// A small deterministic generator from `seed` (xorshift): `next(m)` is a whole number in
+/// `[−m, m]`.
+fn uniform(seed: u64) -> impl FnMut(i64) -> i64 {
+    let mut x = seed;
+    move |m| {
         x ^= x << 13;
         x ^= x >> 7;
         x ^= x << 17;
         (x % (2 * m as u64 + 1)) as i64 - m
-    };
+    }
+}
+
+#[test]
+fn covered_is_every_pixel_inside_all_edges() {
+    // Steps and values of every sign and size, including exact multiples (a pixel centre
+    // on an edge).
+    let mut next = uniform(0x9E37_79B9_7F4A_7C15);
     for case in 0..200_000 {
         let scale = [1, 7, ONE, 1 << 14, 1 << 20][case % 5];
         let a = [0, 1, 2].map(|_| next(scale));
@@ -48,13 +54,7 @@ fn bits_by_testing(step: [i64; 3], w: [i64; 3], len: usize) -> u32 {
 
 #[test]
 fn covered_lanes_is_every_pixel_inside_all_edges_where_it_fits() {
-    let mut x = 0x2545_F491_4F6C_DD1Du64;
-    let mut next = |m: i64| {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        (x % (2 * m as u64 + 1)) as i64 - m
-    };
+    let mut next = uniform(0x2545_F491_4F6C_DD1D);
     let mut fitted = 0;
     for case in 0..200_000 {
         let scale = [1, 7, ONE, 1 << 12, 1 << 15][case % 5];
