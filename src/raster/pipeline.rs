@@ -370,9 +370,6 @@ fn raster_triangle<'a, S: TriangleShader, P: Passing<'a, S>>(
     }
     let len = (c1 - c0 + 1) as usize;
     let rows = Rows { cols: (c0, len), rows: (r0, r1) };
-    // Within a tile every row of the triangle spans the same columns. Narrow triangles
-    // (a million-triangle sphere's are a pixel or two across) would fill a group's lanes
-    // with one pixel, and cost more to find the covered pixels of than to test.
     // A depth map's triangles are small on the map (the default scene's spot map averages
     // 7.6 texels a row): a row no wider than a group is tested in one, its edges in lanes.
     if path == Path::Wide && matches!(passing.sink(), Sink::Depth) {
@@ -381,6 +378,9 @@ fn raster_triangle<'a, S: TriangleShader, P: Passing<'a, S>>(
             return rows.each(tile, t, shader, |tile, span, _| depth_lanes(tile, t, span, &steps));
         }
     }
+    // Within a tile every row of the triangle spans the same columns. Narrow triangles
+    // (a million-triangle sphere's are a pixel or two across) would fill a group's lanes
+    // with one pixel, and cost more to find the covered pixels of than to test.
     let path = match path {
         Path::Wide if len >= WIDE_MIN => Path::Wide,
         Path::Wide | Path::Covered if len >= COVERED_MIN => Path::Covered,

@@ -360,7 +360,7 @@ proptest! {
     }
 }
 
-/// A depth map's narrow rows, tested a group at a time, keep the top-left rule where it
+/// A depth map's rows no wider than a group, each tested in one, keep the top-left rule where it
 /// decides: on grids whose vertices lie on pixel centres (cells of 3 and 7 pixels, both
 /// split along a diagonal), so that pixel centres lie exactly on horizontal, vertical and
 /// diagonal edges. The depths drawn the fast way equal those drawn pixel by pixel, bit
