@@ -360,11 +360,11 @@ proptest! {
     }
 }
 
-/// A depth map's rows no wider than a group, each tested in one, keep the top-left rule where it
-/// decides: on grids whose vertices lie on pixel centres (cells of 3 and 7 pixels, both
-/// split along a diagonal), so that pixel centres lie exactly on horizontal, vertical and
-/// diagonal edges. The depths drawn the fast way equal those drawn pixel by pixel, bit
-/// for bit.
+/// A depth map's rows no wider than a group, each tested in one, keep the top-left rule
+/// where it decides: on grids whose vertices lie on pixel centres (cells of 3 and 7
+/// pixels, both split along a diagonal), so that pixel centres lie exactly on horizontal,
+/// vertical and diagonal edges. The depths drawn the fast way equal those drawn pixel by
+/// pixel, bit for bit.
 #[test]
 fn depth_only_groups_keep_the_fill_rule_on_pixel_centres() {
     // Over [−63/64, 63/64] a 64-pixel frame's vertices land on the centres of pixels 0
