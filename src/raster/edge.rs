@@ -37,6 +37,7 @@ impl Edges {
     /// Edge functions of the triangle `p` (fixed-point, y down), with twice its signed
     /// area (negative when the vertices run counter-clockwise in y-up terms, i.e. the
     /// triangle is front-facing). `None` for a degenerate (zero-area) triangle.
+    #[inline(always)]
     pub fn new(p: [(i64, i64); 3]) -> Option<(Edges, i64)> {
         let area2 = (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[1].1 - p[0].1) * (p[2].0 - p[0].0);
         if area2 == 0 {

@@ -281,6 +281,7 @@ fn to_screen(c: Vec4, bary: glam::Vec3, vp: Viewport) -> (ScreenVertex, (i64, i6
 }
 
 /// Triangle setup: edge functions, bounds, culling, depth plane and the shader's setup.
+#[inline(always)]
 fn prepare<S: TriangleShader>(
     shader: &S,
     v: [ScreenVertex; 3],

@@ -340,6 +340,7 @@ impl<const L: usize, S: Shadowing> TriangleShader for FastPhong<'_, L, S> {
     type Setup = Setup<L, S::Planes, S::Face>;
     type Cursor = Cursor<L, S::Cursor>;
 
+    #[inline]
     fn setup(&self, tri: &ScreenTriangle, grad: &Gradients) -> Option<Self::Setup> {
         let expanded = self.expand(tri, grad);
         if let Some(tally) = self.tally {

@@ -45,6 +45,7 @@ impl TriangleShader for Flat<'_> {
     type Setup = Rgb;
     type Cursor = ();
 
+    #[inline]
     fn setup(&self, tri: &ScreenTriangle, _: &Gradients) -> Option<Rgb> {
         let polygon = self.view.mesh.triangle_polygon[tri.id as usize];
         Some(self.polygon_intensity(polygon as usize))

@@ -77,7 +77,9 @@ impl<'a, const PERSPECTIVE: bool> Gouraud<'a, PERSPECTIVE> {
         self.polygons.as_ref().filter(|_| own).and_then(|p| p.scanned(tri.id))
     }
 
-    /// `I` and its x-step at `(x, y)` from polygon `p`'s edges at scan line `y`.
+    /// `I` and its x-step at `(x, y)` from polygon `p`'s edges at scan line `y` (kept out
+    /// of line: the cursor of every span is inlined, and few spans are scanned).
+    #[inline(never)]
     fn scan(&self, p: u32, x: f32, y: f32) -> Option<(Rgb, Rgb)> {
         let (l, r) = self.polygons.as_ref()?.crossings(p, y)?;
         let i = |c: super::polygon_scan::Crossing| {
@@ -105,6 +107,7 @@ impl<const PERSPECTIVE: bool> TriangleShader for Gouraud<'_, PERSPECTIVE> {
     type Setup = Setup;
     type Cursor = Cursor;
 
+    #[inline]
     fn setup(&self, tri: &ScreenTriangle, grad: &Gradients) -> Option<Setup> {
         let i = tri.attr(self.corner_intensities(tri));
         let q = tri.v.map(|v| v.inv_w);
@@ -113,7 +116,7 @@ impl<const PERSPECTIVE: bool> TriangleShader for Gouraud<'_, PERSPECTIVE> {
         Some(Setup { intensity, inv_w, polygon: self.scanned(tri) })
     }
 
-    #[inline]
+    #[inline(always)]
     fn cursor(&self, s: &Setup, x: f32, y: f32) -> Cursor {
         let scanned = s.polygon.and_then(|p| self.scan(p, x, y));
         let (i, di_dx) = scanned.unwrap_or((s.intensity.at(x, y), s.intensity.a));

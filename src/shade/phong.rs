@@ -73,6 +73,7 @@ impl<S: Shadowing> TriangleShader for Phong<'_, S> {
     type Setup = Setup<S::Face>;
     type Cursor = Cursor;
 
+    #[inline]
     fn setup(&self, tri: &ScreenTriangle, grad: &Gradients) -> Option<Self::Setup> {
         Some(self.planes(tri, grad))
     }
