@@ -21,6 +21,13 @@ pub fn snap(v: f32) -> i64 {
     (t + 0.5f32.copysign(t)) as i64
 }
 
+/// Twice the signed area of the triangle `p` (fixed-point, y down): negative when it is
+/// front-facing (counter-clockwise in y-up terms), zero when it is degenerate.
+#[inline(always)]
+pub fn area2(p: [(i64, i64); 3]) -> i64 {
+    (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[1].1 - p[0].1) * (p[2].0 - p[0].0)
+}
+
 /// The three edge functions `E_i(X, Y) = a_i X + b_i Y + c_i` of a triangle, oriented so
 /// that the inside is `E_i ≥ 0` for all `i`; the fill-rule bias is folded into `c_i`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -39,7 +46,7 @@ impl Edges {
     /// triangle is front-facing). `None` for a degenerate (zero-area) triangle.
     #[inline(always)]
     pub fn new(p: [(i64, i64); 3]) -> Option<(Edges, i64)> {
-        let area2 = (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[1].1 - p[0].1) * (p[2].0 - p[0].0);
+        let area2 = area2(p);
         if area2 == 0 {
             return None;
         }

@@ -2,7 +2,7 @@
 //! rasterized in parallel, each walking its bins in submission order.
 
 use super::clip::{clip_triangle, outcode, ClipVertex};
-use super::edge::{snap, Edges, HALF, ONE};
+use super::edge::{area2, snap, Edges, HALF, ONE};
 use super::framebuffer::Fragment;
 use super::gather::Gathered;
 use super::phases::{self, Phase};
@@ -291,12 +291,13 @@ fn prepare<S: TriangleShader>(
     vp: Viewport,
     out: &mut Vec<Prepared<S::Setup>>,
 ) {
-    let Some((edges, area2)) = Edges::new(p) else { return };
-    let front = area2 < 0;
+    // The cheap tests first: half a closed mesh's triangles face away.
+    let front = area2(p) < 0;
     if cull == Cull::Back && !front {
         return;
     }
     let Some(bounds) = pixel_bounds(p, vp) else { return };
+    let Some((edges, _)) = Edges::new(p) else { return };
     let pos = v.map(|v| Vec2::new(v.x, v.y));
     let Some(grad) = Gradients::new(pos[0], pos[1], pos[2]) else { return };
     let tri = ScreenTriangle { v, id, front };
