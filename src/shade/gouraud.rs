@@ -93,6 +93,7 @@ impl<'a, const PERSPECTIVE: bool> Gouraud<'a, PERSPECTIVE> {
 
     /// The intensities at the original triangle's vertices (re-evaluated with the flipped
     /// normals on a back face under two-sided lighting).
+    #[inline(always)]
     fn corner_intensities(&self, tri: &ScreenTriangle) -> [Rgb; 3] {
         let t = self.view.mesh.triangles[tri.id as usize];
         if tri.front || !self.view.two_sided {
@@ -107,7 +108,7 @@ impl<const PERSPECTIVE: bool> TriangleShader for Gouraud<'_, PERSPECTIVE> {
     type Setup = Setup;
     type Cursor = Cursor;
 
-    #[inline]
+    #[inline(always)]
     fn setup(&self, tri: &ScreenTriangle, grad: &Gradients) -> Option<Setup> {
         let i = tri.attr(self.corner_intensities(tri));
         let q = tri.v.map(|v| v.inv_w);

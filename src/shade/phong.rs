@@ -54,6 +54,7 @@ impl<'a, S: Shadowing> Phong<'a, S> {
     }
 
     /// The per-triangle planes (shared with fast Phong's fallback).
+    #[inline(always)]
     pub fn planes(&self, tri: &ScreenTriangle, grad: &Gradients) -> Setup<S::Face> {
         let q = tri.v.map(|v| v.inv_w);
         let q_n = self.view.normal_weights(q);
@@ -73,7 +74,7 @@ impl<S: Shadowing> TriangleShader for Phong<'_, S> {
     type Setup = Setup<S::Face>;
     type Cursor = Cursor;
 
-    #[inline]
+    #[inline(always)]
     fn setup(&self, tri: &ScreenTriangle, grad: &Gradients) -> Option<Self::Setup> {
         Some(self.planes(tri, grad))
     }
