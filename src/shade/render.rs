@@ -322,8 +322,10 @@ impl FrameCtx<'_> {
             culls_back_faces,
         };
         let vp = self.view_projection;
-        let clip: Vec<Vec4> =
-            object.mesh.positions.par_iter().map(|p| vp * p.extend(1.0)).collect();
+        // Kept by the frame: allocated afresh, its 16 bytes a vertex came back as new zeroed
+        // pages every frame.
+        let mut clip: Vec<Vec4> = frame.scratch.take();
+        object.mesh.positions.par_iter().map(|p| vp * p.extend(1.0)).collect_into_vec(&mut clip);
         let batch = Batch { clip: &clip, tris: &object.mesh.triangles, pass };
         let shadowed = view.shadows.map(|maps| Shadowed { maps, object: index });
         let perspective = scene.render.interpolation == Interpolation::Perspective;
@@ -354,6 +356,7 @@ impl FrameCtx<'_> {
                 fast = Some(fast_phong(frame, &view, a, s, &batch, counting))
             }
         }
+        frame.scratch.give(clip);
         let fast_phong = fast.map(|path| match path {
             Fast::Taylor => FastPhongPath::Counted(tally.counts()),
             Fast::ExactForLights => FastPhongPath::ExactForLights(view.surface().lights.len()),
