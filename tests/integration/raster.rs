@@ -1,9 +1,10 @@
 //! The rasterizer: watertight coverage under the top-left rule (property-tested), the depth
-//! test, clipping at the near plane, and degenerate input; the frame's deferred clear and
-//! the setup buffers it keeps between draw calls.
+//! test, the clip planes' outcodes, clipping at the near plane, and degenerate input; the
+//! frame's deferred clear and the setup buffers it keeps between draw calls.
 
 use glam::{Mat4, Vec3, Vec4};
 use illum::lighting::Rgb;
+use illum::raster::clip::outcode;
 use illum::raster::scratch::Scratch;
 use illum::raster::{
     draw, draw_depth, Cull, Fragment, Frame, Gradients, ScreenTriangle, TriangleShader,
@@ -104,6 +105,33 @@ proptest! {
                 prop_assert_eq!(count[(row * w + col) as usize], 1, "pixel ({}, {})", col, row);
             }
         }
+    }
+}
+
+proptest! {
+    /// The outcode has bit `i` exactly where the vertex is outside clip plane `i`, the
+    /// plane's dot product negative: near `z ≥ −w`, far `z ≤ w`, then the guard band
+    /// `x ≥ −2w`, `x ≤ 2w`, `y ≥ −2w`, `y ≤ 2w`. Half the cases put the vertex on a
+    /// plane, where the sign of a zero decides nothing.
+    #[test]
+    fn outcodes_are_the_clip_planes_signs(
+        v in prop::array::uniform4(-1e6f32..1e6),
+        on in 0usize..12,
+        sign in prop::bool::ANY,
+    ) {
+        let g = illum::raster::clip::GUARD;
+        let planes = [[0., 0., 1., 1.], [0., 0., -1., 1.], [1., 0., 0., g], [-1., 0., 0., g],
+            [0., 1., 0., g], [0., -1., 0., g]].map(Vec4::from_array);
+        let mut v = Vec4::from_array(v);
+        let s = if sign { 1.0 } else { -1.0 };
+        match on {
+            0 | 1 => v.z = s * v.w,
+            2 | 3 => v.x = s * g * v.w,
+            4 | 5 => v.y = s * g * v.w,
+            _ => {}
+        }
+        let expected = (0..6).fold(0u8, |c, i| c | (((planes[i].dot(v) < 0.0) as u8) << i));
+        prop_assert_eq!(outcode(v), expected, "{:?}", v);
     }
 }
 
