@@ -16,6 +16,7 @@ mod figures;
 mod fresnel_highlight;
 mod gallery_scenes;
 mod golden;
+mod gouraud_front;
 mod hostile;
 mod inspect;
 mod jet;
