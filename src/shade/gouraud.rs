@@ -194,11 +194,11 @@ fn intensities_wide(view: &ObjectView, lit: impl Fn(usize) -> bool + Sync) -> Ve
     out
 }
 
-/// The fewest lights for which [`front_vertices`] pays for itself. Per triangle it costs
-/// about as much as lighting a vertex by three or four lights, and a closed mesh has twice
-/// as many triangles as vertices, of which it saves half: on the 1M sphere, 4.4 ms for
-/// its million triangles against 2.5 ms to light all 500,000 vertices by two lights. With
-/// fewer lights every vertex is lit; the triangles drawn are the same, and so the image.
+/// The fewest lights for which [`front_vertices`] pays for itself. On the 1M sphere it
+/// takes 4.4 ms for the million triangles, and lighting the 500,000 vertices by two lights
+/// 2.5 ms: about 1.25 ms a light for the half it would spare, so it pays from about seven
+/// lights. With fewer every vertex is lit; the triangles drawn are the same, and so the
+/// image.
 const FRONT_TEST_LIGHTS: usize = 8;
 
 /// Which vertices belong to a triangle that may face the eye: with back faces culled,
