@@ -194,12 +194,13 @@ fn intensities_wide(view: &ObjectView, lit: impl Fn(usize) -> bool + Sync) -> Ve
     out
 }
 
-/// The fewest lights for which [`front_vertices`] pays for itself. On the 1M sphere it
-/// takes 4.4 ms for the million triangles, and lighting the 500,000 vertices by two lights
-/// 2.5 ms: about 1.25 ms a light for the half it would spare, so it pays from about seven
-/// lights. With fewer every vertex is lit; the triangles drawn are the same, and so the
-/// image.
-const FRONT_TEST_LIGHTS: usize = 8;
+/// The fewest lights for which [`front_vertices`] pays for itself. On the 1M sphere with
+/// two lights (one run, the two ways on alternate frames) `Gouraud::new` took 6.84 ms with
+/// the test and 4.05 without: lighting all 500,000 vertices about 2 ms a light, so the
+/// half the test spares about 1 ms a light, against the test's 4.4–4.8 ms. It pays from
+/// about five lights. With fewer every vertex is lit; the triangles drawn are the same,
+/// and so the image.
+const FRONT_TEST_LIGHTS: usize = 5;
 
 /// Which vertices belong to a triangle that may face the eye: with back faces culled,
 /// the others' intensities are never drawn (half of a closed mesh's). A triangle counts
