@@ -20,22 +20,36 @@
 //! | 7 | [`bench`](mod@bench), [`memory`] | benchmark workloads; a render's memory, estimated before it starts |
 //! | 7 | [`figures`] | every figure of the lecture: plots, diagrams, renders |
 //! | 8 | [`serve`] | the explorer: the HTTP server of `illum serve` |
+//!
+//! # Features
+//!
+//! All on by default. Without them (`default-features = false`) the library renders,
+//! ray traces and displays with 43 crates rather than 99, as the fuzz targets build it.
+//!
+//! | feature | what | crates |
+//! |---|---|---|
+//! | `cli` | the settings' command-line parsing ([`display::DisplayArgs`], clap's `ValueEnum`); the ray tracer's progress bar | clap, indicatif |
+//! | `plot` | [`plot`], [`figures`] | plotters |
+//! | `serve` | [`serve`] | axum, tokio |
 
 // The only unsafe code is the x86 SIMD intrinsics, in `simd` (allowed there alone).
 #![deny(unsafe_code)]
 
 pub mod bench;
 pub mod display;
+#[cfg(feature = "plot")]
 pub mod figures;
 pub mod input;
 pub mod lighting;
 pub mod memory;
 pub mod mesh;
 pub mod output;
+#[cfg(feature = "plot")]
 pub mod plot;
 pub mod range;
 pub mod raster;
 pub mod scene;
+#[cfg(feature = "serve")]
 pub mod serve;
 pub mod shade;
 pub mod shadow;

@@ -27,6 +27,7 @@
 //! clamp like any value out of range. Colour is processed per channel, each with its own
 //! curve (the lecture's I_Bk = r_B^k I_B0); `grey` reduces to luminance first.
 
+#[cfg(feature = "cli")]
 pub mod args;
 pub mod device;
 pub mod diffusion;
@@ -37,6 +38,7 @@ pub mod levels;
 pub mod spec;
 pub mod transfer;
 
+#[cfg(feature = "cli")]
 pub use args::DisplayArgs;
 pub use error::DisplayError;
 pub use levels::levels_ladder;

@@ -17,7 +17,8 @@ use super::{Light, Material, ReflectionModel, Rgb};
 use glam::Vec3;
 
 /// Which specular term the model uses (`specular = "blinn" | "phong"`, `--specular`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum SpecularForm {
     /// `k_s I_l (N·H)^n_s`, `H = (L + V)/|L + V|`: the halfway vector.

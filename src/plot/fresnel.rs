@@ -10,7 +10,8 @@ pub const DEFAULT_DIELECTRICS: [(&str, f32); 3] =
     [("glass", 1.5), ("water", 1.33), ("diamond", 2.42)];
 
 /// Which of a metal's three tabulated wavelengths to use (≈ red, green, blue).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Band {
     /// ≈ 650 nm.
     R,

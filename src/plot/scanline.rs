@@ -7,7 +7,8 @@ use crate::input::{self, Kind};
 use std::path::Path;
 
 /// Which intensity of a pixel to follow.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Channel {
     /// `0.2126 R + 0.7152 G + 0.0722 B` of the stored values.
     #[default]

@@ -256,7 +256,8 @@ pub(crate) struct MaterialFile {
 
 /// `specular_fresnel` (and `--specular-fresnel`): off, the material's own `η`, or a metal
 /// of [`crate::lighting::fresnel::METALS`].
-#[derive(DeriveDeserialize, Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(DeriveDeserialize, Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum FresnelChoice {
     /// `k_s` constant (`w(θ)` taken constant).

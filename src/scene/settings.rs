@@ -8,7 +8,8 @@ use serde::Deserialize;
 use std::ops::RangeInclusive;
 
 /// A surface-rendering method (`shading = ...`, `--shading`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum Shading {
     /// Constant intensity per polygon, evaluated at its centroid with its face normal.
@@ -34,18 +35,22 @@ impl Shading {
         self != Shading::Flat
     }
 
-    /// The name used in scene files and on the command line (`fast-phong`), as the
-    /// derives spell it.
-    pub fn name(self) -> String {
-        use clap::ValueEnum;
-        let value = self.to_possible_value().expect("every method has a name");
-        value.get_name().to_string()
+    /// The name used in scene files and on the command line (`fast-phong`): the
+    /// kebab case that serde's and clap's derives spell (a test binds the three).
+    pub fn name(self) -> &'static str {
+        match self {
+            Shading::Flat => "flat",
+            Shading::Gouraud => "gouraud",
+            Shading::Phong => "phong",
+            Shading::FastPhong => "fast-phong",
+        }
     }
 }
 
 /// How a polygon's vertex values are interpolated across it (`interpolation = ...`):
 /// Gouraud's intensities, Phong's and fast Phong's normals.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum Interpolation {
     /// Perspective-correct (linear in eye space).
@@ -56,7 +61,8 @@ pub enum Interpolation {
 }
 
 /// What happens to triangles facing away from the viewer (`back_faces = ...`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum BackFaces {
     /// Cull on closed meshes, two-sided lighting on open ones.
@@ -69,7 +75,8 @@ pub enum BackFaces {
 }
 
 /// Which renderer draws the scene (`renderer = ...`, `--renderer`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum Renderer {
     /// The polygon rasterizer with the lecture's surface-rendering methods.

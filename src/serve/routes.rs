@@ -105,7 +105,7 @@ async fn on_pool<T: Send + 'static>(
 }
 
 async fn schema(State(app): Shared) -> Answer {
-    let methods: Vec<String> = Shading::ALL.iter().map(|m| m.name()).collect();
+    let methods: Vec<&str> = Shading::ALL.iter().map(|m| m.name()).collect();
     let keys = crate::scene::keys::schema_json()["keys"].take();
     json_answer(&json!({"keys": keys, "methods": methods, "limits": app.limits}))
 }

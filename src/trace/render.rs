@@ -4,8 +4,10 @@ use super::camera::PrimaryRays;
 use super::integrator::{Ctx, Tracer};
 use super::sampling::{stratified, Pcg32};
 use crate::lighting::Rgb;
+#[cfg(feature = "cli")]
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
+#[cfg(feature = "cli")]
 use std::io::IsTerminal;
 
 /// Tile edge in pixels.
@@ -120,6 +122,7 @@ pub fn pilot(tracer: &Tracer, width: u32, height: u32) -> Pilot {
 }
 
 /// A bar on stderr when asked for and stderr is a terminal; hidden otherwise.
+#[cfg(feature = "cli")]
 fn progress_bar(progress: bool, tiles: u64) -> ProgressBar {
     if !progress || !std::io::stderr().is_terminal() {
         return ProgressBar::hidden();
@@ -130,6 +133,23 @@ fn progress_bar(progress: bool, tiles: u64) -> ProgressBar {
         bar.set_style(style);
     }
     bar
+}
+
+/// Without the `cli` feature (and so without indicatif) there is no bar: the two calls the
+/// render makes, doing nothing.
+#[cfg(not(feature = "cli"))]
+struct ProgressBar;
+
+#[cfg(not(feature = "cli"))]
+impl ProgressBar {
+    fn inc(&self, _tiles: u64) {}
+    fn finish_and_clear(&self) {}
+}
+
+/// No bar without the `cli` feature.
+#[cfg(not(feature = "cli"))]
+fn progress_bar(_progress: bool, _tiles: u64) -> ProgressBar {
+    ProgressBar
 }
 
 /// Traces `tile` into `band`, the image's rows from the tile's first (`width` pixels

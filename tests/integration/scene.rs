@@ -698,11 +698,13 @@ fn json_type_errors_on_one_character_values_name_the_key() {
 
 #[test]
 fn each_methods_name_reads_back_from_a_file() {
-    // One name per method, spelled by the derives: what `name()`, the command line and the
-    // scene file use.
+    // One name per method: what `name()` spells, the scene file (serde's derive) reads and
+    // the command line (clap's derive) accepts.
     for method in Shading::ALL {
         let scene = toml(&format!("[render]\nshading = \"{}\"\n", method.name())).unwrap();
         assert_eq!(scene.render.shading, method);
+        let on_the_command_line = clap::ValueEnum::to_possible_value(&method).unwrap();
+        assert_eq!(on_the_command_line.get_name(), method.name());
     }
     assert_eq!(Shading::FastPhong.name(), "fast-phong");
 }
