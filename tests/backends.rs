@@ -1,11 +1,13 @@
 //! The SIMD backends' checks on their own: the lanes' operations (`simd`), the wide paths
 //! against the scalar path (`wide`, `shading`, `shadow_lookup`), the rasterizer's fast
 //! paths, whose groups are a backend's lanes, against its reference (`raster`, `span`)
-//! and the golden images (`golden`), the same modules the integration binary runs. They are a separate, small test binary so
-//! that `.ci/run` can build them for each backend's feature in seconds
-//! (`cargo test --features simd-sse2 --test backends`) rather than the whole integration
-//! binary; `cargo test` leaves it out (`test = false` in Cargo.toml), since the
-//! integration binary already runs these modules on the default backend.
+//! and the golden images (`golden`), the same modules the integration binary runs. They
+//! are a separate, small test binary so that `.ci/run` can build them for each backend's
+//! feature without the whole integration binary, and without the library's default
+//! features, which they do not need
+//! (`cargo test --no-default-features --features simd-sse2 --test backends`); `cargo test`
+//! leaves it out (`test = false` in Cargo.toml), since the integration binary already runs
+//! these modules on the default backend.
 
 // Helpers of tests/integration/common that only other modules use.
 #![allow(dead_code)]
