@@ -51,24 +51,43 @@ impl<'a, const PERSPECTIVE: bool> Gouraud<'a, PERSPECTIVE> {
     /// Evaluates the model at every vertex: [`crate::simd::LANES`] vertices at a time by
     /// the wide evaluator if `wide`, else one by one (the scalar reference).
     pub fn new(view: &'a ObjectView<'a>, wide: bool) -> Self {
+        Gouraud::reusing(view, wide, Vec::new())
+    }
+
+    /// As [`Gouraud::new`], the intensities written into `buffer` (its contents are
+    /// replaced): a frame keeps it between draws ([`Gouraud::into_intensities`]), since
+    /// allocated afresh each frame a million-triangle mesh's 6 MB came back as new
+    /// zeroed pages.
+    pub fn reusing(view: &'a ObjectView<'a>, wide: bool, mut buffer: Vec<Rgb>) -> Self {
         let mesh = view.mesh;
         let many_lights = view.surface().lights.len() >= FRONT_TEST_LIGHTS;
         let front = (view.culls_back_faces && many_lights).then(|| front_vertices(mesh, view.eye));
         let lit = |i: usize| front.as_ref().is_none_or(|f| f[i].load(Ordering::Relaxed) != 0);
-        let vertex_intensity = match wide && mesh.normals.len() == mesh.positions.len() {
-            true => intensities_wide(view, lit),
-            false => (mesh.positions.par_iter().zip(&mesh.normals).enumerate())
+        if wide && mesh.normals.len() == mesh.positions.len() {
+            intensities_wide(view, lit, &mut buffer);
+        } else {
+            (mesh.positions.par_iter().zip(&mesh.normals).enumerate())
                 .map(|(i, (&p, &n))| if lit(i) { view.intensity(p, n) } else { Rgb::ZERO })
-                .collect(),
-        };
-        Gouraud { view, vertex_intensity, polygons: None }
+                .collect_into_vec(&mut buffer);
+        }
+        Gouraud { view, vertex_intensity: buffer, polygons: None }
+    }
+
+    /// The buffer of the vertex intensities, for the next [`Gouraud::reusing`].
+    pub fn into_intensities(self) -> Vec<Rgb> {
+        self.vertex_intensity
     }
 
     /// As [`Gouraud::new`], scanning convex polygons whole (screen space only): `polygons`
     /// holds the draw's screen positions of the mesh's vertices.
     pub fn scanning(view: &'a ObjectView<'a>, polygons: ScreenPolygons<'a>, wide: bool) -> Self {
-        let polygons = (!PERSPECTIVE).then_some(polygons);
-        Gouraud { polygons, ..Gouraud::new(view, wide) }
+        Gouraud::new(view, wide).scan_polygons(polygons)
+    }
+
+    /// This shader scanning convex polygons whole (screen space only), as
+    /// [`Gouraud::scanning`].
+    pub fn scan_polygons(self, polygons: ScreenPolygons<'a>) -> Self {
+        Gouraud { polygons: (!PERSPECTIVE).then_some(polygons), ..self }
     }
 
     /// The polygon triangle `tri` is scanned with, if any: back faces lit two-sided take
@@ -171,15 +190,20 @@ impl<const PERSPECTIVE: bool> TriangleShader for Gouraud<'_, PERSPECTIVE> {
 }
 
 /// The model at every vertex `i` with `lit(i)` (zero at the others), [`LANES`] vertices at
-/// a time ([`ObjectView::intensity_wide`]).
-fn intensities_wide(view: &ObjectView, lit: impl Fn(usize) -> bool + Sync) -> Vec<Rgb> {
+/// a time ([`ObjectView::intensity_wide`]), into `out`: every entry is written, so a
+/// buffer of the right length is reused as it is, without clearing it first.
+fn intensities_wide(view: &ObjectView, lit: impl Fn(usize) -> bool + Sync, out: &mut Vec<Rgb>) {
     let mesh = view.mesh;
-    let mut out = vec![Rgb::ZERO; mesh.positions.len()];
+    if out.len() != mesh.positions.len() {
+        out.clear();
+        out.resize(mesh.positions.len(), Rgb::ZERO);
+    }
     let groups = out.par_chunks_mut(LANES).with_min_len(64).enumerate();
     groups.for_each(|(g, group)| {
         let first = g * LANES;
         let wanted = (0..group.len()).filter(|&k| lit(first + k)).fold(0, |m, k| m | 1 << k);
         if wanted == 0 {
+            group.fill(Rgb::ZERO);
             return;
         }
         let lanes = |v: &[Vec3]| {
@@ -187,11 +211,10 @@ fn intensities_wide(view: &ObjectView, lit: impl Fn(usize) -> bool + Sync) -> Ve
         };
         let (p, n) = (lanes(&mesh.positions), lanes(&mesh.normals));
         let i = view.intensity_wide(p, n, Mask::from_bits(wanted)).to_lanes();
-        for (k, o) in group.iter_mut().enumerate().filter(|(k, _)| wanted & 1 << k != 0) {
-            *o = i[k];
+        for (k, o) in group.iter_mut().enumerate() {
+            *o = if wanted & 1 << k != 0 { i[k] } else { Rgb::ZERO };
         }
     });
-    out
 }
 
 /// The fewest lights for which [`front_vertices`] pays for itself. On the 1M sphere with

@@ -336,14 +336,11 @@ impl FrameCtx<'_> {
         match (method, shadowed) {
             (Shading::Flat, _) => batch.draw(frame, &Flat::new(&view)),
             (Shading::Gouraud, None) if perspective => {
-                batch.draw(frame, &Gouraud::<true>::new(&view, !frame.pixel_by_pixel))
+                draw_gouraud::<true>(frame, &view, &batch, |g| g)
             }
             (Shading::Gouraud, None) => {
                 let polygons = ScreenPolygons::new(&object.mesh, &clip, frame.width, frame.height);
-                batch.draw(
-                    frame,
-                    &Gouraud::<false>::scanning(&view, polygons, !frame.pixel_by_pixel),
-                )
+                draw_gouraud::<false>(frame, &view, &batch, |g| g.scan_polygons(polygons))
             }
             (Shading::Gouraud, Some(s)) if perspective => gouraud::<true>(frame, &view, s, &batch),
             (Shading::Gouraud, Some(s)) => gouraud::<false>(frame, &view, s, &batch),
@@ -402,12 +399,26 @@ impl Batch<'_> {
     }
 }
 
+/// Gouraud without shadows, its vertex intensities in a buffer the frame keeps between
+/// draws; `finish` completes the shader (the polygons of screen-space Gouraud).
+fn draw_gouraud<'a, const P: bool>(
+    frame: &mut Frame,
+    view: &'a ObjectView<'a>,
+    batch: &Batch,
+    finish: impl FnOnce(Gouraud<'a, P>) -> Gouraud<'a, P>,
+) {
+    let buffer = frame.scratch.take();
+    let shader = finish(Gouraud::<P>::reusing(view, !frame.pixel_by_pixel, buffer));
+    batch.draw(frame, &shader);
+    frame.scratch.give(shader.into_intensities());
+}
+
 /// Gouraud with per-pixel shadows, monomorphised over the number of lights with maps.
 fn gouraud<const P: bool>(frame: &mut Frame, view: &ObjectView, s: Shadowed, batch: &Batch) {
     let lights = s.maps.shadowed_lights();
     let first = |k: usize| lights.get(k).copied().unwrap_or(0);
     match lights.len().min(MAX_SHADOWED) {
-        0 => batch.draw(frame, &Gouraud::<P>::new(view, !frame.pixel_by_pixel)),
+        0 => draw_gouraud::<P>(frame, view, batch, |g| g),
         1 => batch.draw(frame, &GouraudShadowed::<P, 1>::new(view, s, [first(0)])),
         2 => batch.draw(frame, &GouraudShadowed::<P, 2>::new(view, s, [0, 1].map(first))),
         3 => batch.draw(frame, &GouraudShadowed::<P, 3>::new(view, s, [0, 1, 2].map(first))),

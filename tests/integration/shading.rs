@@ -568,3 +568,25 @@ fn culled_back_faces_leave_no_drawn_pixel_unlit() {
         assert!(differing * 200 < inside, "{method:?}: {differing} of {inside} differ");
     }
 }
+
+/// Gouraud's vertex intensities are kept in the frame from one draw to the next
+/// (`Gouraud::reusing`): a frame that drew another mesh first (with more vertices, fewer or
+/// as many) and other lights shows exactly what a fresh frame does, in both interpolations.
+#[test]
+fn gouraud_in_a_reused_frame_matches_a_fresh_one() {
+    let scene = |mesh: Mesh, k: f32, interpolation: Interpolation| {
+        let mut s = scene_with(mesh, 96, 72, Vec3::new(0.4, 0.6, 3.0));
+        s.illumination.lights.iter_mut().for_each(|l| l.intensity *= k);
+        s.render.interpolation = interpolation;
+        s.with_shading(Shading::Gouraud)
+    };
+    for interpolation in [Interpolation::Perspective, Interpolation::Screen] {
+        for (first, then) in [((24, 12), (16, 8)), ((16, 8), (24, 12)), ((16, 8), (16, 8))] {
+            let first = scene(sphere(first.0, first.1), 1.0, interpolation);
+            let then = scene(sphere(then.0, then.1), 0.5, interpolation);
+            let mut frame = common::frame(&first);
+            render_into(&mut frame, &then, &Request::default()).unwrap();
+            assert_eq!(frame.pixels(), common::frame(&then).pixels(), "{interpolation:?}");
+        }
+    }
+}
