@@ -2,6 +2,7 @@
 //! box-filtered down, because plotters' bitmap lines are not anti-aliased.
 
 use super::{font, Figure, Legend, Panel, Stroke};
+use crate::output::{self, Image8};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -53,7 +54,10 @@ pub fn png(d: &impl Drawable, (w, h): (u32, u32)) -> anyhow::Result<Vec<u8>> {
     let s = SUPERSAMPLE;
     let mut big = vec![0u8; (w * s) as usize * (h * s) as usize * 3];
     d.draw_on(BitMapBackend::with_buffer(&mut big, (w * s, h * s)).into_drawing_area(), s)?;
-    encode_png(&downsample(&big, (w, h), s), (w, h))
+    let image = Image8 { width: w, height: h, channels: 3, data: downsample(&big, (w, h), s) };
+    let mut file = Vec::new();
+    output::write_png(&mut file, &image)?;
+    Ok(file)
 }
 
 /// The SVG document of `d` at `size`.
@@ -78,17 +82,6 @@ fn downsample(big: &[u8], (w, h): (u32, u32), s: u32) -> Vec<u8> {
         }
     }
     out
-}
-
-/// The PNG file of an RGB image.
-fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> anyhow::Result<Vec<u8>> {
-    let mut out = Vec::new();
-    let mut encoder = png::Encoder::new(&mut out, w, h);
-    encoder.set_color(png::ColorType::Rgb);
-    encoder.set_depth(png::BitDepth::Eight);
-    encoder.set_compression(png::Compression::High);
-    encoder.write_header()?.write_image_data(rgb)?;
-    Ok(out)
 }
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
