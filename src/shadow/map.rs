@@ -111,7 +111,10 @@ impl Scratch {
     /// A cleared `size × size` frame: this build's, or the last build's ([`spare`]).
     fn frame(&mut self, size: u32) -> &mut Frame {
         if !matches!(&self.0, Some(f) if f.width == size && f.height == size) {
-            self.0 = spare::frame(size);
+            // The frame of another size kept for the next build, not dropped.
+            if let Some(other) = std::mem::replace(&mut self.0, spare::frame(size)) {
+                spare::give_frame(other);
+            }
         }
         match &mut self.0 {
             Some(f) => f.clear(Rgb::ZERO),
@@ -153,10 +156,15 @@ impl Face {
     ) -> Face {
         let frame = scratch.frame(size);
         let m = view.clip_matrix();
+        // The clip-space vertices in the frame's scratch, as the colour frame keeps them:
+        // allocated afresh for every mesh of every face, a large caster's came back as new
+        // zeroed pages each time.
+        let mut clip: Vec<Vec4> = frame.scratch.take();
         for mesh in casters {
-            let clip: Vec<Vec4> = mesh.positions.par_iter().map(|p| m * p.extend(1.0)).collect();
+            mesh.positions.par_iter().map(|p| m * p.extend(1.0)).collect_into_vec(&mut clip);
             draw_depth(frame, &DepthOnly, &clip, &mesh.triangles, Cull::None);
         }
+        frame.scratch.give(clip);
         let depth = linear_depths(frame, &view);
         let blocks = reach.map(|k| Blocks::of_known(&depth, size, k, |r| undrawn(frame, r)));
         Face { view, size, depth, blocks }

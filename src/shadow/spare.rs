@@ -5,25 +5,30 @@
 //! into fresh depth arrays (4 MiB a face at 1024²). Fresh memory of that size comes from
 //! the system, every page faulted in and zeroed by the kernel: measured on the default
 //! scene's seven faces, half the time of building its maps (51 → 27 ms a frame when the
-//! memory was reused). So a map's depth arrays, when it is dropped, and the frame its faces
-//! were drawn in, when a build ends, are kept here (at most [`KEEP_BYTES`]) and the next
-//! build takes them. What is kept is memory the last maps had in use, so the peak stays
-//! what it was.
+//! memory was reused). So a map's depth arrays, when it is dropped, and the frames its faces
+//! were drawn in (one a size), when a build ends or moves to another size, are kept here
+//! (at most [`KEEP_BYTES`] and [`KEEP_FRAME_TEXELS`]) and the next build takes them. What
+//! is kept is memory the last maps had in use; a build with maps of two sizes holds the
+//! frame of the other size while it draws, rather than freeing it.
 
 use crate::raster::Frame;
 use std::sync::Mutex;
 
 /// The most bytes of depth arrays kept, and the largest frame (in texels) kept.
 pub const KEEP_BYTES: usize = 64 << 20;
-/// The largest frame kept for the next build: 2048² texels (16 MiB of depth).
-pub const KEEP_FRAME_TEXELS: usize = 2048 * 2048;
+/// The most texels of frames kept for the next build, over all their sizes: two frames of
+/// 2048² (16 MiB of depth each), or one and smaller ones. One frame a size: a scene whose
+/// lights have maps of two sizes (`scenes/shadows.toml`: a spot's 2048², a cube's 1024²)
+/// drew each build's faces in both, and with one frame kept it allocated the other
+/// afresh every build, its depths faulted in page by page (11,000 faults a frame).
+pub const KEEP_FRAME_TEXELS: usize = 2 * 2048 * 2048;
 
 struct Spare {
     depths: Vec<Vec<f32>>,
-    frame: Option<Frame>,
+    frames: Vec<Frame>,
 }
 
-static SPARE: Mutex<Spare> = Mutex::new(Spare { depths: Vec::new(), frame: None });
+static SPARE: Mutex<Spare> = Mutex::new(Spare { depths: Vec::new(), frames: Vec::new() });
 
 fn spare() -> std::sync::MutexGuard<'static, Spare> {
     // A panic elsewhere while holding the lock leaves buffers that are still valid.
@@ -50,16 +55,21 @@ pub fn give_depths(depths: Vec<f32>) {
     }
 }
 
-/// The kept frame, if it is `size × size`.
+/// The kept frame of `size × size`, if any.
 pub fn frame(size: u32) -> Option<Frame> {
     let mut s = spare();
-    s.frame.take_if(|f| f.width == size && f.height == size)
+    let i = s.frames.iter().position(|f| f.width == size && f.height == size)?;
+    Some(s.frames.swap_remove(i))
 }
 
-/// Keeps `frame` for [`frame`] (replacing any other), unless it is over
-/// [`KEEP_FRAME_TEXELS`].
+/// Keeps `frame` for [`frame`], in place of a kept frame of its size; the frames kept
+/// longest go first while the kept frames hold more than [`KEEP_FRAME_TEXELS`].
 pub fn give_frame(frame: Frame) {
-    if (frame.width as usize) * (frame.height as usize) <= KEEP_FRAME_TEXELS {
-        spare().frame = Some(frame);
+    let texels = |f: &Frame| f.width as usize * f.height as usize;
+    let mut s = spare();
+    s.frames.retain(|f| f.width != frame.width || f.height != frame.height);
+    s.frames.push(frame);
+    while s.frames.iter().map(texels).sum::<usize>() > KEEP_FRAME_TEXELS {
+        s.frames.remove(0);
     }
 }

@@ -535,3 +535,40 @@ fn maps_built_in_reused_buffers_equal_maps_built_in_fresh_ones() {
     assert_eq!(again.len(), fresh.len());
     assert_eq!(differing(&again, &fresh), 0, "texels differing from the first build");
 }
+
+/// Every depth of every face of every light's map in `maps`, copied.
+fn all_depths(maps: &ShadowMaps, lights: usize) -> Vec<Vec<f32>> {
+    let faces = (0..lights).filter_map(|i| maps.get(i)).flat_map(|m| m.faces.iter());
+    faces.map(|f| f.depth.clone()).collect()
+}
+
+/// A scene whose lights' maps have two sizes draws them in two kept frames (one a size,
+/// [`illum::shadow::spare`]): built again after another scene's maps of the same two sizes
+/// used them, its maps are the same bit for bit as the first time.
+#[test]
+fn maps_of_two_sizes_built_in_reused_frames_equal_the_first_build() {
+    let two_sizes = |spot_at: Vec3, point_at: Vec3| {
+        let big = ShadowSettings { map_size: 96, ..shadows_on() };
+        let small = ShadowSettings { map_size: 48, ..shadows_on() };
+        let mut s = scene(spot(spot_at, -spot_at, 35.0), big, floating_block(), 64);
+        s.illumination.lights.push(point(point_at).with_shadow(small));
+        s
+    };
+    let first = two_sizes(Vec3::new(-2.0, 4.0, 0.0), Vec3::new(0.3, 2.0, -0.2));
+    let other = two_sizes(Vec3::new(1.5, 3.0, 1.0), Vec3::new(-1.0, 3.0, 1.5));
+    let fresh = all_depths(&ShadowMaps::build(&first), 2);
+    assert_eq!(
+        fresh.iter().map(Vec::len).collect::<Vec<_>>(),
+        [vec![96 * 96], vec![48 * 48; 6]].concat()
+    );
+    let dirtied = all_depths(&ShadowMaps::build(&other), 2);
+    assert_ne!(dirtied, fresh, "the other scene's maps must differ");
+    for _ in 0..2 {
+        let again = all_depths(&ShadowMaps::build(&first), 2);
+        let same = again
+            .iter()
+            .zip(&fresh)
+            .all(|(a, b)| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()));
+        assert!(same && again.len() == fresh.len(), "texels differing from the first build");
+    }
+}
