@@ -78,14 +78,8 @@ impl<'a, const PERSPECTIVE: bool> Gouraud<'a, PERSPECTIVE> {
         self.vertex_intensity
     }
 
-    /// As [`Gouraud::new`], scanning convex polygons whole (screen space only): `polygons`
-    /// holds the draw's screen positions of the mesh's vertices.
-    pub fn scanning(view: &'a ObjectView<'a>, polygons: ScreenPolygons<'a>, wide: bool) -> Self {
-        Gouraud::new(view, wide).scan_polygons(polygons)
-    }
-
-    /// This shader scanning convex polygons whole (screen space only), as
-    /// [`Gouraud::scanning`].
+    /// This shader scanning convex polygons whole (screen space only): `polygons` holds
+    /// the draw's screen positions of the mesh's vertices.
     pub fn scan_polygons(self, polygons: ScreenPolygons<'a>) -> Self {
         Gouraud { polygons: (!PERSPECTIVE).then_some(polygons), ..self }
     }
