@@ -509,10 +509,16 @@ fn the_default_scenes_contact_shadow_is_dark() {
     assert!(leaks.iter().any(|&(_, _, k, v)| k == 1 && v == 1.0), "{leaks:?}");
 }
 
-/// Every depth of every face of `maps`, copied (into fresh memory).
+/// Every depth of every face of every light's map in `maps`, copied (into fresh memory).
 fn depths(maps: &ShadowMaps) -> Vec<Vec<f32>> {
-    let faces = maps.get(0).map(|m| m.faces.as_slice()).unwrap_or_default();
-    faces.iter().map(|f| f.depth.clone()).collect()
+    let lights = maps.shadowed_lights().into_iter().filter_map(|i| maps.get(i));
+    lights.flat_map(|m| m.faces.iter()).map(|f| f.depth.clone()).collect()
+}
+
+/// How many texels of the faces `a` and `b` differ in their bits.
+fn differing(a: &[Vec<f32>], b: &[Vec<f32>]) -> usize {
+    let texels = a.iter().zip(b).flat_map(|(x, y)| x.iter().zip(y));
+    texels.filter(|(x, y)| x.to_bits() != y.to_bits()).count()
 }
 
 /// Maps are built in the buffers of maps dropped before ([`illum::shadow::spare`]): built
@@ -526,20 +532,10 @@ fn maps_built_in_reused_buffers_equal_maps_built_in_fresh_ones() {
     assert_eq!(fresh.len(), 6, "a cube map");
     let other = scene(point(Vec3::new(-1.0, 3.0, 1.5)), settings, floating_block(), 64);
     let dirtied = depths(&ShadowMaps::build(&other));
-    let differing = |a: &[Vec<f32>], b: &[Vec<f32>]| {
-        let texels = a.iter().zip(b).flat_map(|(x, y)| x.iter().zip(y));
-        texels.filter(|(x, y)| x.to_bits() != y.to_bits()).count()
-    };
     assert!(differing(&dirtied, &fresh) > 1000, "the other light's map must differ");
     let again = depths(&ShadowMaps::build(&first));
     assert_eq!(again.len(), fresh.len());
     assert_eq!(differing(&again, &fresh), 0, "texels differing from the first build");
-}
-
-/// Every depth of every face of every light's map in `maps`, copied.
-fn all_depths(maps: &ShadowMaps, lights: usize) -> Vec<Vec<f32>> {
-    let faces = (0..lights).filter_map(|i| maps.get(i)).flat_map(|m| m.faces.iter());
-    faces.map(|f| f.depth.clone()).collect()
 }
 
 /// A scene whose lights' maps have two sizes draws them in two kept frames (one a size,
@@ -556,19 +552,16 @@ fn maps_of_two_sizes_built_in_reused_frames_equal_the_first_build() {
     };
     let first = two_sizes(Vec3::new(-2.0, 4.0, 0.0), Vec3::new(0.3, 2.0, -0.2));
     let other = two_sizes(Vec3::new(1.5, 3.0, 1.0), Vec3::new(-1.0, 3.0, 1.5));
-    let fresh = all_depths(&ShadowMaps::build(&first), 2);
+    let fresh = depths(&ShadowMaps::build(&first));
     assert_eq!(
         fresh.iter().map(Vec::len).collect::<Vec<_>>(),
         [vec![96 * 96], vec![48 * 48; 6]].concat()
     );
-    let dirtied = all_depths(&ShadowMaps::build(&other), 2);
-    assert_ne!(dirtied, fresh, "the other scene's maps must differ");
+    let dirtied = depths(&ShadowMaps::build(&other));
+    assert!(differing(&dirtied, &fresh) > 1000, "the other scene's maps must differ");
     for _ in 0..2 {
-        let again = all_depths(&ShadowMaps::build(&first), 2);
-        let same = again
-            .iter()
-            .zip(&fresh)
-            .all(|(a, b)| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()));
-        assert!(same && again.len() == fresh.len(), "texels differing from the first build");
+        let again = depths(&ShadowMaps::build(&first));
+        assert_eq!(again.len(), fresh.len());
+        assert_eq!(differing(&again, &fresh), 0, "texels differing from the first build");
     }
 }
