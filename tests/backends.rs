@@ -1,6 +1,7 @@
 //! The SIMD backends' checks on their own: the lanes' operations (`simd`), the wide paths
 //! against the scalar path (`wide`, `shading`, `shadow_lookup`), the rasterizer's fast
-//! paths, whose groups are a backend's lanes, against its reference (`raster`, `span`)
+//! paths, whose groups are a backend's lanes, against its reference (`raster`, `span`),
+//! the ray tracer's triangle test a leaf at a time against the scalar one (`triangle_lanes`)
 //! and the golden images (`golden`), the same modules the integration binary runs. They
 //! are a separate, small test binary so that `.ci/run` can build them for each backend's
 //! feature without the whole integration binary, and without the library's default
@@ -26,5 +27,7 @@ mod shadow_lookup;
 mod simd;
 #[path = "integration/span.rs"]
 mod span;
+#[path = "integration/triangle_lanes.rs"]
+mod triangle_lanes;
 #[path = "integration/wide.rs"]
 mod wide;

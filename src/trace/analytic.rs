@@ -9,7 +9,7 @@
 //! ellipsoid) too. The `plane` primitive, a finite square, is already exact as its two
 //! triangles; the torus (a quartic) and the teapot stay tessellated.
 
-use super::bvh::{pad, Aabb, BoxRay, Tree};
+use super::bvh::{pad, Aabb, BoxRay, Leaves, Tree};
 use super::ray::Ray;
 use crate::scene::{Analytic, Exact};
 use glam::{Affine3A, Mat3A, Vec3, Vec3A};
@@ -212,7 +212,7 @@ pub struct ShapeHit {
 impl Shapes {
     /// The hierarchy over `shapes`.
     pub fn new(shapes: Vec<Shape>) -> Shapes {
-        let tree = Tree::build(shapes.iter().map(Shape::bounds));
+        let tree = Tree::build(shapes.iter().map(Shape::bounds), Leaves::SINGLE);
         let shapes = tree.order().iter().map(|&i| shapes[i as usize]).collect();
         Shapes { tree, shapes }
     }
@@ -236,15 +236,25 @@ impl Shapes {
     /// The nearest crossing with `t_min < t < t_max`.
     #[inline]
     pub fn nearest(&self, ray: &Ray, t_min: f32, t_max: f32) -> Option<ShapeHit> {
+        self.nearest_boxed(ray, &BoxRay::new(ray), t_min, t_max)
+    }
+
+    /// [`Shapes::nearest`] with the ray's box-test form `r` already made.
+    #[inline]
+    pub fn nearest_boxed(&self, ray: &Ray, r: &BoxRay, t_min: f32, t_max: f32) -> Option<ShapeHit> {
         if self.shapes.is_empty() {
             return None;
         }
-        let r = BoxRay::new(ray);
-        let (slot, crossing) = self.tree.nearest(&r, t_min, t_max, |slot, t_best| {
-            let c = self.shapes[slot as usize].nearest(ray, t_min, t_best)?;
-            Some((c.t, c))
-        })?;
-        Some(ShapeHit { slot, crossing })
+        self.tree.nearest(r, t_min, t_max, |first, count, mut t_best| {
+            let mut best = None;
+            for slot in first..first + count {
+                if let Some(crossing) = self.shapes[slot as usize].nearest(ray, t_min, t_best) {
+                    t_best = crossing.t;
+                    best = Some((t_best, ShapeHit { slot, crossing }));
+                }
+            }
+            best
+        })
     }
 
     /// Calls `f(object, t)` for every crossing with `t_min < t < t_max`, in no
@@ -255,16 +265,30 @@ impl Shapes {
         ray: &Ray,
         t_min: f32,
         t_max: f32,
+        f: impl FnMut(u32, f32) -> bool,
+    ) -> bool {
+        self.for_each_hit_boxed(ray, &BoxRay::new(ray), t_min, t_max, f)
+    }
+
+    /// [`Shapes::for_each_hit`] with the ray's box-test form `r` already made.
+    #[inline]
+    pub fn for_each_hit_boxed(
+        &self,
+        ray: &Ray,
+        r: &BoxRay,
+        t_min: f32,
+        t_max: f32,
         mut f: impl FnMut(u32, f32) -> bool,
     ) -> bool {
         if self.shapes.is_empty() {
             return false;
         }
-        let r = BoxRay::new(ray);
-        self.tree.visit(&r, t_min, t_max, |slot| {
-            let shape = &self.shapes[slot as usize];
-            let mut crossings = shape.crossings(ray, t_min, t_max).into_iter().flatten();
-            crossings.any(|c| f(shape.object, c.t))
+        self.tree.visit(r, t_min, t_max, |first, count| {
+            (first..first + count).any(|slot| {
+                let shape = &self.shapes[slot as usize];
+                let mut crossings = shape.crossings(ray, t_min, t_max).into_iter().flatten();
+                crossings.any(|c| f(shape.object, c.t))
+            })
         })
     }
 

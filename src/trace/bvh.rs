@@ -10,9 +10,10 @@
 use super::bvh_build;
 use super::ray::Ray;
 use super::triangle::{RayShear, TriHit, Triangle};
+use super::triangle_lanes::{self, TriangleLanes};
 use glam::{Vec3, Vec3A};
 
-pub use super::bvh_build::MAX_LEAF;
+pub use super::bvh_build::{Leaves, MAX_LEAF};
 
 /// `1 + 2γ₃`, `γ₃ = 3ε/(1 − 3ε)`, ε = 2⁻²⁴ (half an ULP of 1): the widening of a slab's
 /// exit parameter in [`BoxRay::enter`].
@@ -115,8 +116,8 @@ const SHALLOW: usize = 32;
 
 impl Tree {
     /// Builds the hierarchy over the primitives with these boxes (numbered in order).
-    pub fn build(bounds: impl ExactSizeIterator<Item = Aabb>) -> Tree {
-        let built = bvh_build::build(bounds);
+    pub fn build(bounds: impl ExactSizeIterator<Item = Aabb>, leaves: Leaves) -> Tree {
+        let built = bvh_build::build(bounds, leaves);
         let mut tree = Tree { nodes: built.nodes, order: built.order, levels: 0 };
         tree.levels = tree.depth();
         tree
@@ -127,16 +128,17 @@ impl Tree {
         &self.order
     }
 
-    /// The nearest hit with `t_min < t < t_max`: `test(slot, t_best)` tests the primitive
-    /// in `slot` and returns its `(t, hit)` if it is hit nearer than `t_best`.
+    /// The nearest hit with `t_min < t < t_max`: `test(first, count, t_best)` tests the
+    /// leaf of slots `first .. first + count` and returns the `(t, hit)` of its nearest
+    /// primitive hit nearer than `t_best`, if any.
     #[inline]
     pub fn nearest<H>(
         &self,
         r: &BoxRay,
         t_min: f32,
         t_max: f32,
-        test: impl FnMut(u32, f32) -> Option<(f32, H)>,
-    ) -> Option<(u32, H)> {
+        test: impl FnMut(u32, u32, f32) -> Option<(f32, H)>,
+    ) -> Option<H> {
         // The ordered traversal keeps at most one entry a level.
         if self.levels < SHALLOW {
             self.nearest_with::<SHALLOW, H>(r, t_min, t_max, test)
@@ -152,8 +154,8 @@ impl Tree {
         r: &BoxRay,
         t_min: f32,
         t_max: f32,
-        mut test: impl FnMut(u32, f32) -> Option<(f32, H)>,
-    ) -> Option<(u32, H)> {
+        mut test: impl FnMut(u32, u32, f32) -> Option<(f32, H)>,
+    ) -> Option<H> {
         let mut best = None;
         let mut t_best = t_max;
         let mut stack = [(0u32, 0f32); N];
@@ -163,11 +165,9 @@ impl Tree {
         loop {
             let n = &self.nodes[node];
             if n.count > 0 {
-                for slot in n.first..n.first + n.count {
-                    if let Some((t, h)) = test(slot, t_best) {
-                        t_best = t;
-                        best = Some((slot, h));
-                    }
+                if let Some((t, h)) = test(n.first, n.count, t_best) {
+                    t_best = t;
+                    best = Some(h);
                 }
             } else {
                 let (a, b) = (n.first as usize, n.first as usize + 1);
@@ -207,16 +207,16 @@ impl Tree {
         }
     }
 
-    /// Calls `visit(slot)` for every primitive in a leaf whose box the ray meets within
-    /// `[t_min, t_max]`, in no particular order, until `visit` returns `true`; returns
-    /// whether it did.
+    /// Calls `visit(first, count)` for every leaf (slots `first .. first + count`) whose
+    /// box the ray meets within `[t_min, t_max]`, in no particular order, until `visit`
+    /// returns `true`; returns whether it did.
     #[inline]
     pub fn visit(
         &self,
         r: &BoxRay,
         t_min: f32,
         t_max: f32,
-        visit: impl FnMut(u32) -> bool,
+        visit: impl FnMut(u32, u32) -> bool,
     ) -> bool {
         // Depth first, both children pushed: at most one entry a level, plus one.
         if self.levels < SHALLOW {
@@ -233,7 +233,7 @@ impl Tree {
         r: &BoxRay,
         t_min: f32,
         t_max: f32,
-        mut visit: impl FnMut(u32) -> bool,
+        mut visit: impl FnMut(u32, u32) -> bool,
     ) -> bool {
         if self.nodes.is_empty() {
             return false;
@@ -252,7 +252,7 @@ impl Tree {
                 sp += 2;
                 continue;
             }
-            if (n.first..n.first + n.count).any(&mut visit) {
+            if visit(n.first, n.count) {
                 return true;
             }
         }
@@ -296,7 +296,7 @@ pub struct Hit {
 #[derive(Clone, Debug, Default)]
 pub struct Bvh {
     tree: Tree,
-    tris: Vec<Triangle>,
+    tris: TriangleLanes,
 }
 
 impl Bvh {
@@ -307,19 +307,20 @@ impl Bvh {
 
     /// Builds the hierarchy over `tris`, reordering them in place into leaf order.
     pub fn from_triangles(mut tris: Vec<Triangle>) -> Bvh {
-        let tree = Tree::build(tris.iter().map(|t| {
+        let bounds = tris.iter().map(|t| {
             let (min, max) = t.bounds();
             Aabb { min, max }
-        }));
+        });
+        let tree = Tree::build(bounds, triangle_lanes::LEAVES);
         permute(&mut tris, &tree.order);
-        Bvh { tree, tris }
+        Bvh::from_leaf_order(tree, tris)
     }
 
     /// The hierarchy `tree` over triangles already in its leaf order:
     /// `tris[slot]` is the triangle numbered `tree.order()[slot]`.
     pub fn from_leaf_order(tree: Tree, tris: Vec<Triangle>) -> Bvh {
         assert_eq!(tree.order.len(), tris.len(), "one triangle per leaf slot");
-        Bvh { tree, tris }
+        Bvh { tree, tris: TriangleLanes::new(&tris) }
     }
 
     /// The number of triangles.
@@ -334,16 +335,21 @@ impl Bvh {
 
     /// The triangle in `slot` (see [`Hit::slot`]).
     #[inline]
-    pub fn triangle(&self, slot: u32) -> &Triangle {
-        &self.tris[slot as usize]
+    pub fn triangle(&self, slot: u32) -> Triangle {
+        self.tris.get(slot as usize)
     }
 
     /// The nearest hit with `t_min < t < t_max`.
     pub fn nearest(&self, ray: &Ray, t_min: f32, t_max: f32) -> Option<Hit> {
-        let r = BoxRay::new(ray);
-        let (slot, tri) = self.tree.nearest(&r, t_min, t_max, |slot, t_best| {
-            let h = self.tris[slot as usize].intersect_sheared(&r.shear, t_min, t_best)?;
-            Some((h.t, h))
+        self.nearest_boxed(&BoxRay::new(ray), t_min, t_max)
+    }
+
+    /// [`Bvh::nearest`] with the ray's box-test form `r` already made.
+    #[inline]
+    pub fn nearest_boxed(&self, r: &BoxRay, t_min: f32, t_max: f32) -> Option<Hit> {
+        let (slot, tri) = self.tree.nearest(r, t_min, t_max, |first, count, t_best| {
+            let (slot, h) = self.tris.nearest(&r.shear, first, count, t_min, t_best)?;
+            Some((h.t, (slot, h)))
         })?;
         Some(Hit { tri, prim: self.tree.order[slot as usize], slot })
     }
@@ -355,13 +361,24 @@ impl Bvh {
         ray: &Ray,
         t_min: f32,
         t_max: f32,
+        f: impl FnMut(u32, f32) -> bool,
+    ) -> bool {
+        self.for_each_hit_boxed(&BoxRay::new(ray), t_min, t_max, f)
+    }
+
+    /// [`Bvh::for_each_hit`] with the ray's box-test form `r` already made.
+    #[inline]
+    pub fn for_each_hit_boxed(
+        &self,
+        r: &BoxRay,
+        t_min: f32,
+        t_max: f32,
         mut f: impl FnMut(u32, f32) -> bool,
     ) -> bool {
-        let r = BoxRay::new(ray);
-        self.tree.visit(&r, t_min, t_max, |slot| {
-            let tri = &self.tris[slot as usize];
-            tri.intersect_sheared(&r.shear, t_min, t_max)
-                .is_some_and(|h| f(self.tree.order[slot as usize], h.t))
+        self.tree.visit(r, t_min, t_max, |first, count| {
+            let order = &self.tree.order;
+            self.tris
+                .any_hit(&r.shear, first, count, t_min, t_max, |slot, t| f(order[slot as usize], t))
         })
     }
 
@@ -372,7 +389,7 @@ impl Bvh {
 
     /// The bytes the hierarchy keeps (nodes, order and triangles).
     pub fn bytes(&self) -> usize {
-        self.tree.bytes() + self.tris.capacity() * size_of::<Triangle>()
+        self.tree.bytes() + self.tris.bytes()
     }
 }
 

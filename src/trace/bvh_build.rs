@@ -2,9 +2,11 @@
 //! Bounding Volume Hierarchies", 2007), the two halves of a large node built in parallel.
 //!
 //! SAH cost of splitting a node of area `A` into `(A_L, N_L)`, `(A_R, N_R)`:
-//! `C = C_trav + (A_L N_L + A_R N_R)/A` with `C_trav = 1` and one unit per primitive test;
-//! a node becomes a leaf when no split beats `N`, unless it holds more than
-//! [`MAX_LEAF`] primitives.
+//! `C = C_trav + (A_L c(N_L) + A_R c(N_R))/A` with `C_trav = 1` and `c(N)` the cost of
+//! testing `N` primitives in one leaf ([`Leaves`]): `N` single tests, or `⌈N/g⌉` tests of
+//! `g` at once (the ray tracer's triangles, one a SIMD lane) at `c_g` each. A node becomes
+//! a leaf when no split beats `c(N)`, unless it holds more than [`MAX_LEAF`] primitives
+//! (or `g`, if more).
 //!
 //! Speed and memory: the build partitions the primitives' own 32-byte records (box and
 //! index) rather than an index array into boxes kept elsewhere, so every pass over a node
@@ -105,14 +107,40 @@ pub struct Built {
     pub order: Vec<u32>,
 }
 
+/// How a leaf's primitives are tested, for the SAH's cost of a leaf: `group` at a time
+/// (one a SIMD lane), each group costing `group_cost` single tests.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Leaves {
+    /// Primitives tested together.
+    pub group: usize,
+    /// The cost of testing a group, in single tests.
+    pub group_cost: f32,
+}
+
+impl Leaves {
+    /// Primitives tested one by one.
+    pub const SINGLE: Leaves = Leaves { group: 1, group_cost: 1.0 };
+
+    /// The SAH cost of testing `n` primitives.
+    #[inline]
+    fn cost(self, n: u32) -> f32 {
+        n.div_ceil(self.group as u32) as f32 * self.group_cost
+    }
+
+    /// The most primitives a leaf may keep.
+    fn max(self) -> usize {
+        MAX_LEAF.max(self.group)
+    }
+}
+
 /// Builds the hierarchy over `bounds` (their indices are the primitive numbers).
-pub fn build(bounds: impl ExactSizeIterator<Item = Aabb>) -> Built {
+pub fn build(bounds: impl ExactSizeIterator<Item = Aabb>, leaves: Leaves) -> Built {
     let mut prims: Vec<Prim> = bounds.enumerate().map(|(i, b)| Prim::new(b, i as u32)).collect();
     if prims.is_empty() {
         return Built { nodes: Vec::new(), order: Vec::new() };
     }
     let extent = Extent::of(&prims);
-    let tree = subtree(&mut prims, extent, 0);
+    let tree = subtree(&mut prims, extent, 0, leaves);
     let mut nodes = vec![Node::default(); tree.len()];
     tree.lay_out(&mut nodes, (0, 1), 0);
     Built { nodes, order: prims.iter().map(Prim::index).collect() }
@@ -164,17 +192,18 @@ impl Part {
 }
 
 /// The subtree over `prims`, built in parallel while nodes are large.
-fn subtree(prims: &mut [Prim], extent: Extent, depth: u32) -> Part {
+fn subtree(prims: &mut [Prim], extent: Extent, depth: u32, leaves: Leaves) -> Part {
     if prims.len() < PARALLEL_MIN {
         let mut nodes = Vec::with_capacity(prims.len());
         nodes.push(Node::default());
-        serial(prims, extent, 0, &mut nodes, 0, depth);
+        serial(prims, extent, (0, 0), &mut nodes, depth, leaves);
         return Part::Serial(nodes);
     }
-    let (mid, l_ext, r_ext) = split(prims, &extent, depth).expect("a large node always splits");
+    let (mid, l_ext, r_ext) =
+        split(prims, &extent, depth, leaves).expect("a large node always splits");
     let (left, right) = prims.split_at_mut(mid);
-    let halves =
-        rayon::join(|| subtree(left, l_ext, depth + 1), || subtree(right, r_ext, depth + 1));
+    let (d, l) = (depth + 1, leaves);
+    let halves = rayon::join(|| subtree(left, l_ext, d, l), || subtree(right, r_ext, d, l));
     let len = 1 + halves.0.len() + halves.1.len();
     Part::Split { bounds: extent.bounds, mid: mid as u32, len, halves: Box::new(halves) }
 }
@@ -183,12 +212,12 @@ fn subtree(prims: &mut [Prim], extent: Extent, depth: u32) -> Part {
 fn serial(
     prims: &mut [Prim],
     extent: Extent,
-    base: usize,
+    (base, node): (usize, usize),
     nodes: &mut Vec<Node>,
-    node: usize,
     depth: u32,
+    leaves: Leaves,
 ) {
-    let Some((mid, l_ext, r_ext)) = split(prims, &extent, depth) else {
+    let Some((mid, l_ext, r_ext)) = split(prims, &extent, depth, leaves) else {
         nodes[node] = leaf(&extent.bounds, base, prims.len());
         return;
     };
@@ -196,8 +225,8 @@ fn serial(
     nodes[node] = interior(&extent.bounds, first as u32);
     nodes.extend([Node::default(); 2]);
     let (left, right) = prims.split_at_mut(mid);
-    serial(left, l_ext, base, nodes, first, depth + 1);
-    serial(right, r_ext, base + mid, nodes, first + 1, depth + 1);
+    serial(left, l_ext, (base, first), nodes, depth + 1, leaves);
+    serial(right, r_ext, (base + mid, first + 1), nodes, depth + 1, leaves);
 }
 
 fn leaf(bounds: &Aabb, first: usize, count: usize) -> Node {
@@ -212,19 +241,24 @@ fn interior(bounds: &Aabb, first: u32) -> Node {
 
 /// Where `prims` split (after partitioning them) and the two sides' extents, or `None`
 /// for a leaf.
-fn split(prims: &mut [Prim], extent: &Extent, depth: u32) -> Option<(usize, Extent, Extent)> {
-    let count = prims.len();
+fn split(
+    prims: &mut [Prim],
+    extent: &Extent,
+    depth: u32,
+    leaves: Leaves,
+) -> Option<(usize, Extent, Extent)> {
+    let (count, max_leaf) = (prims.len(), leaves.max());
     if count <= MIN_SPLIT {
         return None;
     }
     if depth >= SAH_DEPTH {
         return Some(median(prims, &extent.bounds));
     }
-    sah_split(prims, extent)
-        .filter(|s| s.cost < count as f32 || count > MAX_LEAF)
+    sah_split(prims, extent, leaves)
+        .filter(|s| s.cost < leaves.cost(count as u32) || count > max_leaf)
         .map(|s| partition(prims, s))
         .filter(|&(m, _, _)| m > 0 && m < count)
-        .or_else(|| (count > MAX_LEAF).then(|| median(prims, &extent.bounds)))
+        .or_else(|| (count > max_leaf).then(|| median(prims, &extent.bounds)))
 }
 
 /// A chosen split: axis, the first bin on the right, its cost and the binning.
@@ -245,7 +279,7 @@ struct Bins {
 }
 
 /// The cheapest binned SAH split of `prims`: all three axes binned in one pass.
-fn sah_split(prims: &[Prim], extent: &Extent) -> Option<Split> {
+fn sah_split(prims: &[Prim], extent: &Extent, leaves: Leaves) -> Option<Split> {
     let (c_lo, bounds) = (extent.centres.min, &extent.bounds);
     let extent = extent.centres.max - c_lo;
     // Axes without extent get scale 0: every primitive lands in bin 0 and no plane is tried.
@@ -263,7 +297,7 @@ fn sah_split(prims: &[Prim], extent: &Extent) -> Option<Split> {
         if scale[axis] == 0.0 {
             continue;
         }
-        let (bin, cost) = cheapest_plane(&bins[axis], bounds);
+        let (bin, cost) = cheapest_plane(&bins[axis], bounds, leaves);
         if best.is_none_or(|s| cost < s.cost) {
             best = Some(Split { axis, bin, cost, lo: c_lo[axis], scale: scale[axis] });
         }
@@ -318,21 +352,21 @@ fn bin<'p>(mut prims: impl Iterator<Item = &'p Prim>, c_lo: Vec3A, scale: Vec3A)
 }
 
 /// The plane between bins (first bin on the right) of least SAH cost, and that cost.
-fn cheapest_plane(bins: &Bins, bounds: &Aabb) -> (usize, f32) {
+fn cheapest_plane(bins: &Bins, bounds: &Aabb, leaves: Leaves) -> (usize, f32) {
     // Suffix sweep: area·count of bins b.. ; then a prefix sweep evaluates each plane.
     let mut right = [0f32; BINS];
     let (mut acc, mut n) = (Aabb::EMPTY, 0);
     for b in (1..BINS).rev() {
         acc = acc.union(bins.boxes[b]);
         n += bins.counts[b];
-        right[b] = acc.half_area() * n as f32;
+        right[b] = acc.half_area() * leaves.cost(n);
     }
     let (mut acc, mut n) = (Aabb::EMPTY, 0);
     let mut best = (1, f32::INFINITY);
     for (b, right_b) in right.iter().enumerate().skip(1) {
         acc = acc.union(bins.boxes[b - 1]);
         n += bins.counts[b - 1];
-        let cost = 1.0 + (acc.half_area() * n as f32 + right_b) / bounds.half_area();
+        let cost = 1.0 + (acc.half_area() * leaves.cost(n) + right_b) / bounds.half_area();
         if cost < best.1 {
             best = (b, cost);
         }

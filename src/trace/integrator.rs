@@ -48,6 +48,7 @@
 //! because [`Surface::eval_with`] takes one; objects with `cast_shadows = false` are
 //! ignored by shadow rays and objects with `receive_shadows = false` see every light.
 
+use super::bvh::BoxRay;
 use super::frosted;
 use super::ray::Ray;
 use super::refract;
@@ -233,12 +234,13 @@ impl<'s> Tracer<'s> {
         };
         ctx.shadow.set(ctx.shadow.get() + 1);
         let (ray, mut pass) = (Ray { origin, dir }, 1.0f32);
-        let opaque = self.world.bvh.for_each_hit(&ray, 0.0, t_max, |prim, _| {
+        let r = BoxRay::new(&ray);
+        let opaque = self.world.bvh.for_each_hit_boxed(&r, 0.0, t_max, |prim, _| {
             pass *= self.shadow_pass[prim as usize];
             pass <= 0.0
         });
         if !opaque {
-            self.world.shapes.for_each_hit(&ray, 0.0, t_max, |object, _| {
+            self.world.shapes.for_each_hit_boxed(&ray, &r, 0.0, t_max, |object, _| {
                 pass *= self.object_pass[object as usize];
                 pass <= 0.0
             });

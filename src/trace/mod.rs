@@ -9,6 +9,7 @@
 //! | [`camera`] | primary rays of the gluLookAt/gluPerspective camera |
 //! | [`ray`] | rays; offsetting secondary-ray origins off the surface |
 //! | [`triangle`] | watertight ray–triangle test (Woop, Benthin & Wald 2013) |
+//! | [`triangle_lanes`] | the same test for a leaf's triangles at once, one a SIMD lane |
 //! | [`analytic`] | exact spheres and cylinders: closed-form intersection, exact normals |
 //! | [`bvh`] | bounding-volume hierarchy: nodes, traversal, the triangle hierarchy |
 //! | [`bvh_build`] | its binned-SAH build, in parallel |
@@ -33,6 +34,7 @@ pub mod refract;
 pub mod render;
 pub mod sampling;
 pub mod triangle;
+pub mod triangle_lanes;
 pub mod world;
 
 pub use integrator::Tracer;

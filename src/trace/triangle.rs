@@ -11,6 +11,7 @@
 //! exactly 0 it is recomputed in `f64`, where the products of `f32`s are exact and the
 //! difference rounds with the right sign.)
 
+use crate::simd::{F32s, Mask};
 use glam::{Vec3, Vec3A};
 
 /// A triangle `v0, v1, v2`, counter-clockwise seen from its front.
@@ -114,30 +115,24 @@ impl Triangle {
     /// Rays in the triangle's plane miss.
     #[inline]
     pub fn intersect_sheared(&self, r: &RayShear, t_min: f32, t_max: f32) -> Option<TriHit> {
-        let [kx, ky, kz] = r.k;
-        let (a, b, c) = (self.v0 - r.origin, self.v1 - r.origin, self.v2 - r.origin);
-        let (a_x, a_y) = (a[kx] + r.s.x * a[kz], a[ky] + r.s.y * a[kz]);
-        let (b_x, b_y) = (b[kx] + r.s.x * b[kz], b[ky] + r.s.y * b[kz]);
-        let (c_x, c_y) = (c[kx] + r.s.x * c[kz], c[ky] + r.s.y * c[kz]);
-        let (u, v, w) = (c_x * b_y - c_y * b_x, a_x * c_y - a_y * c_x, b_x * a_y - b_y * a_x);
-        let z = |p: Vec3A| r.s.z * p[kz];
+        let at = |p: Vec3A| Vec3A::to_array(&(p - r.origin));
+        let s = [r.s.x, r.s.y, r.s.z];
+        let [a, b, c] = [self.v0, self.v1, self.v2].map(|p| shear(at(p), r.k, s));
+        let [u, v, w] = edges(a, b, c);
         if u == 0.0 || v == 0.0 || w == 0.0 {
             // On an edge or vertex to f32 precision: the products of f32s are exact in f64
             // and their difference rounds with the exact sign.
-            let edge = |p: f32, q: f32, r: f32, s: f32| p as f64 * q as f64 - r as f64 * s as f64;
-            let u = edge(c_x, b_y, c_y, b_x);
-            let v = edge(a_x, c_y, a_y, c_x);
-            let w = edge(b_x, a_y, b_y, a_x);
-            let (a_z, b_z, c_z) = (z(a) as f64, z(b) as f64, z(c) as f64);
-            return solve(u, v, w, [a_z, b_z, c_z], t_min as f64, t_max as f64)
-                .map(|(t, u, v)| (t as f32, u as f32, v as f32))
-                .filter(|&(t, _, _)| t > t_min && t < t_max)
-                .map(|(t, u, v)| TriHit { t, u, v });
+            let wide = |p: [f32; 3]| p.map(f64::from);
+            let [u, v, w] = edges(wide(a), wide(b), wide(c));
+            let z = [a[2], b[2], c[2]].map(f64::from);
+            let (hit, t, u, v) = solve(u, v, w, z, t_min as f64, t_max as f64);
+            let (t, u, v) = (t as f32, u as f32, v as f32);
+            return (hit && t > t_min && t < t_max).then_some(TriHit { t, u, v });
         }
-        solve(u, v, w, [z(a), z(b), z(c)], t_min, t_max).map(|(t, u, v)| TriHit { t, u, v })
+        let (hit, t, u, v) = solve(u, v, w, [a[2], b[2], c[2]], t_min, t_max);
+        hit.then_some(TriHit { t, u, v })
     }
 
-    /// The point with barycentric weights `u` (of `v1`) and `v` (of `v2`).
     #[inline]
     pub fn point(&self, u: f32, v: f32) -> Vec3 {
         (self.v0 + u * self.e1() + v * self.e2()).into()
@@ -156,51 +151,122 @@ impl Triangle {
     }
 }
 
-/// The float types the final steps of the watertight test run in (`f32`, and `f64` on
-/// edges).
-trait Real:
+/// The arithmetic the test is written in, once for every path: `f32`, `f64` (the
+/// exact-sign fallback) and [`F32s`] (one triangle a lane, [`super::triangle_lanes`]).
+/// A condition is a `Mask` (a `bool` for the scalars), so the test has no branches.
+pub(super) trait Real:
     Copy
-    + PartialOrd
     + std::ops::Add<Output = Self>
+    + std::ops::Sub<Output = Self>
     + std::ops::Mul<Output = Self>
     + std::ops::Div<Output = Self>
     + std::ops::Neg<Output = Self>
 {
-    const ZERO: Self;
-    const ONE: Self;
+    /// A condition per lane.
+    type Mask: Copy
+        + std::ops::BitAnd<Output = Self::Mask>
+        + std::ops::BitOr<Output = Self::Mask>
+        + std::ops::Not<Output = Self::Mask>;
+    /// `x` in every lane.
+    fn splat(x: f32) -> Self;
+    /// `self < o` per lane.
+    fn lt(self, o: Self) -> Self::Mask;
+    /// `self > o` per lane.
+    fn gt(self, o: Self) -> Self::Mask;
+    /// `a` where `m` holds, else `b`.
+    fn select(m: Self::Mask, a: Self, b: Self) -> Self;
 }
 
-impl Real for f32 {
-    const ZERO: f32 = 0.0;
-    const ONE: f32 = 1.0;
+macro_rules! scalar_real {
+    ($t:ty) => {
+        impl Real for $t {
+            type Mask = bool;
+            #[inline(always)]
+            fn splat(x: f32) -> $t {
+                x as $t
+            }
+            #[inline(always)]
+            fn lt(self, o: $t) -> bool {
+                self < o
+            }
+            #[inline(always)]
+            fn gt(self, o: $t) -> bool {
+                self > o
+            }
+            #[inline(always)]
+            fn select(m: bool, a: $t, b: $t) -> $t {
+                if m {
+                    a
+                } else {
+                    b
+                }
+            }
+        }
+    };
+}
+scalar_real!(f32);
+scalar_real!(f64);
+
+impl Real for F32s {
+    type Mask = Mask;
+    #[inline(always)]
+    fn splat(x: f32) -> F32s {
+        F32s::splat(x)
+    }
+    #[inline(always)]
+    fn lt(self, o: F32s) -> Mask {
+        F32s::lt(self, o)
+    }
+    #[inline(always)]
+    fn gt(self, o: F32s) -> Mask {
+        F32s::gt(self, o)
+    }
+    #[inline(always)]
+    fn select(m: Mask, a: F32s, b: F32s) -> F32s {
+        m.select(a, b)
+    }
 }
 
-impl Real for f64 {
-    const ZERO: f64 = 0.0;
-    const ONE: f64 = 1.0;
-}
-
-/// From the edge functions `U, V, W` and the sheared depths `A_z, B_z, C_z`:
-/// `(t, V/det, W/det)` if the signs of `U, V, W` agree, `det = U + V + W ≠ 0` and
-/// `t_min < t = T/det < t_max` with `T = U A_z + V B_z + W C_z`.
+/// A vertex `P` (relative to the ray's origin) sheared onto the ray's frame:
+/// `(P[kx] + S_x P[kz], P[ky] + S_y P[kz], S_z P[kz])`.
 #[inline(always)]
-fn solve<F: Real>(u: F, v: F, w: F, z: [F; 3], t_min: F, t_max: F) -> Option<(F, F, F)> {
-    let zero = F::ZERO;
-    if (u < zero || v < zero || w < zero) && (u > zero || v > zero || w > zero) {
-        return None;
-    }
+pub(super) fn shear<F: Real>(p: [F; 3], k: [usize; 3], s: [f32; 3]) -> [F; 3] {
+    let [kx, ky, kz] = k;
+    let [s_x, s_y, s_z] = s.map(F::splat);
+    [p[kx] + s_x * p[kz], p[ky] + s_y * p[kz], s_z * p[kz]]
+}
+
+/// The edge functions `U = C_x B_y − C_y B_x`, `V = A_x C_y − A_y C_x`,
+/// `W = B_x A_y − B_y A_x` of the sheared vertices.
+#[inline(always)]
+pub(super) fn edges<F: Real>(a: [F; 3], b: [F; 3], c: [F; 3]) -> [F; 3] {
+    let edge = |p: [F; 3], q: [F; 3]| p[0] * q[1] - p[1] * q[0];
+    [edge(c, b), edge(a, c), edge(b, a)]
+}
+
+/// Whether the edge functions `u, v, w` and sheared depths `z` make a hit with
+/// `t_min < t < t_max`, and its `(t, b1, b2)` (meaningful where it does): the signs must
+/// not be mixed, and `T = U z_0 + V z_1 + W z_2` must lie within `(t_min, t_max)·det`,
+/// compared as `T·sign(det)` against `t·|det|` before dividing (so `det = 0` misses);
+/// the quotient is checked again so that the range holds exactly.
+#[inline(always)]
+pub(super) fn solve<F: Real>(
+    u: F,
+    v: F,
+    w: F,
+    z: [F; 3],
+    t_min: F,
+    t_max: F,
+) -> (F::Mask, F, F, F) {
+    let zero = F::splat(0.0);
+    let mixed = (u.lt(zero) | v.lt(zero) | w.lt(zero)) & (u.gt(zero) | v.gt(zero) | w.gt(zero));
     let det = u + v + w;
-    if det == zero {
-        return None;
-    }
     let t_scaled = u * z[0] + v * z[1] + w * z[2];
-    // t = T/det within (t_min, t_max), compared as T·sign(det) against t·|det| before
-    // dividing; the quotient is checked again so that the range holds exactly.
-    let (t_signed, det_abs) = if det < zero { (-t_scaled, -det) } else { (t_scaled, det) };
-    if !(t_signed > t_min * det_abs && t_signed < t_max * det_abs) {
-        return None;
-    }
-    let inv_det = F::ONE / det;
+    let negative = det.lt(zero);
+    let t_signed = F::select(negative, -t_scaled, t_scaled);
+    let det_abs = F::select(negative, -det, det);
+    let within = t_signed.gt(t_min * det_abs) & t_signed.lt(t_max * det_abs);
+    let inv_det = F::splat(1.0) / det;
     let t = t_scaled * inv_det;
-    (t > t_min && t < t_max).then_some((t, v * inv_det, w * inv_det))
+    (!mixed & within & t.gt(t_min) & t.lt(t_max), t, v * inv_det, w * inv_det)
 }

@@ -2,7 +2,7 @@
 //! geometry at a hit.
 
 use super::analytic::{Shape, ShapeHit, Shapes};
-use super::bvh::{Aabb, Bvh, Hit as TriHit, Tree};
+use super::bvh::{Aabb, BoxRay, Bvh, Hit as TriHit, Tree};
 use super::ray::{offset_origin, Ray};
 use super::triangle::Triangle;
 use crate::mesh::Mesh;
@@ -81,10 +81,11 @@ impl World {
             let [a, b, c] = mesh.triangles[r.triangle as usize].map(|i| mesh.positions[i as usize]);
             Triangle::new(a, b, c)
         };
-        let tree = Tree::build(refs.iter().map(|r| {
+        let bounds = refs.iter().map(|r| {
             let (min, max) = triangle(r).bounds();
             Aabb { min, max }
-        }));
+        });
+        let tree = Tree::build(bounds, super::triangle_lanes::LEAVES);
         let tris = tree.order().par_iter().map(|&i| triangle(&refs[i as usize])).collect();
         let shapes = (scene.objects.iter().enumerate())
             .filter(|(_, object)| exact(object))
@@ -102,9 +103,10 @@ impl World {
     /// The nearest hit with `t_min < t < t_max`.
     #[inline]
     pub fn nearest(&self, ray: &Ray, t_min: f32, t_max: f32) -> Option<Hit> {
-        let triangle = self.bvh.nearest(ray, t_min, t_max);
+        let r = BoxRay::new(ray);
+        let triangle = self.bvh.nearest_boxed(&r, t_min, t_max);
         let t_near = triangle.map_or(t_max, |h| h.tri.t);
-        match self.shapes.nearest(ray, t_min, t_near) {
+        match self.shapes.nearest_boxed(ray, &r, t_min, t_near) {
             Some(shape) => Some(Hit::Shape(shape)),
             None => triangle.map(Hit::Triangle),
         }

@@ -46,4 +46,5 @@ mod spectral;
 mod trace;
 mod trace_adc;
 mod transparency;
+mod triangle_lanes;
 mod wide;

@@ -289,7 +289,7 @@ fn a_large_bvh_built_in_parallel_finds_what_brute_force_finds() {
         let got = bvh.nearest(&ray, 0.0, f32::INFINITY);
         assert_eq!(got.map(|h| h.tri.t), brute_nearest(&tris, &ray), "ray {k}");
         if let Some(h) = got {
-            assert_eq!(bvh.triangle(h.slot), &tris[h.prim as usize], "slot and prim agree");
+            assert_eq!(bvh.triangle(h.slot), tris[h.prim as usize], "slot and prim agree");
             hits += 1;
         }
         let mut count = 0;
