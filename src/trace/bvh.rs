@@ -313,14 +313,14 @@ impl Bvh {
         });
         let tree = Tree::build(bounds, triangle_lanes::LEAVES);
         permute(&mut tris, &tree.order);
-        Bvh::from_leaf_order(tree, tris)
+        Bvh::from_leaf_order(tree, TriangleLanes::new(&tris))
     }
 
     /// The hierarchy `tree` over triangles already in its leaf order:
-    /// `tris[slot]` is the triangle numbered `tree.order()[slot]`.
-    pub fn from_leaf_order(tree: Tree, tris: Vec<Triangle>) -> Bvh {
+    /// `tris.get(slot)` is the triangle numbered `tree.order()[slot]`.
+    pub fn from_leaf_order(tree: Tree, tris: TriangleLanes) -> Bvh {
         assert_eq!(tree.order.len(), tris.len(), "one triangle per leaf slot");
-        Bvh { tree, tris: TriangleLanes::new(&tris) }
+        Bvh { tree, tris }
     }
 
     /// The number of triangles.

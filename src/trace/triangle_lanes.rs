@@ -48,6 +48,17 @@ impl TriangleLanes {
         TriangleLanes { coords, len: tris.len() }
     }
 
+    /// The triangles `triangle(0) .. triangle(len − 1)` in slot order, gathered in
+    /// parallel: the slots are halved recursively (`rayon::join`), each half writing its
+    /// own part of every coordinate array.
+    pub fn gather(len: usize, triangle: impl Fn(usize) -> Triangle + Sync) -> Self {
+        let mut coords = [(); 9].map(|_| vec![0.0; len + LANES]);
+        let columns = coords.each_mut().map(|c| &mut c[..len]);
+        fill(columns, 0, &triangle);
+        let [a, b, c, d, e, f, g, h, i] = coords;
+        TriangleLanes { coords: [[a, b, c], [d, e, f], [g, h, i]], len }
+    }
+
     /// The number of triangles.
     pub fn len(&self) -> usize {
         self.len
@@ -152,6 +163,36 @@ impl TriangleLanes {
         let (hit, t, b1, b2) = solve(u, v, w, z, F32s::splat(t_min), F32s::splat(t_max));
         Group { hits: hit.bits() & live & !exact, t, b1, b2, exact }
     }
+}
+
+/// Slots below this many are gathered on one thread.
+const GATHER_SERIAL: usize = 16_384;
+
+/// Writes the triangles `triangle(first + k)` into `columns[3 v + axis][k]` (vertex `v`),
+/// halving the slots between threads while they are many.
+fn fill(columns: [&mut [f32]; 9], first: usize, triangle: &(impl Fn(usize) -> Triangle + Sync)) {
+    let len = columns[0].len();
+    if len <= GATHER_SERIAL {
+        let mut columns = columns;
+        for k in 0..len {
+            let t = triangle(first + k);
+            for (c, value) in
+                columns.iter_mut().zip([t.v0, t.v1, t.v2].iter().flat_map(|v| v.to_array()))
+            {
+                c[k] = value;
+            }
+        }
+        return;
+    }
+    let mid = len / 2;
+    let (low, high): (Vec<_>, Vec<_>) = columns.into_iter().map(|c| c.split_at_mut(mid)).unzip();
+    let (low, high) = (nine(low), nine(high));
+    rayon::join(|| fill(low, first, triangle), || fill(high, first + mid, triangle));
+}
+
+/// The nine columns of a split.
+fn nine(columns: Vec<&mut [f32]>) -> [&mut [f32]; 9] {
+    columns.try_into().expect("nine columns")
 }
 
 /// The hit lane of least `t` below `t_best` (ties to the lowest lane) and its hit.

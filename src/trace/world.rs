@@ -5,10 +5,10 @@ use super::analytic::{Shape, ShapeHit, Shapes};
 use super::bvh::{Aabb, BoxRay, Bvh, Hit as TriHit, Tree};
 use super::ray::{offset_origin, Ray};
 use super::triangle::Triangle;
+use super::triangle_lanes::TriangleLanes;
 use crate::mesh::Mesh;
 use crate::scene::{Object, Scene};
 use glam::Vec3;
-use rayon::prelude::*;
 
 /// Which object and which of its triangles a BVH primitive is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -65,8 +65,8 @@ impl World {
 
     /// Builds the hierarchy over the triangles of every object not made exact
     /// (`analytic`: those with a closed form are): their boxes are read from the meshes,
-    /// and the triangles are then gathered from the meshes in leaf order, in parallel —
-    /// no intermediate copy to reorder.
+    /// and the triangles are then gathered from the meshes in leaf order, in parallel,
+    /// straight into the hierarchy's lanes — no intermediate copy to reorder.
     fn build(scene: &Scene, analytic: bool) -> World {
         let exact = |o: &Object| analytic && o.analytic.is_some();
         let refs: Vec<TriRef> = (scene.objects.iter().enumerate())
@@ -86,7 +86,8 @@ impl World {
             Aabb { min, max }
         });
         let tree = Tree::build(bounds, super::triangle_lanes::LEAVES);
-        let tris = tree.order().par_iter().map(|&i| triangle(&refs[i as usize])).collect();
+        let order = tree.order();
+        let tris = TriangleLanes::gather(order.len(), |slot| triangle(&refs[order[slot] as usize]));
         let shapes = (scene.objects.iter().enumerate())
             .filter(|(_, object)| exact(object))
             .filter_map(|(o, object)| Some(Shape::new(object.analytic.as_ref()?, o as u32)));

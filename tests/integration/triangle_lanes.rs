@@ -169,3 +169,22 @@ fn an_edge_function_that_rounds_to_zero_is_settled_exactly_as_the_scalar_test_se
     assert_eq!(lane_hits(&lanes, &r, 0, 2, f32::INFINITY), hits);
     check_ray(&tris, &lanes, origin, dir, f32::INFINITY);
 }
+
+/// Gathering triangles in parallel (the slots halved between threads above 16,384) lays
+/// them out as building from a slice does: every slot's triangle, in order, for sizes
+/// below, at and above the threshold.
+#[test]
+fn triangles_gathered_in_parallel_are_the_slices_triangles_in_order() {
+    let tri = |k: usize| {
+        let p = Vec3::new(k as f32, (k % 7) as f32, -(k as f32) * 0.5);
+        Triangle::new(p, p + Vec3::X, p + Vec3::new(0.25, 1.0, k as f32))
+    };
+    for len in [0, 1, 16_384, 16_385, 40_001] {
+        let tris: Vec<Triangle> = (0..len).map(tri).collect();
+        let gathered = TriangleLanes::gather(len, tri);
+        assert_eq!(gathered.len(), len);
+        assert!((0..len).all(|k| gathered.get(k) == tris[k]), "{len} triangles");
+        let built = TriangleLanes::new(&tris);
+        assert_eq!(gathered.bytes(), built.bytes(), "{len} triangles");
+    }
+}
