@@ -22,7 +22,10 @@
 //! `scenes/cornell.toml` took the same time with either tree (1.61–1.81 s, 0.31–0.36 s).
 //! Later, with the binary's large blocks on huge pages (`cli::huge_pages`) and the node
 //! arrays laid out once instead of copied together at every parallel level: 383–391 →
-//! 320–326 → 312–318 ms, the same nodes bit for bit.
+//! 320–326 → 312–318 ms, the same nodes bit for bit. With leaves priced by lane groups
+//! ([`Leaves`]: about 14 triangles a leaf instead of 2, a seventh of the nodes) and the
+//! triangles as coordinate arrays gathered in parallel, 2026-12-25: 261–335 → 172–230 ms,
+//! 91.3 → 52.5 bytes a triangle (nodes 4.5, triangles 36, order 4, references 8).
 
 use super::bvh::{pad, Aabb, Node};
 use glam::{Vec3A, Vec4};

@@ -260,8 +260,9 @@ proptest! {
 /// A soup large enough for every part of the build: planes chosen from a sample of a
 /// large node's boxes (over 4096), children built in parallel and spliced (over 16384),
 /// serial SAH below. Nearest hits and all-hit counts equal brute force for rays in every
-/// direction, and the hierarchy keeps under 92 bytes a triangle (the world adds 8 for
-/// each triangle's reference: under 100 in all).
+/// direction, and the hierarchy keeps under 56 bytes a triangle (36 of them the
+/// triangles' coordinates, 4 the leaf order, the nodes the rest; the world adds 8 for
+/// each triangle's reference: under 64 in all, against the goal of 100).
 #[test]
 fn a_large_bvh_built_in_parallel_finds_what_brute_force_finds() {
     let mut rng = trace::sampling::Pcg32::new(7, 11);
@@ -276,7 +277,7 @@ fn a_large_bvh_built_in_parallel_finds_what_brute_force_finds() {
         .collect();
     let bvh = Bvh::build(&tris);
     assert_eq!(bvh.len(), tris.len());
-    assert!(bvh.bytes() < 92 * tris.len(), "{} bytes a triangle", bvh.bytes() / tris.len());
+    assert!(bvh.bytes() < 56 * tris.len(), "{} bytes a triangle", bvh.bytes() / tris.len());
     let mut hits = 0;
     for k in 0..96 {
         let origin = Vec3::new(unit(), unit(), unit()) * 5.0;
