@@ -1,8 +1,10 @@
 //! The number types the model is evaluated in, so that each law is written once: one
 //! `f32` (the scalar path and the ray tracer), [`LANES`](crate::simd::LANES) of them at
-//! once ([`F32s`], the SIMD path), second-order jets (fast Phong's Taylor expansions,
+//! once ([`F32s`], the SIMD path and the ray tracer's triangles a leaf at a time,
+//! `crate::trace::triangle_lanes`), second-order jets (fast Phong's Taylor expansions,
 //! `crate::shade::jet`), and `f64` (the shadow verdicts' bounds on a whole triangle,
-//! `crate::shadow::verdict`) — as pbrt-v4 writes its scattering functions once for every
+//! `crate::shadow::verdict`, and the watertight triangle test's exact-sign fallback,
+//! `crate::trace::triangle`) — as pbrt-v4 writes its scattering functions once for every
 //! integrator.
 //!
 //! [`Real`] is the arithmetic a law needs of a number: `+ − ×`, `1/x`, `min`, and
@@ -13,12 +15,15 @@
 
 use crate::simd::{F32s, Mask, Vec3s};
 use glam::{DVec3, Vec3};
-use std::ops::{Add, BitAnd, Mul, Neg, Not, Sub};
+use std::ops::{Add, BitAnd, BitOr, Mul, Neg, Not, Sub};
 
 /// A number type a law of the model is evaluated in.
 pub trait Real: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> {
     /// Where a condition holds: one `bool`, or a mask of lanes.
-    type Mask: Copy + BitAnd<Output = Self::Mask> + Not<Output = Self::Mask>;
+    type Mask: Copy
+        + BitAnd<Output = Self::Mask>
+        + BitOr<Output = Self::Mask>
+        + Not<Output = Self::Mask>;
     /// A 3-vector of this type (a point, a direction, an RGB intensity).
     type V: Vector<S = Self>;
 

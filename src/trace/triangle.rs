@@ -11,7 +11,7 @@
 //! exactly 0 it is recomputed in `f64`, where the products of `f32`s are exact and the
 //! difference rounds with the right sign.)
 
-use crate::simd::{F32s, Mask};
+use crate::lighting::Real;
 use glam::{Vec3, Vec3A};
 
 /// A triangle `v0, v1, v2`, counter-clockwise seen from its front.
@@ -151,82 +151,6 @@ impl Triangle {
     }
 }
 
-/// The arithmetic the test is written in, once for every path: `f32`, `f64` (the
-/// exact-sign fallback) and [`F32s`] (one triangle a lane, [`super::triangle_lanes`]).
-/// A condition is a `Mask` (a `bool` for the scalars), so the test has no branches.
-pub(super) trait Real:
-    Copy
-    + std::ops::Add<Output = Self>
-    + std::ops::Sub<Output = Self>
-    + std::ops::Mul<Output = Self>
-    + std::ops::Div<Output = Self>
-    + std::ops::Neg<Output = Self>
-{
-    /// A condition per lane.
-    type Mask: Copy
-        + std::ops::BitAnd<Output = Self::Mask>
-        + std::ops::BitOr<Output = Self::Mask>
-        + std::ops::Not<Output = Self::Mask>;
-    /// `x` in every lane.
-    fn splat(x: f32) -> Self;
-    /// `self < o` per lane.
-    fn lt(self, o: Self) -> Self::Mask;
-    /// `self > o` per lane.
-    fn gt(self, o: Self) -> Self::Mask;
-    /// `a` where `m` holds, else `b`.
-    fn select(m: Self::Mask, a: Self, b: Self) -> Self;
-}
-
-macro_rules! scalar_real {
-    ($t:ty) => {
-        impl Real for $t {
-            type Mask = bool;
-            #[inline(always)]
-            fn splat(x: f32) -> $t {
-                x as $t
-            }
-            #[inline(always)]
-            fn lt(self, o: $t) -> bool {
-                self < o
-            }
-            #[inline(always)]
-            fn gt(self, o: $t) -> bool {
-                self > o
-            }
-            #[inline(always)]
-            fn select(m: bool, a: $t, b: $t) -> $t {
-                if m {
-                    a
-                } else {
-                    b
-                }
-            }
-        }
-    };
-}
-scalar_real!(f32);
-scalar_real!(f64);
-
-impl Real for F32s {
-    type Mask = Mask;
-    #[inline(always)]
-    fn splat(x: f32) -> F32s {
-        F32s::splat(x)
-    }
-    #[inline(always)]
-    fn lt(self, o: F32s) -> Mask {
-        F32s::lt(self, o)
-    }
-    #[inline(always)]
-    fn gt(self, o: F32s) -> Mask {
-        F32s::gt(self, o)
-    }
-    #[inline(always)]
-    fn select(m: Mask, a: F32s, b: F32s) -> F32s {
-        m.select(a, b)
-    }
-}
-
 /// A vertex `P` (relative to the ray's origin) sheared onto the ray's frame:
 /// `(P[kx] + S_x P[kz], P[ky] + S_y P[kz], S_z P[kz])`.
 #[inline(always)]
@@ -263,10 +187,10 @@ pub(super) fn solve<F: Real>(
     let det = u + v + w;
     let t_scaled = u * z[0] + v * z[1] + w * z[2];
     let negative = det.lt(zero);
-    let t_signed = F::select(negative, -t_scaled, t_scaled);
-    let det_abs = F::select(negative, -det, det);
+    let t_signed = F::select(negative, zero - t_scaled, t_scaled);
+    let det_abs = F::select(negative, zero - det, det);
     let within = t_signed.gt(t_min * det_abs) & t_signed.lt(t_max * det_abs);
-    let inv_det = F::splat(1.0) / det;
+    let inv_det = det.recip();
     let t = t_scaled * inv_det;
     (!mixed & within & t.gt(t_min) & t.lt(t_max), t, v * inv_det, w * inv_det)
 }

@@ -4,6 +4,7 @@
 #[path = "trace/builders.rs"]
 mod builders;
 
+use crate::common::arb_vec;
 use builders::*;
 use glam::{Vec3, Vec3A};
 use illum::lighting::attenuation::Attenuation;
@@ -224,10 +225,6 @@ fn total_internal_reflection_inside_a_slab() {
 fn brute_nearest(tris: &[Triangle], ray: &Ray) -> Option<f32> {
     let (o, d) = (Vec3A::from(ray.origin), Vec3A::from(ray.dir));
     tris.iter().filter_map(|t| t.intersect(o, d, 0.0, f32::INFINITY)).map(|h| h.t).reduce(f32::min)
-}
-
-fn arb_vec(r: f32) -> impl Strategy<Value = Vec3> {
-    (-r..r, -r..r, -r..r).prop_map(|(x, y, z)| Vec3::new(x, y, z))
 }
 
 proptest! {

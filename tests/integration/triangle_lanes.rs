@@ -4,6 +4,7 @@
 //! for random soups and for rays through a grid's shared edges and vertices, where the
 //! edge functions are exactly 0 and the lanes hand the triangle to the scalar test.
 
+use crate::common::arb_vec;
 use glam::{Vec3, Vec3A};
 use illum::simd::LANES;
 use illum::trace::triangle::{RayShear, TriHit, Triangle};
@@ -83,10 +84,6 @@ fn check_ray(
         found = want.len();
     }
     found
-}
-
-fn arb_vec(r: f32) -> impl Strategy<Value = Vec3> {
-    (-r..r, -r..r, -r..r).prop_map(|(x, y, z)| Vec3::new(x, y, z))
 }
 
 proptest! {

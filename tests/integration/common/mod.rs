@@ -85,3 +85,9 @@ pub fn spot_over_floor(axis: Vec3, p: f32, (width, height): (u32, u32)) -> Scene
         ..Scene::default()
     }
 }
+
+/// Vectors with each coordinate uniform in `(−r, r)`, for property tests.
+pub fn arb_vec(r: f32) -> impl proptest::strategy::Strategy<Value = Vec3> {
+    use proptest::strategy::Strategy;
+    (-r..r, -r..r, -r..r).prop_map(|(x, y, z)| Vec3::new(x, y, z))
+}
