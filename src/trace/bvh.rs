@@ -377,8 +377,9 @@ impl Bvh {
     ) -> bool {
         self.tree.visit(r, t_min, t_max, |first, count| {
             let order = &self.tree.order;
-            self.tris
-                .any_hit(&r.shear, first, count, t_min, t_max, |slot, t| f(order[slot as usize], t))
+            self.tris.for_each_hit(&r.shear, first, count, t_min, t_max, |slot, t| {
+                f(order[slot as usize], t)
+            })
         })
     }
 

@@ -40,12 +40,7 @@ struct Group {
 impl TriangleLanes {
     /// The triangles in slot order.
     pub fn new(tris: &[Triangle]) -> Self {
-        let column = |vertex: usize, axis: usize| {
-            let of = |t: &Triangle| [t.v0, t.v1, t.v2][vertex][axis];
-            tris.iter().map(of).chain(std::iter::repeat_n(0.0, LANES)).collect()
-        };
-        let coords = [0, 1, 2].map(|vertex| [0, 1, 2].map(|axis| column(vertex, axis)));
-        TriangleLanes { coords, len: tris.len() }
+        TriangleLanes::gather(tris.len(), |slot| tris[slot])
     }
 
     /// The triangles `triangle(0) .. triangle(len − 1)` in slot order, gathered in
@@ -85,7 +80,9 @@ impl TriangleLanes {
     }
 
     /// The nearest hit with `t_min < t < t_best` among slots `first .. first + count`:
-    /// its slot and hit. Ties go to the lower slot, as in a loop over the slots.
+    /// its slot and hit. Ties among a group's lanes go to the lower slot, as in a loop over
+    /// the slots; a triangle the scalar test decides (an edge function exactly 0) replaces
+    /// the best only if nearer.
     #[inline]
     pub fn nearest(
         &self,
@@ -115,7 +112,7 @@ impl TriangleLanes {
     /// Calls `f(slot, t)` for every hit with `t_min < t < t_max` among slots
     /// `first .. first + count` until it returns `true`; returns whether it did.
     #[inline]
-    pub fn any_hit(
+    pub fn for_each_hit(
         &self,
         r: &RayShear,
         first: u32,

@@ -50,7 +50,7 @@ fn lane_hits(
     t_max: f32,
 ) -> Vec<(u32, u32)> {
     let mut hits = Vec::new();
-    lanes.any_hit(r, first, count, 0.0, t_max, |slot, t| {
+    lanes.for_each_hit(r, first, count, 0.0, t_max, |slot, t| {
         hits.push((slot, t.to_bits()));
         false
     });
@@ -181,7 +181,7 @@ fn triangles_gathered_in_parallel_are_the_slices_triangles_in_order() {
         let gathered = TriangleLanes::gather(len, tri);
         assert_eq!(gathered.len(), len);
         assert!((0..len).all(|k| gathered.get(k) == tris[k]), "{len} triangles");
-        let built = TriangleLanes::new(&tris);
-        assert_eq!(gathered.bytes(), built.bytes(), "{len} triangles");
+        let padding = 9 * LANES * size_of::<f32>();
+        assert_eq!(gathered.bytes(), 36 * len + padding, "{len} triangles: 36 bytes each");
     }
 }
