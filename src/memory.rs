@@ -13,7 +13,7 @@
 //! |---|---|---|
 //! | rasterizer, a triangle (mesh, clip positions, setup, bins) | 84 B (16.8M-triangle sphere at 64 × 64) to 125 B (1M at 1000 × 1000: larger triangles touch more bins) | [`RASTER_TRIANGLE_BYTES`] |
 //! | rasterizer with shadow maps, a triangle (the maps' draw buffers, which the allocator keeps while the image is drawn; and 4 B of [verdicts](crate::shadow::verdict) a receiving triangle) | 93–105 B more (measured before the verdicts) | [`SHADOW_TRIANGLE_BYTES`] |
-//! | ray tracer, a triangle (mesh, triangles, BVH; the build's records while it runs) | 168 B (1M-triangle sphere) to 185 B (4.2M) | [`TRACE_TRIANGLE_BYTES`] |
+//! | ray tracer, a triangle (mesh, triangles, BVH; the build's records while it runs) | 115 B (4.2M-triangle sphere) to 117 B (0.5M, 1M; 168–185 B before the triangles were kept by lane, 2026-12-25) | [`TRACE_TRIANGLE_BYTES`] |
 //! | ray tracer, a triangle of an exact sphere or cylinder's mesh (built with the scene, not traced) | 75 B (0.5M-triangle sphere), 84 B (1M), 86 B (4.2M) | [`MESH_TRIANGLE_BYTES`] |
 //! | rasterizer, a pixel (tiles, resolved image) | 22–23 B (4M to 25M pixels) | [`RASTER_PIXEL_BYTES`] |
 //! | ray tracer, a pixel | 18–19 B | [`TRACE_PIXEL_BYTES`] |
@@ -41,7 +41,7 @@ pub const RASTER_TRIANGLE_BYTES: u64 = 128;
 /// A triangle's share of the shadow maps' draw buffers, when any light has a map.
 pub const SHADOW_TRIANGLE_BYTES: u64 = 112;
 /// A triangle in the ray tracer's world.
-pub const TRACE_TRIANGLE_BYTES: u64 = 192;
+pub const TRACE_TRIANGLE_BYTES: u64 = 120;
 /// A triangle of a mesh the ray tracer does not trace (an exact shape's, kept for the
 /// rasterizer).
 pub const MESH_TRIANGLE_BYTES: u64 = 84;
