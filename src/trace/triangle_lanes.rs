@@ -3,8 +3,9 @@
 //! (structure of arrays, in leaf order), and a ray meets a leaf of up to [`LANES`]
 //! triangles in one pass of the test.
 //!
-//! The lanes run the scalar test's own code ([`shear`], [`edges`], [`solve`], generic over
-//! `f32`, `f64` and [`F32s`]) with the same IEEE operations in the same order, so each
+//! The lanes run the scalar test's own code (`shear`, `edges` and `solve` in
+//! [`super::triangle`], generic over `f32`, `f64` and [`F32s`] through
+//! [`Real`](crate::lighting::Real)) with the same IEEE operations in the same order, so each
 //! lane's edge functions and hit are the scalar test's bit for bit. A lane whose edge
 //! function is exactly 0 (the ray through an edge or vertex to `f32` precision) is handed
 //! to the scalar test, which settles its sign in `f64`: the watertightness is the scalar
