@@ -16,7 +16,7 @@
 //! | ray tracer, a triangle (mesh, triangles, BVH; the build's records while it runs) | 115 B (4.2M-triangle sphere) to 117 B (0.5M, 1M; 168–185 B before the triangles were kept by lane, 2026-12-25) | [`TRACE_TRIANGLE_BYTES`] |
 //! | ray tracer, a triangle of an exact sphere or cylinder's mesh (built with the scene, not traced) | 75 B (0.5M-triangle sphere), 84 B (1M), 86 B (4.2M) | [`MESH_TRIANGLE_BYTES`] |
 //! | rasterizer, a pixel (tiles, resolved image) | 22–23 B (4M to 25M pixels) | [`RASTER_PIXEL_BYTES`] |
-//! | ray tracer, a pixel | 18–19 B | [`TRACE_PIXEL_BYTES`] |
+//! | ray tracer, a pixel (its image of intensities, kept only for a display stage other than the default) | 18–19 B | [`TRACE_PIXEL_BYTES`] |
 //! | a shadow-map texel kept, and the frame a face is drawn in | 3.3 B + 16 B | 4 B and [`MAP_FRAME_BYTES`] |
 //! | an environment-map texel kept (RGB), and the frame a face is drawn in (one mirror, 6 × 2048²: peak 388 MiB, counted 444 MiB) | 12 B + a frame's pixel | [`ENV_TEXEL_BYTES`] and [`RASTER_PIXEL_BYTES`] |
 //! | the process (code, tables, thread stacks: a 32-triangle sphere at 64 × 64, 2026-12-24) | 7.6–8.0 MB | [`BASE_BYTES`] |
@@ -182,11 +182,16 @@ fn trace_parts(scene: &Scene, pixels: u64) -> Vec<Part> {
         let whose = "the meshes of the exact spheres and cylinders (not traced),";
         parts.push(triangle_part(whose, meshes, MESH_TRIANGLE_BYTES));
     }
-    parts.push(Part {
-        what: format!("the ray tracer's image of {pixels} pixels"),
-        bytes: pixels * TRACE_PIXEL_BYTES,
-        lower: "the image size (`[image]` or --size)",
-    });
+    // With the default display stage the tracer writes the file codes themselves (the
+    // output image's part), and keeps no image of intensities.
+    let (w, h) = (scene.image.width, scene.image.height);
+    if !matches!(crate::display::plain_codes(&scene.display, w, h), Ok(Some(_))) {
+        parts.push(Part {
+            what: format!("the ray tracer's image of {pixels} pixels"),
+            bytes: pixels * TRACE_PIXEL_BYTES,
+            lower: "the image size (`[image]` or --size)",
+        });
+    }
     parts
 }
 

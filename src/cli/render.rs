@@ -434,13 +434,25 @@ pub fn image_of(args: &RenderArgs, scene: &Scene) -> Result<Image8> {
         }
         Renderer::Raytrace => {
             let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
-            let (pixels, rays) = trace::render_piloted(scene, terminal, tell_estimate)?;
-            if args.stats {
-                eprintln!(
-                    "rays: {} primary, {} shadow, {} reflected or transmitted",
-                    rays.primary, rays.shadow, rays.secondary
-                );
+            let stats = |rays: trace::RayCounts| {
+                if args.stats {
+                    eprintln!(
+                        "rays: {} primary, {} shadow, {} reflected or transmitted",
+                        rays.primary, rays.shadow, rays.secondary
+                    );
+                }
+            };
+            // The default display stage is per pixel: the tracer writes its codes (no
+            // image of intensities, 12 bytes a pixel of fresh memory).
+            if let Some(codes) = display::plain_codes(&scene.display, w, h)? {
+                let (pixels, rays) =
+                    trace::render_piloted_as(scene, terminal, tell_estimate, codes)?;
+                stats(rays);
+                let data = pixels.into_flattened();
+                return Ok(Image8 { width: w, height: h, channels: 3, data });
             }
+            let (pixels, rays) = trace::render_piloted(scene, terminal, tell_estimate)?;
+            stats(rays);
             display::apply(&scene.display, w, h, &pixels)?
         }
     };

@@ -108,6 +108,23 @@ pub fn apply_frame(spec: &DisplaySpec, frame: &Frame) -> Result<Image8, DisplayE
     Ok(Image8 { width, height, channels: 3, data })
 }
 
+/// A pixel's intensity to its three file codes.
+pub type PixelCodes = fn(Rgb) -> [u8; 3];
+
+/// The default stage's file codes of one pixel, if `spec` is that stage (the linear curve
+/// on 256 levels, three plain channels, no method, the image's own size): what [`apply`]
+/// writes for each pixel, so that a renderer may write its pixels as codes straight away.
+pub fn plain_codes(
+    spec: &DisplaySpec,
+    width: u32,
+    height: u32,
+) -> Result<Option<PixelCodes>, DisplayError> {
+    let stage = spec.resolve()?;
+    let own_size = spec.output_size(width, height)? == (width, height);
+    let plain = matches!(stage.method, Method::None) && is_plain(&stage) && own_size;
+    Ok(plain.then_some(quantize3 as PixelCodes))
+}
+
 /// Whether `stage` writes each channel's [`quantize`]d intensity: three plain 8-bit
 /// channels ([`Device::is_plain_8bit`]), not reduced to grey.
 fn is_plain(stage: &Resolved) -> bool {

@@ -78,6 +78,20 @@ pub fn render_piloted(
     Ok(render::render_image(&tracer, width, height, progress))
 }
 
+/// As [`render_piloted`], each pixel written as `pixel_as(I)` ([`render::render_image_as`]).
+pub fn render_piloted_as<P: Copy + Default + Send>(
+    scene: &Scene,
+    progress: bool,
+    on_pilot: impl FnOnce(Pilot),
+    pixel_as: impl Fn(Rgb) -> P + Sync,
+) -> Result<(Vec<P>, RayCounts), InvalidScene> {
+    scene.validate()?;
+    let tracer = Tracer::new(scene)?;
+    let size = (scene.image.width, scene.image.height);
+    on_pilot(render::pilot(&tracer, size.0, size.1));
+    Ok(render::render_image_as(&tracer, size, progress, pixel_as))
+}
+
 /// What [`bench_rays`] measured.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BenchResult {

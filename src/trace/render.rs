@@ -54,9 +54,20 @@ pub fn render_image(
     height: u32,
     progress: bool,
 ) -> (Vec<Rgb>, RayCounts) {
+    render_image_as(tracer, (width, height), progress, |i| i)
+}
+
+/// As [`render_image`], each pixel's intensity written as `pixel(I)`: the display stage's
+/// file codes, for one that is per pixel, so that the intensities are never kept.
+pub fn render_image_as<P: Copy + Default + Send>(
+    tracer: &Tracer,
+    (width, height): (u32, u32),
+    progress: bool,
+    pixel_as: impl Fn(Rgb) -> P + Sync,
+) -> (Vec<P>, RayCounts) {
     let camera = PrimaryRays::new(&tracer.scene.camera, width, height);
     let bar = progress_bar(progress, (height.div_ceil(TILE) * width.div_ceil(TILE)) as u64);
-    let mut image = vec![Rgb::ZERO; width as usize * height as usize];
+    let mut image = vec![P::default(); width as usize * height as usize];
     let bands = image.par_chunks_mut((width * TILE) as usize).enumerate();
     let total = bands
         .map(|(ty, band)| {
@@ -67,7 +78,7 @@ pub fn render_image(
                 Tile { x0, y0, w: TILE.min(width - x0), h }
             });
             let counts = tiles.map(|tile| {
-                let counts = render_tile(tracer, &camera, tile, band, width);
+                let counts = render_tile(tracer, &camera, tile, (band, width), &pixel_as);
                 bar.inc(1);
                 counts
             });
@@ -154,12 +165,12 @@ fn progress_bar(_progress: bool, _tiles: u64) -> ProgressBar {
 
 /// Traces `tile` into `band`, the image's rows from the tile's first (`width` pixels
 /// each), and counts its rays.
-fn render_tile(
+fn render_tile<P>(
     tracer: &Tracer,
     camera: &PrimaryRays,
     tile: Tile,
-    band: &mut [Rgb],
-    width: u32,
+    (band, width): (&mut [P], u32),
+    pixel_as: impl Fn(Rgb) -> P,
 ) -> RayCounts {
     let mut counts = RayCounts::default();
     for row in tile.y0..tile.y0 + tile.h {
@@ -167,7 +178,7 @@ fn render_tile(
         let pixels = &mut band[start..start + tile.w as usize];
         for (col, out) in (tile.x0..tile.x0 + tile.w).zip(pixels) {
             let mut ctx = Ctx::new(Pcg32::for_pixel(col, row));
-            *out = pixel(tracer, camera, col, row, &mut ctx);
+            *out = pixel_as(pixel(tracer, camera, col, row, &mut ctx));
             counts = counts.add(RayCounts {
                 primary: ctx.primary,
                 shadow: ctx.shadow.get(),

@@ -49,12 +49,18 @@ fn the_parts_are_the_counts_times_their_bytes() {
         + texels * (memory::MAP_TEXEL_BYTES + memory::MAP_FRAME_BYTES);
     assert_eq!(Estimate::of(&s).total(), expected);
     // Ray traced, the sphere is exact: its mesh is built (for the rasterizer), not traced.
+    // With the default display stage the tracer writes the file codes (the output's
+    // part) and keeps no image of intensities; with another it keeps one.
     s.render.renderer = Renderer::Raytrace;
-    let pixels = 300 * 200 * (memory::TRACE_PIXEL_BYTES + memory::OUTPUT_PIXEL_BYTES);
+    let pixels = 300 * 200 * memory::OUTPUT_PIXEL_BYTES;
     let base = memory::BASE_BYTES + memory::OBJECT_BYTES + pixels;
     assert_eq!(Estimate::of(&s).total(), base + t * memory::MESH_TRIANGLE_BYTES);
     s.trace.analytic = false;
     assert_eq!(Estimate::of(&s).total(), base + t * memory::TRACE_TRIANGLE_BYTES);
+    s.display = ::toml::from_str("method = \"ordered\"").unwrap();
+    let intensities = 300 * 200 * memory::TRACE_PIXEL_BYTES;
+    let total = base + intensities + t * memory::TRACE_TRIANGLE_BYTES;
+    assert_eq!(Estimate::of(&s).total(), total);
 }
 
 #[test]

@@ -557,6 +557,32 @@ fn glass_sphere_in_front_of_a_checkerboard() {
     assert_ne!(through, straight);
 }
 
+/// The tracer writing the default display stage's file codes as it goes (what `illum
+/// render` does) gives the image the display stage makes of its intensities, byte for
+/// byte; any other stage (gamma, a dither, halftoning) is left to the display stage.
+#[test]
+fn pixels_written_as_file_codes_are_the_display_stages_image() {
+    let ball = (object("ball", sphere(Vec3::ZERO, 1.0, 48, 24), 0), glass(1.5, 0.0));
+    let mut s = checker_scene(-8.0, ball);
+    s.trace.samples = 2;
+    let (w, h) = (s.image.width, s.image.height);
+    let codes = illum::display::plain_codes(&s.display, w, h).unwrap().expect("default stage");
+    let (coded, rays) = trace::render_piloted_as(&s, false, |_| {}, codes).unwrap();
+    let (traced, rays_again) = trace::render_counted(&s, false).unwrap();
+    let want = illum::display::apply(&s.display, w, h, &traced).unwrap();
+    assert_eq!(coded.into_flattened(), want.data);
+    assert_eq!(rays, rays_again);
+    assert!(want.data.iter().any(|&c| c > 0) && want.data.iter().any(|&c| c < 255));
+    for change in
+        ["transfer = \"gamma\"\ngamma = 2.2", "method = \"ordered\"", "method = \"halftone\""]
+    {
+        let mut other = s.clone();
+        other.display = toml::from_str(change).unwrap();
+        let codes = illum::display::plain_codes(&other.display, w, h).unwrap();
+        assert!(codes.is_none(), "{change}: not the default stage");
+    }
+}
+
 /// A mirror quad at z = 0 facing the camera; an emissive wall behind the camera.
 fn mirror_scene(mirror: Material, emission: f32) -> Scene {
     let wall = quad(
