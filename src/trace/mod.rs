@@ -71,11 +71,7 @@ pub fn render_piloted(
     progress: bool,
     on_pilot: impl FnOnce(Pilot),
 ) -> Result<(Vec<Rgb>, RayCounts), InvalidScene> {
-    scene.validate()?;
-    let tracer = Tracer::new(scene)?;
-    let (width, height) = (scene.image.width, scene.image.height);
-    on_pilot(render::pilot(&tracer, width, height));
-    Ok(render::render_image(&tracer, width, height, progress))
+    render_piloted_as(scene, progress, on_pilot, |i| i)
 }
 
 /// As [`render_piloted`], each pixel written as `pixel_as(I)` ([`render::render_image_as`]).

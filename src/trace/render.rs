@@ -57,8 +57,8 @@ pub fn render_image(
     render_image_as(tracer, (width, height), progress, |i| i)
 }
 
-/// As [`render_image`], each pixel's intensity written as `pixel(I)`: the display stage's
-/// file codes, for one that is per pixel, so that the intensities are never kept.
+/// As [`render_image`], each pixel's intensity `I` written as `pixel_as(I)`: the display
+/// stage's file codes, for one that is per pixel, so that the intensities are never kept.
 pub fn render_image_as<P: Copy + Default + Send>(
     tracer: &Tracer,
     (width, height): (u32, u32),
