@@ -27,6 +27,11 @@ pub struct BenchArgs {
     /// explorer does while neither the lights nor the casters move.
     #[arg(long, requires = "scene")]
     pub keep_maps: bool,
+    /// With --scene (rasterized): what the shadows add to a frame whose maps are kept —
+    /// frames with the scene's shadows and frames with every light's shadows off,
+    /// alternated frame by frame so that both see the same machine load.
+    #[arg(long, requires = "scene", conflicts_with = "keep_maps")]
+    pub shadow_cost: bool,
     /// The four methods' cost (SIMD and scalar paths, and the ratio to Gouraud) and error
     /// against the exact model on the true sphere, at several tessellations and n_s.
     #[arg(long, conflicts_with_all = ["filter", "scene"])]
@@ -94,7 +99,12 @@ fn bench_trace(width: u32, height: u32, frames: usize) -> anyhow::Result<()> {
 /// Runs the benchmark and prints one line per workload.
 pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     if let Some(path) = &args.scene {
-        return super::bench_scene::run(path, args.size, args.frames, args.keep_maps);
+        let maps = match (args.keep_maps, args.shadow_cost) {
+            (_, true) => super::bench_scene::Maps::CostOfKept,
+            (true, false) => super::bench_scene::Maps::Kept,
+            (false, false) => super::bench_scene::Maps::Built,
+        };
+        return super::bench_scene::run(path, args.size, args.frames, maps);
     }
     if args.methods {
         let (width, height) = args.size.unwrap_or((1920, 1080));

@@ -6,6 +6,7 @@ use super::BadInput;
 use illum::bench::median;
 use illum::display;
 use illum::raster::phases;
+use illum::raster::Frame;
 use illum::scene::{self, Renderer, Scene};
 use illum::shade::{render, render_into, Request};
 use illum::shadow::ShadowMaps;
@@ -23,14 +24,21 @@ struct Stages {
     phases: [Vec<f64>; 6],
 }
 
-/// Loads `path`, applies `size`, and prints the medians of `frames` frames; with
-/// `keep_maps` the rasterizer's shadow maps are built once, before the frames.
-pub fn run(
-    path: &Path,
-    size: Option<(u32, u32)>,
-    frames: usize,
-    keep_maps: bool,
-) -> anyhow::Result<()> {
+/// How the rasterizer's shadow maps are had.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Maps {
+    /// Built every frame, as `illum render` builds them.
+    Built,
+    /// Built once, before the frames, as the explorer keeps them.
+    Kept,
+    /// Kept, and frames with them alternated with frames without any shadows
+    /// ([`shadow_cost`]).
+    CostOfKept,
+}
+
+/// Loads `path`, applies `size`, and prints the medians of `frames` frames, the shadow
+/// maps had as `maps` says.
+pub fn run(path: &Path, size: Option<(u32, u32)>, frames: usize, maps: Maps) -> anyhow::Result<()> {
     let (mut scene, warnings) = scene::load_with_warnings(path)?;
     warnings.iter().for_each(|w| eprintln!("illum: warning: {w}"));
     if let Some((w, h)) = size {
@@ -47,9 +55,14 @@ pub fn run(
         illum::simd::LANES,
         illum::simd::BACKEND
     );
-    match scene.render.renderer {
-        Renderer::Raster => raster(&scene, frames, keep_maps),
-        Renderer::Raytrace => raytrace(&scene, frames),
+    match (scene.render.renderer, maps) {
+        (Renderer::Raster, Maps::CostOfKept) => shadow_cost(&scene, frames),
+        (Renderer::Raster, _) => raster(&scene, frames, maps == Maps::Kept),
+        (Renderer::Raytrace, Maps::CostOfKept) => {
+            Err(BadInput("--shadow-cost: the scene is ray traced (shadow rays, no maps)".into())
+                .into())
+        }
+        (Renderer::Raytrace, _) => raytrace(&scene, frames),
     }
 }
 
@@ -97,6 +110,53 @@ fn raster(scene: &Scene, frames: usize, keep_maps: bool) -> anyhow::Result<()> {
     println!("page faults/frame {}", faults / frames.max(1) as u64);
     Ok(())
 }
+
+/// What the shadows add to a frame whose maps are kept. Rounds alternate the scene with
+/// its maps (built once, before the rounds) and the scene with every light's shadows
+/// off, each drawn into its own reused frame with the display stage applied: a round is
+/// [`ROUND`] frames of one of them, the first of which (caches warming to it) is not
+/// timed. Prints the medians of each and of the ratios of the rounds' medians, pair by
+/// pair: a ratio of rounds timed back to back is steadier on a shared machine than a
+/// ratio of two runs' medians.
+fn shadow_cost(scene: &Scene, frames: usize) -> anyhow::Result<()> {
+    let mut unshadowed = scene.clone();
+    unshadowed.illumination.lights.iter_mut().for_each(|l| l.shadow.enabled = false);
+    let (maps, none) = (ShadowMaps::build(scene), ShadowMaps::none());
+    let runs = [(scene, &maps), (&unshadowed, &none)];
+    let mut buffers =
+        [render(scene, &Request::default())?, render(&unshadowed, &Request::default())?];
+    let (mut times_of, mut ratios) = ([Vec::new(), Vec::new()], Vec::new());
+    for _ in 0..frames.div_ceil(ROUND - 1) {
+        let round = |k: usize, buffers: &mut [Frame; 2]| -> anyhow::Result<Vec<f64>> {
+            let ((s, m), frame) = (runs[k], &mut buffers[k]);
+            let request = Request { maps: Some(m), ..Request::default() };
+            let mut times = Vec::new();
+            for _ in 0..ROUND {
+                let start = Instant::now();
+                render_into(frame, s, &request)?;
+                std::hint::black_box(display::apply_frame(&s.display, frame)?);
+                times.push(ms(start.elapsed()));
+            }
+            Ok(times.split_off(1))
+        };
+        let (mut a, mut b) = (round(0, &mut buffers)?, round(1, &mut buffers)?);
+        ratios.push(median(&mut a) / median(&mut b));
+        times_of[0].extend(a);
+        times_of[1].extend(b);
+    }
+    let [with, without] = times_of.map(|mut v| median(&mut v));
+    println!("with shadows (maps kept) {with:>8.2} ms");
+    println!("without shadows          {without:>8.2} ms");
+    let lo = ratios.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = ratios.iter().copied().fold(0.0, f64::max);
+    let ratio = median(&mut ratios);
+    let added = (ratio - 1.0) * 100.0;
+    println!("shadows add {added:.0}% (median of the rounds' ratios {ratio:.3}, {lo:.3}-{hi:.3})");
+    Ok(())
+}
+
+/// Frames of a round of [`shadow_cost`], the first not timed.
+const ROUND: usize = 5;
 
 /// The ray tracer: the BVH built and the image traced, every frame.
 fn raytrace(scene: &Scene, frames: usize) -> anyhow::Result<()> {

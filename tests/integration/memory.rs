@@ -187,3 +187,30 @@ fn bench_scene_times_each_stage_of_either_renderer() {
     let o = illum(&dir, &["bench", "--scene", "s.toml", "--filter", "phong"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
 }
+
+/// `illum bench --scene --shadow-cost`: both kinds of frame timed and their ratio; a ray
+/// traced scene (which has no maps) refused.
+#[test]
+fn bench_shadow_cost_times_frames_with_and_without_shadows() {
+    let dir = test_dir("bench_shadow_cost");
+    std::fs::write(dir.join("s.toml"), sphere_scene("raster", 16, 8, true)).unwrap();
+    let args = ["bench", "--scene", "s.toml", "--frames", "3", "--size", "40x30", "--shadow-cost"];
+    let o = illum(&dir, &args);
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let ms = |label: &str| -> f64 {
+        let line = out.lines().find(|l| l.starts_with(label)).expect(&out);
+        line.split_whitespace().rev().nth(1).and_then(|v| v.parse().ok()).expect(&out)
+    };
+    assert!(ms("with shadows") > 0.0 && ms("without shadows") > 0.0, "{out}");
+    let added = out.lines().find(|l| l.starts_with("shadows add ")).expect(&out);
+    let ratio: f64 =
+        added.split("ratios ").nth(1).and_then(|r| r.split(',').next()?.parse().ok()).expect(&out);
+    assert!(ratio > 0.0 && ratio.is_finite(), "{out}");
+    std::fs::write(dir.join("t.toml"), sphere_scene("raytrace", 16, 8, true)).unwrap();
+    let o = illum(&dir, &["bench", "--scene", "t.toml", "--frames", "1", "--shadow-cost"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--shadow-cost"), "{}", stderr(&o));
+    let o = illum(&dir, &["bench", "--scene", "s.toml", "--shadow-cost", "--keep-maps"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
