@@ -191,22 +191,38 @@ impl Shadowing for Shadowed<'_> {
         &planes.normal
     }
 
-    #[inline]
+    // The verdicts inlined into the shaders (most pixels' lights are decided by their
+    // triangle's), the lookups of open ones called.
+    #[inline(always)]
     fn visibility(&self, face: &ShadowFace, light: usize, p: Vec3) -> f32 {
         match face.verdicts.of(light) {
             Verdict::Lit => 1.0,
             Verdict::Dark => 0.0,
-            Verdict::Open => self.maps.visibility(light, p, face.normal),
+            Verdict::Open => self.open(face, light, p),
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn visibility_wide(&self, face: &ShadowFace, light: usize, p: Vec3s, wanted: Mask) -> F32s {
         match face.verdicts.of(light) {
             Verdict::Lit => F32s::splat(1.0),
             Verdict::Dark => F32s::splat(0.0),
-            Verdict::Open => self.maps.visibility_wide(light, p, face.normal, wanted),
+            Verdict::Open => self.open_wide(face, light, p, wanted),
         }
+    }
+}
+
+impl Shadowed<'_> {
+    /// The lookup of an open triangle's point.
+    #[inline(never)]
+    fn open(&self, face: &ShadowFace, light: usize, p: Vec3) -> f32 {
+        self.maps.visibility(light, p, face.normal)
+    }
+
+    /// The lookup of an open triangle's points, one per lane.
+    #[inline(never)]
+    fn open_wide(&self, face: &ShadowFace, light: usize, p: Vec3s, wanted: Mask) -> F32s {
+        self.maps.visibility_wide(light, p, face.normal, wanted)
     }
 }
 
