@@ -32,14 +32,12 @@ pub struct Blocks {
     pub reach: u32,
     /// Blocks per row (and per column).
     pub side: u32,
-    /// Per block, row-major: `g_u`, the depth's change per texel along a row.
-    pub slope_u: Vec<f32>,
-    /// Per block: `g_v`, its change per texel down a column.
-    pub slope_v: Vec<f32>,
-    /// Per block: the least `d_map − g · (t − m)` a kernel from it reaches.
-    pub least: Vec<f32>,
-    /// Per block: the greatest, `+∞` where a kernel from it reaches off the map.
-    pub greatest: Vec<f32>,
+    /// Per block, row-major, the four numbers a lookup reads together ([`Bound`]):
+    /// `[g_u, g_v, least, greatest]` — the depth's change per texel along a row and down
+    /// a column, the least `d_map − g · (t − m)` a kernel from the block reaches, and the
+    /// greatest (`+∞` where a kernel reaches off the map). Side by side, so that a lane
+    /// reads its block's in one load.
+    pub bounds: Vec<[f32; 4]>,
 }
 
 /// One block's slopes and bounds.
@@ -77,36 +75,26 @@ impl Blocks {
     ) -> Blocks {
         let side = size.div_ceil(BLOCK);
         let n = (side * side) as usize;
-        let mut blocks = Blocks {
-            reach,
-            side,
-            slope_u: vec![0.0; n],
-            slope_v: vec![0.0; n],
-            least: vec![0.0; n],
-            greatest: vec![0.0; n],
-        };
+        let mut bounds = vec![[0.0; 4]; n];
         // One row of blocks a task, written in place: its regions' rows stay in cache.
         let w = side as usize;
-        let Blocks { slope_u, slope_v, least, greatest, .. } = &mut blocks;
-        let all = (slope_u.par_chunks_mut(w).zip(slope_v.par_chunks_mut(w)))
-            .zip(least.par_chunks_mut(w).zip(greatest.par_chunks_mut(w)));
-        all.enumerate().for_each(|(by, ((g_u, g_v), (lo, hi)))| {
-            for bx in 0..w {
+        bounds.par_chunks_mut(w).enumerate().for_each(|(by, row)| {
+            for (bx, out) in row.iter_mut().enumerate() {
                 let region = Region::of(size, reach, (bx as u32, by as u32));
                 let b = match empty(region.rect()) {
                     true => Bound::EMPTY,
                     false => block_bound(depth, size, &region),
                 };
-                (g_u[bx], g_v[bx], lo[bx], hi[bx]) = (b.slope.0, b.slope.1, b.least, b.greatest);
+                *out = [b.slope.0, b.slope.1, b.least, b.greatest];
             }
         });
-        blocks
+        Blocks { reach, side, bounds }
     }
 
     /// Block `b`'s bounds.
     pub fn get(&self, b: usize) -> Bound {
-        let slope = (self.slope_u[b], self.slope_v[b]);
-        Bound { slope, least: self.least[b], greatest: self.greatest[b] }
+        let [g_u, g_v, least, greatest] = self.bounds[b];
+        Bound { slope: (g_u, g_v), least, greatest }
     }
 }
 

@@ -34,7 +34,7 @@ use super::blocks::BLOCK;
 use super::frustum::{cube_face, Projection, View};
 use super::map::{Face, LightMap, MapKind};
 use crate::lighting::real::{Real, Vector};
-use crate::simd::{F32s, Grid, Mask, Vec3s, Window, WindowOne};
+use crate::simd::{F32s, Grid, Mask, Quads, Vec3s, Window, WindowOne};
 use glam::Vec3;
 use std::ops::Div;
 
@@ -78,6 +78,8 @@ pub trait MapReal: PlaneReal {
     fn trunc(self) -> Self;
     /// The stored depth at (`row`, `col`), both clamped into the map.
     fn read(map: &Grid, row: Self, col: Self) -> Self;
+    /// The four numbers at (`row`, `col`) of a grid of fours, both clamped into it.
+    fn read_quads(grid: &Quads, row: Self, col: Self) -> [Self; 4];
     /// (`row`, `col`) if every lane of `mask` holds the same pair (and `mask` has one).
     fn uniform(row: Self, col: Self, mask: Self::Mask) -> Option<(f32, f32)>;
     /// The texels within `reach` of (`row`, `col`), if all lie on the map.
@@ -86,6 +88,9 @@ pub trait MapReal: PlaneReal {
     fn window<'a>(map: &Grid<'a>, row: Self, col: Self, reach: usize) -> Option<Self::Window<'a>>;
     /// Texel (`dr`, `dc`) of the window, from its corner.
     fn tap(window: &Self::Window<'_>, dr: usize, dc: usize) -> Self;
+    /// Texels (`dr`, `dc + j`) for `j` in `0..4`; those past the window's last column
+    /// hold any depth.
+    fn taps_of_four(window: &Self::Window<'_>, dr: usize, dc: usize) -> [Self; 4];
 }
 
 impl MapReal for f32 {
@@ -96,6 +101,10 @@ impl MapReal for f32 {
     #[inline(always)]
     fn read(map: &Grid, row: f32, col: f32) -> f32 {
         map.read_one(row, col)
+    }
+    #[inline(always)]
+    fn read_quads(grid: &Quads, row: f32, col: f32) -> [f32; 4] {
+        grid.read_one(row, col)
     }
     #[inline(always)]
     fn uniform(row: f32, col: f32, mask: bool) -> Option<(f32, f32)> {
@@ -110,6 +119,11 @@ impl MapReal for f32 {
     fn tap(window: &WindowOne<'_>, dr: usize, dc: usize) -> f32 {
         window.tap(dr, dc)
     }
+    #[inline(always)]
+    fn taps_of_four(window: &WindowOne<'_>, dr: usize, dc: usize) -> [f32; 4] {
+        let last = 2 * window.reach();
+        std::array::from_fn(|j| window.tap(dr, (dc + j).min(last)))
+    }
 }
 
 impl MapReal for F32s {
@@ -120,6 +134,10 @@ impl MapReal for F32s {
     #[inline(always)]
     fn read(map: &Grid, row: F32s, col: F32s) -> F32s {
         map.read(row, col)
+    }
+    #[inline(always)]
+    fn read_quads(grid: &Quads, row: F32s, col: F32s) -> [F32s; 4] {
+        grid.read(row, col)
     }
     #[inline(always)]
     fn uniform(row: F32s, col: F32s, mask: Mask) -> Option<(f32, f32)> {
@@ -133,6 +151,10 @@ impl MapReal for F32s {
     #[inline(always)]
     fn tap(window: &Window<'_>, dr: usize, dc: usize) -> F32s {
         window.tap(dr, dc)
+    }
+    #[inline(always)]
+    fn taps_of_four(window: &Window<'_>, dr: usize, dc: usize) -> [F32s; 4] {
+        window.taps_of_four(dr, dc)
     }
 }
 
@@ -287,16 +309,12 @@ impl Face {
         let side = blocks.side as usize;
         let per_block = R::splat(1.0 / BLOCK as f32); // a power of two: exact
         let (bc, br) = ((col * per_block).trunc(), (row * per_block).trunc());
-        // Neighbouring pixels mostly share a block: one load each then, not a gather.
-        let shared = R::uniform(br, bc, on_map);
-        let read = |cells: &[f32]| {
-            let grid = Grid::square(cells, side)?;
-            Some(
-                shared
-                    .map_or_else(|| R::read(&grid, br, bc), |(r, c)| R::splat(grid.read_one(r, c))),
-            )
+        // Neighbouring pixels mostly share a block: one load then, not one a lane.
+        let grid = Quads::square(&blocks.bounds, side)?;
+        let [g_u, g_v, least, greatest] = match R::uniform(br, bc, on_map) {
+            Some((r, c)) => grid.read_one(r, c).map(R::splat),
+            None => R::read_quads(&grid, br, bc),
         };
-        let (g_u, g_v) = (read(&blocks.slope_u)?, read(&blocks.slope_v)?);
         let (block, half) = (R::splat(BLOCK as f32), R::splat(BLOCK as f32 / 2.0));
         let along_u = g_u * (u - (bc * block + half));
         let along_v = g_v * (v - (br * block + half));
@@ -306,8 +324,8 @@ impl Face {
         let taps = (abs(grad.x) + abs(grad.y)) * reach;
         let terms = abs(d_minus_b) + abs(along_u) + abs(along_v) + taps + margin;
         let slack = terms * R::splat(1.0 / (1 << 20) as f32);
-        let lit = (f_0 + margin + slack).le(read(&blocks.least)?);
-        let dark = (f_0 - margin - slack).gt(read(&blocks.greatest)?);
+        let lit = (f_0 + margin + slack).le(least);
+        let dark = (f_0 - margin - slack).gt(greatest);
         let undecided = on_map & !or(lit, dark);
         (!R::any(undecided)).then(|| R::select(lit, R::splat(1.0), R::splat(0.0)))
     }
@@ -384,15 +402,24 @@ impl<R: MapReal> Taps<R> {
     /// [`Taps::lit_inside`], for `reach` known where it is inlined.
     #[inline(always)]
     fn lit_within(&self, window: &R::Window<'_>, reach: usize) -> R {
-        let (mut lit, k) = (R::splat(0.0), reach as f32);
-        for dr in 0..=2 * reach {
-            for dc in 0..=2 * reach {
-                let (d_tap, _, _) = self.depth(dc as f32 - k, dr as f32 - k);
-                lit =
-                    lit + R::select(d_tap.le(R::tap(window, dr, dc)), R::splat(1.0), R::splat(0.0));
+        let (mut lit, k, side) = (R::splat(0.0), reach as f32, 2 * reach + 1);
+        let mut add = |dr: usize, dc: usize, stored: R| {
+            let (d_tap, _, _) = self.depth(dc as f32 - k, dr as f32 - k);
+            lit = lit + R::select(d_tap.le(stored), R::splat(1.0), R::splat(0.0));
+        };
+        for dr in 0..side {
+            // A row's taps four at a time (one load a lane where the backend has it),
+            // a last single one alone.
+            for dc in (0..side).step_by(4) {
+                if side - dc == 1 {
+                    add(dr, dc, R::tap(window, dr, dc));
+                    continue;
+                }
+                let four = R::taps_of_four(window, dr, dc);
+                four.into_iter().take(side - dc).enumerate().for_each(|(j, t)| add(dr, dc + j, t));
             }
         }
-        lit / R::splat(((2 * reach + 1) * (2 * reach + 1)) as f32)
+        lit / R::splat((side * side) as f32)
     }
 
     /// [`Taps::lit_inside`] anywhere on a `size`-texel map: each read clamped into it, and

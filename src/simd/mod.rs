@@ -280,6 +280,25 @@ impl F32s {
     target_feature = "avx512f",
     not(any(feature = "simd-avx2", feature = "simd-sse2", feature = "simd-portable"))
 )))]
+impl F32s {
+    /// `table[i + j]` for `j` in `0..4`, as four vectors: four gathers.
+    ///
+    /// # Safety
+    ///
+    /// Every `i + 3` must be in `0..table.len()` (and every `i ≥ 0`).
+    #[inline(always)]
+    unsafe fn gather_rows_of_four(table: &[f32], i: [i32; LANES]) -> [F32s; 4] {
+        // SAFETY: each `i + j ≤ i + 3` is in bounds of `table`, so `i` is in bounds of
+        // `table[j..]` (this function's contract).
+        std::array::from_fn(|j| unsafe { F32s::gather(&table[j..], i) })
+    }
+}
+
+#[cfg(not(all(
+    target_arch = "x86_64",
+    target_feature = "avx512f",
+    not(any(feature = "simd-avx2", feature = "simd-sse2", feature = "simd-portable"))
+)))]
 impl Vec3s {
     /// [`Vec3s::store_where`] with `mask` non-zero and `out` long enough: lane by lane.
     #[inline(always)]
@@ -394,8 +413,10 @@ impl<'a> Grid<'a> {
         }
         let ((_, r), (_, c)) = (row.trunc_and_index(), col.trunc_and_index());
         let (width, reach_i) = (self.width as i32, reach as i32); // ≤ 2²⁴ (`new`)
-        let base = std::array::from_fn(|k| (r[k] - reach_i) * width + (c[k] - reach_i));
-        Some(Window { grid: *self, base, reach })
+        let base: [i32; LANES] =
+            std::array::from_fn(|k| (r[k] - reach_i) * width + (c[k] - reach_i));
+        let last = base.iter().copied().fold(0, i32::max);
+        Some(Window { grid: *self, base, last, reach })
     }
 
     /// The scalar [`Grid::window`]: the index of the window's first cell.
@@ -411,12 +432,55 @@ impl<'a> Grid<'a> {
     }
 }
 
+/// A square of cells of four numbers each, row-major, read four numbers a lane at once:
+/// what a lane reads of a [`Grid`] four times, in one load.
+#[derive(Clone, Copy, Debug)]
+pub struct Quads<'a> {
+    cells: &'a [[f32; 4]],
+    side: usize,
+}
+
+impl<'a> Quads<'a> {
+    /// `cells` as a `side × side` square, or `None` if they are not one, or hold more
+    /// than `i32::MAX` numbers (a lane's index into them is an `i32`).
+    #[inline]
+    pub fn square(cells: &'a [[f32; 4]], side: usize) -> Option<Self> {
+        let fits = side > 0 && side <= 1 << 24 && side * side == cells.len();
+        (fits && 4 * cells.len() <= i32::MAX as usize).then_some(Quads { cells, side })
+    }
+
+    /// The cell at row `r` and column `c` per lane, each first clamped into the square
+    /// (NaN to 0) and truncated, as [`Grid::read`] clamps: its four numbers as four
+    /// vectors.
+    #[inline(always)]
+    pub fn read(&self, row: F32s, col: F32s) -> [F32s; 4] {
+        let last = F32s::splat((self.side - 1) as f32); // exact: side ≤ 2²⁴
+        let clamp = |x: F32s| x.max(F32s::splat(0.0)).min(last);
+        let ((_, r), (_, c)) = (clamp(row).trunc_and_index(), clamp(col).trunc_and_index());
+        let side = self.side as i32;
+        let index: [i32; LANES] = std::array::from_fn(|k| 4 * (r[k] * side + c[k]));
+        // SAFETY (indices): each `r`, `c` is in `0..side` (the clamp; `max` gives 0 for
+        // NaN), so `index + 3 < 4 side² = 4 len ≤ i32::MAX` (`square`): no overflow, and
+        // in bounds of the cells' numbers.
+        unsafe { F32s::gather_rows_of_four(self.cells.as_flattened(), index) }
+    }
+
+    /// The scalar [`Quads::read`], with the same clamping.
+    #[inline(always)]
+    pub fn read_one(&self, row: f32, col: f32) -> [f32; 4] {
+        let clamp = |x: f32| x.max(0.0).min((self.side - 1) as f32) as usize;
+        self.cells[clamp(row) * self.side + clamp(col)]
+    }
+}
+
 /// [`LANES`] windows of a [`Grid`], each inside it ([`Grid::window`]).
 #[derive(Clone, Copy, Debug)]
 pub struct Window<'a> {
     grid: Grid<'a>,
     /// Per lane, the index of its first cell, `(row − reach, col − reach)`.
     base: [i32; LANES],
+    /// The greatest of `base`.
+    last: i32,
     reach: usize,
 }
 
@@ -432,6 +496,24 @@ impl Window<'_> {
         // `base` below `len − offset`, the length of the slice read.
         unsafe { F32s::gather(&self.grid.cells[offset..], self.base) }
     }
+
+    /// The cells `(dr, dc + j)` from each lane's first for `j` in `0..4`, [`Window::tap`]
+    /// of each, read as each lane's row of four where the backend reads rows faster than
+    /// it gathers; the cells past the window's last column (`dc + j > 2 reach`) are those
+    /// of the grid beyond it, or, at the grid's end, repeat the last one inside.
+    #[inline(always)]
+    pub fn taps_of_four(&self, dr: usize, dc: usize) -> [F32s; 4] {
+        assert!(dr <= 2 * self.reach && dc <= 2 * self.reach, "a tap outside the window");
+        let offset = dr * self.grid.width + dc;
+        let cells = &self.grid.cells[offset..];
+        if (self.last as usize) + 3 < cells.len() {
+            // SAFETY (indices): every `base ≥ 0` (`Grid::window`) and `base + 3 ≤ last + 3`
+            // is below `cells.len()`, just checked.
+            return unsafe { F32s::gather_rows_of_four(cells, self.base) };
+        }
+        let last = 2 * self.reach;
+        std::array::from_fn(|j| self.tap(dr, (dc + j).min(last)))
+    }
 }
 
 /// One window of a [`Grid`] ([`Grid::window_one`]).
@@ -443,6 +525,12 @@ pub struct WindowOne<'a> {
 }
 
 impl WindowOne<'_> {
+    /// The window's reach: its taps are `(dr, dc)` in `0..=2 reach`.
+    #[inline(always)]
+    pub fn reach(&self) -> usize {
+        self.reach
+    }
+
     /// The scalar [`Window::tap`].
     #[inline(always)]
     pub fn tap(&self, dr: usize, dc: usize) -> f32 {

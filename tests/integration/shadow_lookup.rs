@@ -205,7 +205,7 @@ fn blocks_skipping_undrawn_tiles_are_those_read_texel_by_texel() {
         for face in maps(pcf).iter().flat_map(|m| &m.faces) {
             let read = Blocks::of(&face.depth, face.size, pcf);
             assert!(face.blocks.as_ref() == Some(&read), "pcf {pcf}: the blocks differ");
-            empty += (0..read.least.len()).filter(|&b| read.get(b) == Bound::EMPTY).count();
+            empty += (0..read.bounds.len()).filter(|&b| read.get(b) == Bound::EMPTY).count();
         }
     }
     assert!(empty > 1000, "the faces have empty regions to skip ({empty} blocks)");
