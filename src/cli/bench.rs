@@ -29,7 +29,7 @@ pub struct BenchArgs {
     pub keep_maps: bool,
     /// With --scene (rasterized): what the shadows add to a frame whose maps are kept —
     /// frames with the scene's shadows and frames with every light's shadows off,
-    /// alternated frame by frame so that both see the same machine load.
+    /// alternated in rounds of five so that both see the same machine load.
     #[arg(long, requires = "scene", conflicts_with = "keep_maps")]
     pub shadow_cost: bool,
     /// The four methods' cost (SIMD and scalar paths, and the ratio to Gouraud) and error
