@@ -209,6 +209,17 @@ impl Light {
         }
     }
 
+    /// Where the light comes from at `p`: `P_l − P` for a light with a position,
+    /// `−direction` for a directional one (unnormalised; its side of a surface is all a
+    /// shadow ray's origin needs).
+    #[inline]
+    pub fn toward(&self, p: Vec3) -> Vec3 {
+        match &self.source {
+            Source::Point { position, .. } | Source::Spot { position, .. } => *position - p,
+            Source::Directional { direction } => -*direction,
+        }
+    }
+
     /// The light's position, if it has one.
     pub fn position(&self) -> Option<Vec3> {
         match &self.source {

@@ -221,8 +221,10 @@ impl<'s> Tracer<'s> {
 
     /// The fraction of `light` reaching `p` (geometric normal `n_g`) along a shadow ray.
     fn visibility(&self, light: &Light, p: Vec3, n_g: Vec3, ctx: &Ctx) -> f32 {
-        let Some(inc) = light.incident(p) else { return 0.0 };
-        let side = if inc.l.dot(n_g) >= 0.0 { n_g } else { -n_g };
+        // Asked only where the light reaches `p` ([`Surface::sum`]): the side of the
+        // surface it comes from is all the ray's origin needs, not its power there.
+        let toward = light.toward(p);
+        let side = if toward.dot(n_g) >= 0.0 { n_g } else { -n_g };
         let origin = super::ray::offset_origin(p, side);
         let (dir, t_max) = match light.position() {
             Some(at) => {
@@ -230,7 +232,7 @@ impl<'s> Tracer<'s> {
                 let d = to_light.length();
                 (to_light / d, d * (1.0 - SHADOW_SHORTEN))
             }
-            None => (inc.l, f32::INFINITY),
+            None => (toward, f32::INFINITY),
         };
         ctx.shadow.set(ctx.shadow.get() + 1);
         let (ray, mut pass) = (Ray { origin, dir }, 1.0f32);
