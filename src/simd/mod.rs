@@ -247,9 +247,9 @@ fn lanes_within(mask: u32, len: usize) -> Option<u32> {
     })
 }
 
-// The stores and reductions of the backends without masked stores or reduction
-// instructions (all but AVX-512): the set lanes stored one by one, lowest first; the
-// lanes reduced pairwise.
+// The stores, reductions and row reads of the backends without masked stores, reduction
+// instructions or fast row transposes (all but AVX-512): the set lanes stored one by
+// one, lowest first; the lanes reduced pairwise; rows read by gathers.
 #[cfg(not(all(
     target_arch = "x86_64",
     target_feature = "avx512f",
@@ -273,14 +273,7 @@ impl F32s {
     pub fn max_across(self) -> f32 {
         pairwise(self.to_array(), f32::max)
     }
-}
 
-#[cfg(not(all(
-    target_arch = "x86_64",
-    target_feature = "avx512f",
-    not(any(feature = "simd-avx2", feature = "simd-sse2", feature = "simd-portable"))
-)))]
-impl F32s {
     /// `table[i + j]` for `j` in `0..4`, as four vectors: four gathers.
     ///
     /// # Safety
