@@ -123,8 +123,9 @@ fn shadow_cost(scene: &Scene, frames: usize) -> anyhow::Result<()> {
     unshadowed.illumination.lights.iter_mut().for_each(|l| l.shadow.enabled = false);
     let (maps, none) = (ShadowMaps::build(scene), ShadowMaps::none());
     let runs = [(scene, &maps), (&unshadowed, &none)];
-    let mut buffers =
-        [render(scene, &Request::default())?, render(&unshadowed, &Request::default())?];
+    let buffer =
+        |(s, m): (&Scene, &ShadowMaps)| render(s, &Request { maps: Some(m), ..Request::default() });
+    let mut buffers = [buffer(runs[0])?, buffer(runs[1])?];
     let (mut times_of, mut ratios) = ([Vec::new(), Vec::new()], Vec::new());
     for _ in 0..frames.div_ceil(ROUND - 1) {
         let round = |k: usize, buffers: &mut [Frame; 2]| -> anyhow::Result<Vec<f64>> {

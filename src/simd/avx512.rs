@@ -136,7 +136,8 @@ impl F32s {
     /// `table[i + j]` for `j` in `0..4`, as four vectors: each lane's four consecutive
     /// cells read as one 128-bit load and the sixteen rows transposed in registers (a
     /// 4 × 4 transpose within each 128-bit block). Zen 4 takes about 7 ns for a 16-lane
-    /// gather, so four gathers cost 2.6 times these loads and shuffles (measured).
+    /// gather: in a micro-benchmark the nine gathers of a 3 × 3 filter took 53 ns, three
+    /// of these reads 20 ns.
     ///
     /// # Safety
     ///
