@@ -1,7 +1,8 @@
 //! The SIMD backends' checks on their own: the lanes' operations (`simd`), the wide paths
 //! against the scalar path (`wide`, `shading`, `shadow_lookup`), the rasterizer's fast
 //! paths, whose groups are a backend's lanes, against its reference (`raster`, `span`),
-//! the ray tracer's triangle test a leaf at a time against the scalar one (`triangle_lanes`)
+//! the ray tracer's triangle test a leaf at a time and its packets of rays against the
+//! scalar one (`triangle_lanes`, `packet`)
 //! and the golden images (`golden`), the same modules the integration binary runs. They
 //! are a separate, small test binary so that `.ci/run` can build them for each backend's
 //! feature without the whole integration binary, and without the library's default
@@ -17,6 +18,8 @@
 mod common;
 #[path = "integration/golden.rs"]
 mod golden;
+#[path = "integration/packet.rs"]
+mod packet;
 #[path = "integration/raster.rs"]
 mod raster;
 #[path = "integration/shading.rs"]

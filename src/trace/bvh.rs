@@ -8,16 +8,18 @@
 //! no conversion of the scene into another library's types.
 
 use super::bvh_build;
+use super::packet::{PacketBest, RayPacket};
 use super::ray::Ray;
 use super::triangle::{RayShear, TriHit, Triangle};
 use super::triangle_lanes::{self, TriangleLanes};
+use crate::simd::LANES;
 use glam::{Vec3, Vec3A};
 
 pub use super::bvh_build::{Leaves, MAX_LEAF};
 
 /// `1 + 2γ₃`, `γ₃ = 3ε/(1 − 3ε)`, ε = 2⁻²⁴ (half an ULP of 1): the widening of a slab's
 /// exit parameter in [`BoxRay::enter`].
-const SLAB_WIDEN: f32 = 1.0 + 2.0 * GAMMA_3;
+pub(super) const SLAB_WIDEN: f32 = 1.0 + 2.0 * GAMMA_3;
 /// `γ₃` for `f32`.
 const GAMMA_3: f32 = 3.0 * (f32::EPSILON / 2.0) / (1.0 - 3.0 * (f32::EPSILON / 2.0));
 /// Traversal stack size: at most SAH_DEPTH + log2(2³²) levels.
@@ -76,11 +78,16 @@ pub struct BoxRay {
 impl BoxRay {
     /// The ray's box-test form.
     pub fn new(ray: &Ray) -> Self {
-        let d = Vec3A::from(ray.dir);
         // Zero components become ±1e-30 so that `(min − o) · inv` is never 0 · ∞ = NaN.
+        BoxRay::with_shear(ray, RayShear::new(ray.origin.into(), ray.dir.into()))
+    }
+
+    /// The box-test form of `ray` whose shear is already made.
+    #[inline]
+    pub fn with_shear(ray: &Ray, shear: RayShear) -> Self {
+        let d = Vec3A::from(ray.dir);
         let safe = d.abs().max(Vec3A::splat(1e-30)) * d.signum();
-        let o = Vec3A::from(ray.origin);
-        BoxRay { o, inv: Vec3A::ONE / safe, shear: RayShear::new(o, d) }
+        BoxRay { o: Vec3A::from(ray.origin), inv: Vec3A::ONE / safe, shear }
     }
 
     /// Entry parameter into the node's box within `[t_min, t_max]`, if the ray meets it.
@@ -259,6 +266,58 @@ impl Tree {
         false
     }
 
+    /// The packet's walk for [`Tree::nearest`]: every node whose box some lane meets
+    /// within its best `t` so far (`best.t`), the nearer child first along the first
+    /// lane's direction; `test(leaf, lanes, best)` tests the leaf of slots
+    /// `leaf.0 .. leaf.0 + leaf.1` for the lanes of `lanes` (those that met its box) and
+    /// merges their hits into `best`.
+    #[inline]
+    pub fn nearest_packet(
+        &self,
+        p: &RayPacket,
+        best: &mut PacketBest,
+        test: impl FnMut((u32, u32), u32, &mut PacketBest),
+    ) {
+        // Depth first, both children pushed: at most one entry a level, plus one.
+        if self.levels < SHALLOW {
+            self.nearest_packet_with::<SHALLOW>(p, best, test)
+        } else {
+            self.nearest_packet_with::<STACK>(p, best, test)
+        }
+    }
+
+    /// [`Tree::nearest_packet`] with a stack of `N` entries (more than the levels).
+    #[inline(always)]
+    fn nearest_packet_with<const N: usize>(
+        &self,
+        p: &RayPacket,
+        best: &mut PacketBest,
+        mut test: impl FnMut((u32, u32), u32, &mut PacketBest),
+    ) {
+        if self.nodes.is_empty() {
+            return;
+        }
+        let d = p.rays[p.live.trailing_zeros() as usize].dir;
+        let (mut stack, mut sp) = ([0u32; N], 1);
+        while sp > 0 {
+            sp -= 1;
+            let n = &self.nodes[stack[sp] as usize];
+            let lanes = p.enter(n.min.into(), n.max.into(), best.t).bits();
+            if lanes == 0 {
+                continue;
+            }
+            if n.count > 0 {
+                test((n.first, n.count), lanes, best);
+                continue;
+            }
+            let (a, b) = (&self.nodes[n.first as usize], &self.nodes[n.first as usize + 1]);
+            let b_nearer = (b.min + b.max - a.min - a.max).dot(d) < 0.0;
+            stack[sp] = n.first + u32::from(!b_nearer);
+            stack[sp + 1] = n.first + u32::from(b_nearer);
+            sp += 2;
+        }
+    }
+
     /// The depth of the tree (1 for a single leaf), for diagnostics.
     pub fn depth(&self) -> usize {
         fn depth(nodes: &[Node], i: usize) -> usize {
@@ -347,11 +406,28 @@ impl Bvh {
     /// [`Bvh::nearest`] with the ray's box-test form `r` already made.
     #[inline]
     pub fn nearest_boxed(&self, r: &BoxRay, t_min: f32, t_max: f32) -> Option<Hit> {
-        let (slot, tri) = self.tree.nearest(r, t_min, t_max, |first, count, t_best| {
-            let (slot, h) = self.tris.nearest(&r.shear, first, count, t_min, t_best)?;
-            Some((h.t, (slot, h)))
+        // Each leaf is tested over the ray's whole range and merged with the best so far
+        // (`TriangleLanes::nearest`); the walk prunes by the best `t`.
+        let mut best = None;
+        let (slot, tri) = self.tree.nearest(r, t_min, t_max, |first, count, _| {
+            best = self.tris.nearest(&r.shear, (first, count), (t_min, t_max), best);
+            best.map(|(slot, h)| (h.t, (slot, h)))
         })?;
         Some(Hit { tri, prim: self.tree.order[slot as usize], slot })
+    }
+
+    /// Each lane's nearest hit within its `(t_min, t_max)`, as [`Bvh::nearest_boxed`]
+    /// finds it for the lane's ray alone (see [`super::packet`] for the one exception).
+    #[inline]
+    pub fn nearest_packet(&self, p: &RayPacket) -> [Option<Hit>; LANES] {
+        let mut best = PacketBest::new(p.t_max);
+        self.tree.nearest_packet(p, &mut best, |leaf, lanes, best| {
+            self.tris.nearest_packet(p, leaf, lanes, best)
+        });
+        std::array::from_fn(|k| {
+            let (slot, t, u, v) = best.lane(k)?;
+            Some(Hit { tri: TriHit { t, u, v }, prim: self.tree.order[slot as usize], slot })
+        })
     }
 
     /// Calls `f(prim, t)` for every hit with `t_min < t < t_max`, in no particular order,

@@ -144,7 +144,13 @@ impl<'s> Tracer<'s> {
 
     /// The intensity arriving along `ray` from hits with `t_min < t < t_max`.
     pub fn radiance(&self, ray: &Ray, t_min: f32, t_max: f32, depth: u32, ctx: &mut Ctx) -> Rgb {
-        match self.world.nearest(ray, t_min, t_max) {
+        self.radiance_of(ray, self.world.nearest(ray, t_min, t_max), depth, ctx)
+    }
+
+    /// The intensity arriving along `ray`, whose nearest hit `hit` is already found
+    /// (a packet's lane, [`World::nearest_packet`]): [`Tracer::radiance`] from there on.
+    pub fn radiance_of(&self, ray: &Ray, hit: Option<Hit>, depth: u32, ctx: &mut Ctx) -> Rgb {
+        match hit {
             Some(hit) => self.shade(ray, &hit, depth, ctx),
             None => self.scene.image.background,
         }

@@ -29,6 +29,7 @@ pub mod bvh_build;
 pub mod camera;
 pub mod frosted;
 pub mod integrator;
+pub mod packet;
 pub mod ray;
 pub mod refract;
 pub mod render;

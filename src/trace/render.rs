@@ -2,8 +2,11 @@
 
 use super::camera::PrimaryRays;
 use super::integrator::{Ctx, Tracer};
+use super::packet::RayPacket;
+use super::ray::Ray;
 use super::sampling::{stratified, Pcg32};
 use crate::lighting::Rgb;
+use crate::simd::LANES;
 #[cfg(feature = "cli")]
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -172,6 +175,9 @@ fn render_tile<P>(
     (band, width): (&mut [P], u32),
     pixel_as: impl Fn(Rgb) -> P,
 ) -> RayCounts {
+    if tracer.samples() == 1 {
+        return render_tile_packets(tracer, camera, tile, (band, width), pixel_as);
+    }
     let mut counts = RayCounts::default();
     for row in tile.y0..tile.y0 + tile.h {
         let start = ((row - tile.y0) * width + tile.x0) as usize;
@@ -187,6 +193,68 @@ fn render_tile<P>(
         }
     }
     counts
+}
+
+/// The block of pixels one packet of primary rays covers: [`LANES`] pixels, as square as
+/// the lanes allow (4 × 4, 4 × 2, 2 × 2), so that its rays stay close together.
+const BLOCK: (u32, u32) = if LANES >= 8 { (4, LANES as u32 / 4) } else { (2, LANES as u32 / 2) };
+
+/// [`render_tile`] for one sample a pixel: its pixel centres traced a block at a time, the
+/// block's primary rays in one packet ([`World::nearest_packet`](super::world::World::nearest_packet)), each pixel shaded from
+/// its lane's hit as [`pixel`] shades it.
+fn render_tile_packets<P>(
+    tracer: &Tracer,
+    camera: &PrimaryRays,
+    tile: Tile,
+    (band, width): (&mut [P], u32),
+    pixel_as: impl Fn(Rgb) -> P,
+) -> RayCounts {
+    let mut counts = RayCounts::default();
+    let (bw, bh) = BLOCK;
+    for y0 in (tile.y0..tile.y0 + tile.h).step_by(bh as usize) {
+        for x0 in (tile.x0..tile.x0 + tile.w).step_by(bw as usize) {
+            let w = bw.min(tile.x0 + tile.w - x0);
+            let n = (w * bh.min(tile.y0 + tile.h - y0)) as usize;
+            let at = |k: usize| (x0 + k as u32 % w, y0 + k as u32 / w);
+            let shaded = block(tracer, camera, n, at);
+            for (k, (i, c)) in shaded.into_iter().enumerate().take(n) {
+                let (col, row) = at(k);
+                band[((row - tile.y0) * width + col) as usize] = pixel_as(i);
+                counts = counts.add(c);
+            }
+        }
+    }
+    counts
+}
+
+/// The `n ≤ LANES` pixels `at(0) .. at(n − 1)` traced as one packet (ray by ray if their
+/// shears differ, [`RayPacket::new`]): each one's intensity and rays, as [`pixel`] gives
+/// them for one sample.
+fn block(
+    tracer: &Tracer,
+    camera: &PrimaryRays,
+    n: usize,
+    at: impl Fn(usize) -> (u32, u32),
+) -> [(Rgb, RayCounts); LANES] {
+    let centre = |c: u32| c as f32 + stratified(0, 1, 0.5);
+    let rays: [(Ray, f32, f32); LANES] = std::array::from_fn(|k| {
+        let (col, row) = at(k.min(n - 1));
+        camera.ray(centre(col), centre(row))
+    });
+    let hits = match RayPacket::new(&rays[..n]) {
+        Some(packet) => tracer.world.nearest_packet(&packet),
+        None => rays.map(|(ray, t_min, t_max)| tracer.world.nearest(&ray, t_min, t_max)),
+    };
+    std::array::from_fn(|k| {
+        if k >= n {
+            return (Rgb::ZERO, RayCounts::default());
+        }
+        let (col, row) = at(k);
+        let mut ctx = Ctx::new(Pcg32::for_pixel(col, row));
+        ctx.primary += 1;
+        let i = (Rgb::ZERO + tracer.radiance_of(&rays[k].0, hits[k], 0, &mut ctx)) / 1.0;
+        (i, RayCounts { primary: ctx.primary, shadow: ctx.shadow.get(), secondary: ctx.secondary })
+    })
 }
 
 /// The mean of `n × n` stratified samples over the pixel; one sample is the pixel centre,

@@ -154,9 +154,9 @@ impl Triangle {
 /// A vertex `P` (relative to the ray's origin) sheared onto the ray's frame:
 /// `(P[kx] + S_x P[kz], P[ky] + S_y P[kz], S_z P[kz])`.
 #[inline(always)]
-pub(super) fn shear<F: Real>(p: [F; 3], k: [usize; 3], s: [f32; 3]) -> [F; 3] {
+pub(super) fn shear<F: Real>(p: [F; 3], k: [usize; 3], s: [F; 3]) -> [F; 3] {
     let [kx, ky, kz] = k;
-    let [s_x, s_y, s_z] = s.map(F::splat);
+    let [s_x, s_y, s_z] = s;
     [p[kx] + s_x * p[kz], p[ky] + s_y * p[kz], s_z * p[kz]]
 }
 

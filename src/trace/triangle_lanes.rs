@@ -12,6 +12,7 @@
 //! test's.
 
 use super::bvh::Leaves;
+use super::packet::{PacketBest, RayPacket};
 use super::triangle::{edges, shear, solve, RayShear, TriHit, Triangle};
 use crate::simd::{F32s, Mask, LANES};
 
@@ -80,30 +81,29 @@ impl TriangleLanes {
         self.coords.iter().flatten().map(|c| c.capacity() * size_of::<f32>()).sum()
     }
 
-    /// The nearest hit with `t_min < t < t_best` among slots `first .. first + count`:
-    /// its slot and hit. Ties among a group's lanes go to the lower slot, as in a loop over
-    /// the slots; a triangle the scalar test decides (an edge function exactly 0) replaces
-    /// the best only if nearer.
+    /// `best` and the hits with `t_min < t < t_max` among slots `first .. first + count`:
+    /// the one of least `t`, the lowest slot among equal `t` ([`nearer`]). Each triangle is
+    /// tested against the ray's whole range, not against the best so far, so the result
+    /// does not depend on the order leaves are visited in (a packet visits them in
+    /// another). A triangle whose edge function is exactly 0 is decided by the scalar test.
     #[inline]
     pub fn nearest(
         &self,
         r: &RayShear,
-        first: u32,
-        count: u32,
-        t_min: f32,
-        mut t_best: f32,
+        (first, count): (u32, u32),
+        (t_min, t_max): (f32, f32),
+        mut best: Option<(u32, TriHit)>,
     ) -> Option<(u32, TriHit)> {
-        let mut best = None;
         for start in (first..first + count).step_by(LANES) {
             let n = (first + count - start).min(LANES as u32);
-            let g = self.group(r, start, n, t_min, t_best);
-            if let Some((k, hit)) = nearest_lane(&g, t_best) {
-                (t_best, best) = (hit.t, Some((start + k, hit)));
+            let g = self.group(r, start, n, t_min, t_max);
+            if let Some((k, hit)) = nearest_lane(&g) {
+                best = nearer(best, (start + k, hit));
             }
             for k in lanes(g.exact) {
                 let tri = self.get((start + k) as usize);
-                if let Some(hit) = tri.intersect_sheared(r, t_min, t_best) {
-                    (t_best, best) = (hit.t, Some((start + k, hit)));
+                if let Some(hit) = tri.intersect_sheared(r, t_min, t_max) {
+                    best = nearer(best, (start + k, hit));
                 }
             }
         }
@@ -139,12 +139,84 @@ impl TriangleLanes {
         false
     }
 
+    /// Each lane's [`TriangleLanes::nearest`] among slots `first .. first + count`, for
+    /// the lanes of `lanes` (those whose ray met the leaf's box), merged into `best`: the
+    /// least `t`, the lowest slot among equal `t`.
+    #[inline]
+    pub fn nearest_packet(
+        &self,
+        p: &RayPacket,
+        (first, count): (u32, u32),
+        lanes: u32,
+        best: &mut PacketBest,
+    ) {
+        let lanes = Mask::from_bits(lanes);
+        let mut exact = 0;
+        for slot in first..first + count {
+            let (hit, zero, t, b1, b2) = self.packet_test(p, slot, p.t_max);
+            let hit = hit & lanes;
+            let nearer = hit & t.lt(best.t);
+            let tied = (hit & !nearer & !t.gt(best.t)).bits();
+            best.t = nearer.select(t, best.t);
+            best.b1 = nearer.select(b1, best.b1);
+            best.b2 = nearer.select(b2, best.b2);
+            best.slot = nearer.select(F32s::splat(f32::from_bits(slot)), best.slot);
+            best.hits |= nearer.bits();
+            if tied != 0 {
+                best.tie(slot, tied, (t, b1, b2));
+            }
+            exact |= (zero & lanes).bits();
+        }
+        if exact != 0 {
+            self.decide_exact(p, (first, count), exact, best);
+        }
+    }
+
+    /// The triangles among slots `first .. first + count` whose edge functions are exactly
+    /// 0 in some lane of `exact`, decided by the scalar test lane by lane.
+    #[cold]
+    fn decide_exact(
+        &self,
+        p: &RayPacket,
+        (first, count): (u32, u32),
+        exact: u32,
+        best: &mut PacketBest,
+    ) {
+        for k in lanes(exact).map(|k| k as usize) {
+            let (shear, range) = (p.shear(k), (p.t_min.lane(k), p.t_max.lane(k)));
+            let lane = best.lane(k);
+            let lane = lane.map(|(slot, t, u, v)| (slot, TriHit { t, u, v }));
+            if let Some((slot, hit)) = self.nearest(&shear, (first, count), range, lane) {
+                best.set(k, slot, hit);
+            }
+        }
+    }
+
+    /// Slot `slot`'s triangle against every lane of the packet within `(t_min, t_max)`:
+    /// the hits (lanes with an edge function exactly 0 left out), those lanes, and each
+    /// lane's `(t, b1, b2)`.
+    #[inline(always)]
+    fn packet_test(&self, p: &RayPacket, slot: u32, t_max: F32s) -> (Mask, Mask, F32s, F32s, F32s) {
+        let slot = slot as usize;
+        let at = |vertex: usize| {
+            let load = |axis: usize| F32s::splat(self.coords[vertex][axis][slot]) - p.origin[axis];
+            shear([load(0), load(1), load(2)], p.k, p.s)
+        };
+        let [a, b, c] = [at(0), at(1), at(2)];
+        let [u, v, w] = edges(a, b, c);
+        let zero = F32s::splat(0.0);
+        let is_zero = |e: F32s| !(e.lt(zero) | e.gt(zero));
+        let exact = is_zero(u) | is_zero(v) | is_zero(w);
+        let (hit, t, b1, b2) = solve(u, v, w, [a[2], b[2], c[2]], p.t_min, t_max);
+        (hit & !exact, exact, t, b1, b2)
+    }
+
     /// The test over the `n ≤ LANES` slots from `start`.
     #[inline(always)]
     fn group(&self, r: &RayShear, start: u32, n: u32, t_min: f32, t_max: f32) -> Group {
         let live = if n as usize == LANES { crate::simd::ALL_LANES } else { (1 << n) - 1 };
         let o = [r.origin.x, r.origin.y, r.origin.z];
-        let s = [r.s.x, r.s.y, r.s.z];
+        let s = [r.s.x, r.s.y, r.s.z].map(F32s::splat);
         let at = |vertex: usize| {
             let load = |axis: usize| {
                 let c = &self.coords[vertex][axis][start as usize..start as usize + LANES];
@@ -193,17 +265,27 @@ fn nine(columns: Vec<&mut [f32]>) -> [&mut [f32]; 9] {
     columns.try_into().expect("nine columns")
 }
 
-/// The hit lane of least `t` below `t_best` (ties to the lowest lane) and its hit.
+/// The nearer of the best hit so far and a candidate `(slot, hit)`: the one of least `t`,
+/// of the lower slot if their `t` are equal — an order of the hits that does not depend
+/// on the order they are found in.
 #[inline(always)]
-fn nearest_lane(g: &Group, t_best: f32) -> Option<(u32, TriHit)> {
+pub fn nearer(best: Option<(u32, TriHit)>, candidate: (u32, TriHit)) -> Option<(u32, TriHit)> {
+    match best {
+        Some((slot, hit)) if (hit.t, slot) <= (candidate.1.t, candidate.0) => best,
+        _ => Some(candidate),
+    }
+}
+
+/// The hit lane of least `t` (ties to the lowest lane) and its hit.
+#[inline(always)]
+fn nearest_lane(g: &Group) -> Option<(u32, TriHit)> {
     if g.hits == 0 {
         return None;
     }
     let t_hits = Mask::from_bits(g.hits).select(g.t, F32s::splat(f32::INFINITY));
     let t = t_hits.min_across();
     let k = lanes(g.hits).find(|&k| g.t.lane(k as usize) == t)?;
-    let hit = TriHit { t, u: g.b1.lane(k as usize), v: g.b2.lane(k as usize) };
-    (t < t_best).then_some((k, hit))
+    Some((k, TriHit { t, u: g.b1.lane(k as usize), v: g.b2.lane(k as usize) }))
 }
 
 /// The set bits of `bits`, lowest first.

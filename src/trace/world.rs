@@ -3,11 +3,13 @@
 
 use super::analytic::{Shape, ShapeHit, Shapes};
 use super::bvh::{Aabb, BoxRay, Bvh, Hit as TriHit, Tree};
+use super::packet::RayPacket;
 use super::ray::{offset_origin, Ray};
 use super::triangle::Triangle;
 use super::triangle_lanes::TriangleLanes;
 use crate::mesh::Mesh;
 use crate::scene::{Object, Scene};
+use crate::simd::LANES;
 use glam::Vec3;
 
 /// Which object and which of its triangles a BVH primitive is.
@@ -111,6 +113,28 @@ impl World {
             Some(shape) => Some(Hit::Shape(shape)),
             None => triangle.map(Hit::Triangle),
         }
+    }
+}
+
+impl World {
+    /// Each lane's [`World::nearest`] within its `(t_min, t_max)`: the triangles met by
+    /// the packet ([`Bvh::nearest_packet`]), the exact shapes ray by ray.
+    #[inline]
+    pub fn nearest_packet(&self, p: &RayPacket) -> [Option<Hit>; LANES] {
+        let triangles = self.bvh.nearest_packet(p);
+        std::array::from_fn(|k| {
+            let triangle = triangles[k];
+            if p.live >> k & 1 == 0 || self.shapes.is_empty() {
+                return triangle.map(Hit::Triangle);
+            }
+            let (ray, t_min) = (&p.rays[k], p.t_min.lane(k));
+            let t_near = triangle.map_or(p.t_max.lane(k), |h| h.tri.t);
+            let r = BoxRay::with_shear(ray, p.shear(k));
+            match self.shapes.nearest_boxed(ray, &r, t_min, t_near) {
+                Some(shape) => Some(Hit::Shape(shape)),
+                None => triangle.map(Hit::Triangle),
+            }
+        })
     }
 }
 

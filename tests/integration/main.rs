@@ -26,6 +26,7 @@ mod lighting;
 mod memory;
 mod mesh;
 mod methods;
+mod packet;
 mod plot;
 mod png_output;
 mod raster;

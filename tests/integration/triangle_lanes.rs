@@ -11,19 +11,21 @@ use illum::trace::triangle::{RayShear, TriHit, Triangle};
 use illum::trace::triangle_lanes::TriangleLanes;
 use proptest::prelude::*;
 
-/// The nearest hit among `slots`, triangle by triangle, as a leaf was tested before the
-/// lanes: the first slot of least `t`.
+/// The nearest hit among `slots`, triangle by triangle, each tested over the whole range:
+/// the least `t`, the first slot among equal `t`.
 fn scalar_nearest(
     tris: &[Triangle],
     r: &RayShear,
     slots: std::ops::Range<u32>,
     t_min: f32,
-    mut t_best: f32,
+    t_max: f32,
 ) -> Option<(u32, TriHit)> {
-    let mut best = None;
+    let mut best: Option<(u32, TriHit)> = None;
     for slot in slots {
-        if let Some(h) = tris[slot as usize].intersect_sheared(r, t_min, t_best) {
-            (t_best, best) = (h.t, Some((slot, h)));
+        if let Some(h) = tris[slot as usize].intersect_sheared(r, t_min, t_max) {
+            if best.is_none_or(|(_, b)| h.t < b.t) {
+                best = Some((slot, h));
+            }
         }
     }
     best
@@ -77,7 +79,7 @@ fn check_ray(
     for (first, count) in ranges {
         let slots = first..first + count;
         let want = scalar_nearest(tris, &r, slots.clone(), 0.0, t_max);
-        let got = lanes.nearest(&r, first, count, 0.0, t_max);
+        let got = lanes.nearest(&r, (first, count), (0.0, t_max), None);
         assert_eq!(got, want, "nearest over {slots:?}, ray {origin} + t {dir}");
         let want = scalar_hits(tris, &r, slots.clone(), t_max);
         assert_eq!(lane_hits(lanes, &r, first, count, t_max), want, "all hits over {slots:?}");
@@ -136,7 +138,7 @@ fn rays_through_a_grids_shared_edges_and_vertices_hit_as_the_scalar_test_does() 
             let origin = Vec3::new(x as f32 * 0.5, y as f32 * 0.5, 1.0);
             let dir = Vec3::new(0.0, 0.0, -1.0);
             let r = RayShear::new(origin.into(), dir.into());
-            let hit = lanes.nearest(&r, 0, n, 0.0, f32::INFINITY);
+            let hit = lanes.nearest(&r, (0, n), (0.0, f32::INFINITY), None);
             assert_eq!(hit.map(|(_, h)| h.t), Some(1.0), "ray down through ({x}/2, {y}/2)");
             assert!(check_ray(&tris, &lanes, origin, dir, f32::INFINITY) > 0);
             rays += 1;

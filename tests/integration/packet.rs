@@ -1,0 +1,161 @@
+//! Rays traced as packets, one a SIMD lane, against the same rays traced alone: each
+//! lane's nearest hit is the single ray's, bit for bit, over hierarchies of one leaf and
+//! of many, for coherent and scattered packets, for partial packets and for rays through
+//! a grid's shared edges and vertices (where the lanes hand a triangle to the scalar
+//! test); and an image traced a block of pixels at a time is the image traced pixel by
+//! pixel, with the same rays counted.
+
+use crate::common::arb_vec;
+use glam::Vec3;
+use illum::lighting::Rgb;
+use illum::scene::{self, Scene};
+use illum::simd::LANES;
+use illum::trace::bvh::Bvh;
+use illum::trace::camera::PrimaryRays;
+use illum::trace::integrator::Ctx;
+use illum::trace::packet::RayPacket;
+use illum::trace::sampling::Pcg32;
+use illum::trace::triangle::Triangle;
+use illum::trace::{Ray, Tracer};
+use proptest::prelude::*;
+use std::path::PathBuf;
+
+/// Checks every lane of the packet of `rays` (if their shears share their axes) against
+/// `bvh.nearest` of the lane's ray; returns how many lanes hit, or `None` for no packet.
+fn check_packet(bvh: &Bvh, rays: &[(Ray, f32, f32)]) -> Option<usize> {
+    let packet = RayPacket::new(rays)?;
+    let hits = bvh.nearest_packet(&packet);
+    for (k, &(ray, t_min, t_max)) in rays.iter().enumerate() {
+        assert_eq!(hits[k], bvh.nearest(&ray, t_min, t_max), "lane {k}: {ray:?}");
+    }
+    assert!(hits[rays.len()..].iter().all(Option::is_none), "a lane without a ray hit");
+    Some(hits.iter().flatten().count())
+}
+
+/// `n` random triangles about the origin: a soup whose hierarchy has many leaves.
+fn soup(corners: &[(Vec3, Vec3, Vec3)]) -> Bvh {
+    let tris: Vec<Triangle> =
+        corners.iter().map(|&(a, e1, e2)| Triangle::new(a, a + e1, a + e2)).collect();
+    Bvh::build(&tris)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+    /// Random soups of 1 to 400 triangles; packets of 1 to LANES rays from one origin in
+    /// directions spread about an axis (a block of primary rays), with random ranges.
+    #[test]
+    fn a_coherent_packet_finds_what_each_ray_finds_alone(
+        corners in prop::collection::vec((arb_vec(1.0), arb_vec(0.3), arb_vec(0.3)), 1..400),
+        origin in arb_vec(3.0),
+        spread in prop::collection::vec((arb_vec(0.3), 0.0f32..0.5, 1.0f32..8.0), 1..=LANES),
+    ) {
+        let bvh = soup(&corners);
+        let axis = (-origin).normalize_or(Vec3::Z);
+        let rays: Vec<(Ray, f32, f32)> = spread
+            .iter()
+            .map(|&(d, t_min, t_max)| (Ray::new(origin, axis + d), t_min, t_max))
+            .collect();
+        let rays_to_infinity: Vec<_> = rays.iter().map(|&(r, _, _)| (r, 0.0, f32::INFINITY)).collect();
+        check_packet(&bvh, &rays);
+        check_packet(&bvh, &rays_to_infinity);
+    }
+
+    /// Scattered packets: each lane its own origin and direction (traced as a packet only
+    /// when the shears happen to share their axes).
+    #[test]
+    fn a_scattered_packet_finds_what_each_ray_finds_alone(
+        corners in prop::collection::vec((arb_vec(1.0), arb_vec(0.5), arb_vec(0.5)), 1..200),
+        rays in prop::collection::vec((arb_vec(2.0), arb_vec(1.0)), LANES),
+    ) {
+        let bvh = soup(&corners);
+        let rays: Vec<(Ray, f32, f32)> = rays
+            .iter()
+            .filter(|(_, d)| d.length() > 1e-3)
+            .map(|&(o, d)| (Ray::new(o, d), 0.0, f32::INFINITY))
+            .collect();
+        if !rays.is_empty() {
+            check_packet(&bvh, &rays);
+        }
+    }
+}
+
+/// A 4 × 4 grid of unit squares in z = 0, two triangles each, and packets of rays straight
+/// down through its vertices, edge midpoints and cell centres: where an edge function is
+/// exactly 0 the lanes hand the triangle to the scalar test; every ray hits, as alone.
+#[test]
+fn rays_through_a_grids_shared_edges_hit_in_a_packet_as_alone() {
+    let mut tris = Vec::new();
+    for j in 0..4 {
+        for i in 0..4 {
+            let p = |x: i32, y: i32| Vec3::new((i + x) as f32, (j + y) as f32, 0.0);
+            tris.push(Triangle::new(p(0, 0), p(1, 0), p(1, 1)));
+            tris.push(Triangle::new(p(0, 0), p(1, 1), p(0, 1)));
+        }
+    }
+    let bvh = Bvh::build(&tris);
+    let down = |k: u32| {
+        let (x, y) = ((k % 9) as f32 * 0.5, (k / 9) as f32 * 0.5);
+        (Ray::new(Vec3::new(x, y, 1.0), -Vec3::Z), 0.0, f32::INFINITY)
+    };
+    let rays: Vec<_> = (0..81).map(down).collect();
+    let mut hits = 0;
+    for chunk in rays.chunks(LANES) {
+        hits += check_packet(&bvh, chunk).expect("rays straight down share their shear");
+    }
+    assert_eq!(hits, 81, "no ray falls through the grid");
+}
+
+/// Lanes whose directions have different dominant axes make no packet.
+#[test]
+fn rays_of_different_dominant_axes_make_no_packet() {
+    let o = Vec3::ZERO;
+    let rays = [(Ray::new(o, Vec3::X), 0.0, 1.0), (Ray::new(o, Vec3::Y), 0.0, 1.0)];
+    assert!(RayPacket::new(&rays).is_none());
+    let rays = [(Ray::new(o, Vec3::Z), 0.0, 1.0), (Ray::new(o, -Vec3::Z), 0.0, 1.0)];
+    assert!(RayPacket::new(&rays).is_none(), "the sign of the dominant axis differs");
+    let rays = [(Ray::new(o, Vec3::new(0.1, 0.0, 1.0)), 0.0, 1.0); 3];
+    assert!(RayPacket::new(&rays).is_some());
+}
+
+/// `scenes/NAME.toml` at 61 × 45 pixels (blocks cut at the right and bottom edges), one
+/// sample a pixel, traced.
+fn small(name: &str) -> Scene {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes").join(name);
+    let mut scene = scene::load(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
+    (scene.image.width, scene.image.height) = (61, 45);
+    scene.trace.samples = 1;
+    scene
+}
+
+/// The image pixel by pixel, each from its own primary ray through its centre, and the
+/// rays counted.
+fn pixel_by_pixel(scene: &Scene) -> (Vec<Rgb>, u64, u64) {
+    let tracer = Tracer::new(scene).expect("a valid scene");
+    let (w, h) = (scene.image.width, scene.image.height);
+    let camera = PrimaryRays::new(&scene.camera, w, h);
+    let (mut image, mut shadow, mut secondary) = (Vec::new(), 0, 0);
+    for row in 0..h {
+        for col in 0..w {
+            let mut ctx = Ctx::new(Pcg32::for_pixel(col, row));
+            let (ray, t_min, t_max) = camera.ray(col as f32 + 0.5, row as f32 + 0.5);
+            image.push(Rgb::ZERO + tracer.radiance(&ray, t_min, t_max, 0, &mut ctx));
+            (shadow, secondary) = (shadow + ctx.shadow.get(), secondary + ctx.secondary);
+        }
+    }
+    (image, shadow, secondary)
+}
+
+/// Scenes with mirrors, glass, exact spheres, shadows and a tessellated teapot: the image
+/// traced in packets is the image traced pixel by pixel, bit for bit, with the same rays.
+#[test]
+fn an_image_traced_in_packets_is_the_image_traced_pixel_by_pixel() {
+    for name in ["cornell.toml", "teapot.toml", "glass-pair.toml", "shadows.toml", "mirror.toml"] {
+        let scene = small(name);
+        let (image, counts) = illum::trace::render_counted(&scene, false).expect("a valid scene");
+        let (want, shadow, secondary) = pixel_by_pixel(&scene);
+        let differing = image.iter().zip(&want).filter(|(a, b)| a != b).count();
+        assert_eq!(differing, 0, "{name}: pixels that differ");
+        assert_eq!(counts.primary, 61 * 45, "{name}: primary rays");
+        assert_eq!((counts.shadow, counts.secondary), (shadow, secondary), "{name}: rays");
+    }
+}
