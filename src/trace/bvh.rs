@@ -417,7 +417,7 @@ impl Bvh {
     }
 
     /// Each lane's nearest hit within its `(t_min, t_max)`, as [`Bvh::nearest_boxed`]
-    /// finds it for the lane's ray alone (see [`super::packet`] for the one exception).
+    /// finds it for the lane's ray alone.
     #[inline]
     pub fn nearest_packet(&self, p: &RayPacket) -> [Option<Hit>; LANES] {
         let mut best = PacketBest::new(p.t_max);

@@ -10,6 +10,7 @@
 //! | [`ray`] | rays; offsetting secondary-ray origins off the surface |
 //! | [`triangle`] | watertight ray–triangle test (Woop, Benthin & Wald 2013) |
 //! | [`triangle_lanes`] | the same test for a leaf's triangles at once, one a SIMD lane |
+//! | [`packet`] | coherent rays (a block of primary rays) traced together, one a SIMD lane |
 //! | [`analytic`] | exact spheres and cylinders: closed-form intersection, exact normals |
 //! | [`bvh`] | bounding-volume hierarchy: nodes, traversal, the triangle hierarchy |
 //! | [`bvh_build`] | its binned-SAH build, in parallel |

@@ -5,14 +5,15 @@
 //!
 //! A single ray's walk is a chain of dependent steps that leaves most of the machine idle;
 //! a packet does the same steps for [`LANES`] rays at the cost of one. Each lane runs the
-//! scalar test's own arithmetic on its own ray ([`RayShear`] made by the scalar code), so
-//! a lane's hit is the one the ray alone finds, with one exception: where two triangles in
-//! different leaves are met at the same `t` (to rounding), the packet may visit the
-//! leaves in another order and report the other one.
+//! scalar test's own arithmetic on its own ray ([`RayShear`] made by the scalar code), and
+//! the nearest hit is defined independently of the order leaves are visited in (the least
+//! `t`, the lowest slot among equal `t`, [`super::triangle_lanes::nearer`]), so a lane's
+//! hit is, bit for bit, the one its ray finds alone.
 //!
 //! The lanes' shears must share their axes `(kx, ky, kz)` (the dominant axis of the
-//! direction and its sign): the vertices are then permuted alike in every lane. Primary
-//! rays of any field of view under 90° do; a packet that does not is traced ray by ray.
+//! direction and its sign): the vertices are then permuted alike in every lane. A block
+//! of primary rays does, unless it straddles a direction in which two axes are equally
+//! dominant; a packet that does not is traced ray by ray.
 
 use super::ray::Ray;
 use super::triangle::RayShear;
