@@ -3,6 +3,7 @@
 
 use super::ray::Ray;
 use crate::scene::Camera;
+use crate::simd::F32s;
 use glam::{Mat4, Vec3};
 
 /// The camera prepared for an image of `width × height` pixels.
@@ -54,5 +55,32 @@ impl PrimaryRays {
         let scale = d_eye.length();
         let dir = self.eye_to_world.transform_vector3(d_eye / scale);
         (Ray { origin: self.eye, dir }, self.near * scale, self.far * scale)
+    }
+
+    /// [`PrimaryRays::ray`] for [`LANES`](crate::simd::LANES) image points at once, lane by lane by the same
+    /// operations (glam's `length` and `transform_vector3` spelt out in their order):
+    /// the rays' directions by axis and their ranges `(t_min, t_max)`; they all start at
+    /// [`PrimaryRays::origin`].
+    #[inline]
+    pub fn rays_in_lanes(&self, x: F32s, y: F32s) -> ([F32s; 3], (F32s, F32s)) {
+        let [one, two] = [1.0, 2.0].map(F32s::splat);
+        let x_ndc = two * x / F32s::splat(self.width) - one;
+        let y_ndc = one - two * y / F32s::splat(self.height);
+        let d_eye =
+            [x_ndc * F32s::splat(self.half_width), y_ndc * F32s::splat(self.half_height), -one];
+        let scale = (d_eye[0] * d_eye[0] + d_eye[1] * d_eye[1] + d_eye[2] * d_eye[2]).sqrt();
+        let unit = d_eye.map(|c| c / scale);
+        let m = &self.eye_to_world;
+        let axes = [m.x_axis, m.y_axis, m.z_axis];
+        let dir = [0, 1, 2].map(|a| {
+            let column = |j: usize| F32s::splat(axes[j][a]) * unit[j];
+            column(2) + (column(1) + column(0))
+        });
+        (dir, (F32s::splat(self.near) * scale, F32s::splat(self.far) * scale))
+    }
+
+    /// Where every primary ray starts: the eye.
+    pub fn origin(&self) -> Vec3 {
+        self.eye
     }
 }

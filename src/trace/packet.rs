@@ -49,30 +49,59 @@ impl RayPacket {
     /// `None` when their shears do not share their axes.
     pub fn new(rays: &[(Ray, f32, f32)]) -> Option<RayPacket> {
         assert!(!rays.is_empty() && rays.len() <= LANES, "1 to LANES rays in a packet");
-        let shear = |k: usize| {
-            let (ray, _, _) = rays[k.min(rays.len() - 1)];
-            RayShear::new(ray.origin.into(), ray.dir.into())
-        };
-        let shears: [RayShear; LANES] = std::array::from_fn(shear);
-        let k = shears[0].k;
-        if shears.iter().any(|s| s.k != k) {
-            return None;
-        }
-        let lanes = |f: &dyn Fn(usize) -> f32| F32s::from_array(std::array::from_fn(f));
         let ray = |k: usize| rays[k.min(rays.len() - 1)];
-        let safe = |d: f32| if d.abs() < 1e-30 { 1e-30f32.copysign(d) } else { d };
-        let origin = [0, 1, 2].map(|a| lanes(&|k| shears[k].origin[a]));
-        let inv = [0, 1, 2].map(|a| F32s::splat(1.0) / lanes(&|k| safe(ray(k).0.dir[a])));
-        Some(RayPacket {
-            origin,
-            inv,
-            k,
-            s: [0, 1, 2].map(|a| lanes(&|k| shears[k].s[a])),
-            t_min: lanes(&|k| ray(k).1),
-            t_max: lanes(&|k| ray(k).2),
-            live: crate::simd::ALL_LANES >> (LANES - rays.len()),
-            rays: std::array::from_fn(|k| ray(k).0),
-        })
+        let lanes = |f: &dyn Fn(usize) -> f32| F32s::from_array(std::array::from_fn(f));
+        let origin = [0, 1, 2].map(|a| lanes(&|k| ray(k).0.origin[a]));
+        let dir = [0, 1, 2].map(|a| lanes(&|k| ray(k).0.dir[a]));
+        let range = (lanes(&|k| ray(k).1), lanes(&|k| ray(k).2));
+        RayPacket::from_lanes(origin, dir, range, rays.len())
+    }
+
+    /// The packet of the first `n` lanes of rays `origin + t dir` with ranges
+    /// `(t_min, t_max)` (the other lanes repeating lane `n − 1`'s), or `None` when their
+    /// shears do not share their axes. Each lane's shear is [`RayShear::new`]'s, by the
+    /// same operations: `kz` the axis of greatest `|d|` (the first of equals), `kx`, `ky`
+    /// swapped where `d[kz] < 0`, `S = (−d[kx]/d[kz], −d[ky]/d[kz], 1/d[kz])`.
+    pub fn from_lanes(
+        origin: [F32s; 3],
+        dir: [F32s; 3],
+        (t_min, t_max): (F32s, F32s),
+        n: usize,
+    ) -> Option<RayPacket> {
+        let live = crate::simd::ALL_LANES >> (LANES - n);
+        let uniform = |m: Mask| match m.bits() & live {
+            0 => Some(false),
+            bits if bits == live => Some(true),
+            _ => None,
+        };
+        let [ax, ay, az] = dir.map(|d| d.max(-d));
+        let x_most = ax.ge(ay) & ax.ge(az);
+        let kz = if uniform(x_most)? {
+            0
+        } else if uniform(ay.ge(az))? {
+            1
+        } else {
+            2
+        };
+        let (mut kx, mut ky) = ((kz + 1) % 3, (kz + 2) % 3);
+        if uniform(dir[kz].lt(F32s::splat(0.0)))? {
+            std::mem::swap(&mut kx, &mut ky);
+        }
+        let minus = F32s::splat(-1.0); // `x · −1` is `−x` exactly, the sign of a zero too
+        let s =
+            [(dir[kx] * minus) / dir[kz], (dir[ky] * minus) / dir[kz], F32s::splat(1.0) / dir[kz]];
+        let tiny = F32s::splat(1e-30);
+        let safe = |d: F32s| {
+            let floor = d.lt(F32s::splat(0.0)).select(-tiny, tiny);
+            (d.max(-d).lt(tiny)).select(floor, d)
+        };
+        let inv = dir.map(|d| F32s::splat(1.0) / safe(d));
+        let (o, d) = (origin.map(F32s::to_array), dir.map(F32s::to_array));
+        let rays = std::array::from_fn(|k| Ray {
+            origin: glam::Vec3::new(o[0][k], o[1][k], o[2][k]),
+            dir: glam::Vec3::new(d[0][k], d[1][k], d[2][k]),
+        });
+        Some(RayPacket { origin, inv, k: [kx, ky, kz], s, t_min, t_max, live, rays })
     }
 
     /// Lane `k`'s shear, as the scalar test takes it.

@@ -6,7 +6,8 @@ use super::packet::RayPacket;
 use super::ray::Ray;
 use super::sampling::{stratified, Pcg32};
 use crate::lighting::Rgb;
-use crate::simd::LANES;
+use crate::simd::{F32s, LANES};
+use glam::Vec3;
 #[cfg(feature = "cli")]
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -236,14 +237,20 @@ fn block(
     n: usize,
     at: impl Fn(usize) -> (u32, u32),
 ) -> [(Rgb, RayCounts); LANES] {
-    let centre = |c: u32| c as f32 + stratified(0, 1, 0.5);
-    let rays: [(Ray, f32, f32); LANES] = std::array::from_fn(|k| {
-        let (col, row) = at(k.min(n - 1));
-        camera.ray(centre(col), centre(row))
-    });
-    let hits = match RayPacket::new(&rays[..n]) {
+    let centres = |axis: fn((u32, u32)) -> u32| {
+        let centre = |k: usize| axis(at(k.min(n - 1))) as f32 + stratified(0, 1, 0.5);
+        F32s::from_array(std::array::from_fn(centre))
+    };
+    let (dir, range) = camera.rays_in_lanes(centres(|p| p.0), centres(|p| p.1));
+    let (origin, d) = (camera.origin(), dir.map(F32s::to_array));
+    let rays: [Ray; LANES] =
+        std::array::from_fn(|k| Ray { origin, dir: Vec3::new(d[0][k], d[1][k], d[2][k]) });
+    let hits = match RayPacket::from_lanes(origin.to_array().map(F32s::splat), dir, range, n) {
         Some(packet) => tracer.world.nearest_packet(&packet),
-        None => rays.map(|(ray, t_min, t_max)| tracer.world.nearest(&ray, t_min, t_max)),
+        None => {
+            let (t_min, t_max) = (range.0.to_array(), range.1.to_array());
+            std::array::from_fn(|k| tracer.world.nearest(&rays[k], t_min[k], t_max[k]))
+        }
     };
     std::array::from_fn(|k| {
         if k >= n {
@@ -252,7 +259,7 @@ fn block(
         let (col, row) = at(k);
         let mut ctx = Ctx::new(Pcg32::for_pixel(col, row));
         ctx.primary += 1;
-        let i = (Rgb::ZERO + tracer.radiance_of(&rays[k].0, hits[k], 0, &mut ctx)) / 1.0;
+        let i = (Rgb::ZERO + tracer.radiance_of(&rays[k], hits[k], 0, &mut ctx)) / 1.0;
         (i, RayCounts { primary: ctx.primary, shadow: ctx.shadow.get(), secondary: ctx.secondary })
     })
 }

@@ -9,13 +9,13 @@ use crate::common::arb_vec;
 use glam::Vec3;
 use illum::lighting::Rgb;
 use illum::scene::{self, Scene};
-use illum::simd::LANES;
+use illum::simd::{F32s, LANES};
 use illum::trace::bvh::Bvh;
 use illum::trace::camera::PrimaryRays;
 use illum::trace::integrator::Ctx;
 use illum::trace::packet::RayPacket;
 use illum::trace::sampling::Pcg32;
-use illum::trace::triangle::Triangle;
+use illum::trace::triangle::{RayShear, Triangle};
 use illum::trace::{Ray, Tracer};
 use proptest::prelude::*;
 use std::path::PathBuf;
@@ -75,6 +75,48 @@ proptest! {
             .collect();
         if !rays.is_empty() {
             check_packet(&bvh, &rays);
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+    /// The camera's rays made in lanes are [`PrimaryRays::ray`]'s, bit for bit, for random
+    /// cameras and image points; a packet's shears are [`RayShear::new`]'s.
+    #[test]
+    fn primary_rays_and_shears_in_lanes_are_the_scalar_ones(
+        eye in arb_vec(5.0),
+        target in arb_vec(1.0),
+        fov_y in 5.0f32..150.0,
+        (width, height) in (1u32..4000, 1u32..3000),
+        points in prop::collection::vec((0.0f32..1.0, 0.0f32..1.0), LANES),
+    ) {
+        prop_assume!((target - eye).length() > 1e-2);
+        let camera = illum::scene::Camera { eye, target, up: Vec3::Y, fov_y, near: 0.1, far: 100.0 };
+        let rays = PrimaryRays::new(&camera, width, height);
+        let lanes = |f: &dyn Fn(usize) -> f32| F32s::from_array(std::array::from_fn(f));
+        let x = lanes(&|k| points[k].0 * width as f32);
+        let y = lanes(&|k| points[k].1 * height as f32);
+        let (dir, (t_min, t_max)) = rays.rays_in_lanes(x, y);
+        let mut scalar = Vec::new();
+        for k in 0..LANES {
+            let (ray, near, far) = rays.ray(x.lane(k), y.lane(k));
+            let got = Vec3::new(dir[0].lane(k), dir[1].lane(k), dir[2].lane(k));
+            prop_assert_eq!(got.to_array().map(f32::to_bits), ray.dir.to_array().map(f32::to_bits));
+            prop_assert_eq!((t_min.lane(k).to_bits(), t_max.lane(k).to_bits()), (near.to_bits(), far.to_bits()));
+            prop_assert_eq!(ray.origin, rays.origin());
+            scalar.push((ray, near, far));
+        }
+        for n in [1, LANES / 2, LANES] {
+            if let Some(packet) = RayPacket::new(&scalar[..n]) {
+                for (k, (ray, _, _)) in scalar[..n].iter().enumerate() {
+                    let want = RayShear::new(ray.origin.into(), ray.dir.into());
+                    prop_assert_eq!(packet.shear(k), want, "lane {}", k);
+                }
+            } else {
+                let k_of = |(r, _, _): &(Ray, f32, f32)| RayShear::new(r.origin.into(), r.dir.into()).k;
+                prop_assert!(scalar[..n].iter().any(|r| k_of(r) != k_of(&scalar[0])), "a packet refused");
+            }
         }
     }
 }
