@@ -12,7 +12,7 @@ use super::packet::{PacketBest, RayPacket};
 use super::ray::Ray;
 use super::triangle::{RayShear, TriHit, Triangle};
 use super::triangle_lanes::{self, TriangleLanes};
-use crate::simd::LANES;
+use crate::simd::{F32s, LANES};
 use glam::{Vec3, Vec3A};
 
 pub use super::bvh_build::{Leaves, MAX_LEAF};
@@ -318,6 +318,54 @@ impl Tree {
         }
     }
 
+    /// The packet's walk for [`Tree::visit`], in its order (depth first, the second child
+    /// first): every leaf whose box some lane of `lanes` meets within `[t_min, t_max]`,
+    /// as `visit(leaf, entered)`, which returns the lanes of `entered` still going on; the
+    /// walk ends when none is. Each lane meets the leaves its ray alone would, in the same
+    /// order.
+    #[inline]
+    pub fn visit_packet(
+        &self,
+        p: &RayPacket,
+        lanes: u32,
+        visit: impl FnMut((u32, u32), u32) -> u32,
+    ) {
+        if self.levels < SHALLOW {
+            self.visit_packet_with::<SHALLOW>(p, lanes, visit)
+        } else {
+            self.visit_packet_with::<STACK>(p, lanes, visit)
+        }
+    }
+
+    /// [`Tree::visit_packet`] with a stack of `N` entries (more than the levels).
+    #[inline(always)]
+    fn visit_packet_with<const N: usize>(
+        &self,
+        p: &RayPacket,
+        mut lanes: u32,
+        mut visit: impl FnMut((u32, u32), u32) -> u32,
+    ) {
+        if self.nodes.is_empty() {
+            return;
+        }
+        let (mut stack, mut sp) = ([0u32; N], 1);
+        while sp > 0 && lanes != 0 {
+            sp -= 1;
+            let n = &self.nodes[stack[sp] as usize];
+            let entered = p.enter(n.min.into(), n.max.into(), p.t_max).bits() & lanes;
+            if entered == 0 {
+                continue;
+            }
+            if n.count == 0 {
+                stack[sp] = n.first;
+                stack[sp + 1] = n.first + 1;
+                sp += 2;
+                continue;
+            }
+            lanes = (lanes & !entered) | visit((n.first, n.count), entered);
+        }
+    }
+
     /// The depth of the tree (1 for a single leaf), for diagnostics.
     pub fn depth(&self) -> usize {
         fn depth(nodes: &[Node], i: usize) -> usize {
@@ -428,6 +476,21 @@ impl Bvh {
             let (slot, t, u, v) = best.lane(k)?;
             Some(Hit { tri: TriHit { t, u, v }, prim: self.tree.order[slot as usize], slot })
         })
+    }
+
+    /// Each lane's product of `pass[prim]` over the triangles its ray crosses within
+    /// `(t_min, t_max)`, taken in the order [`Bvh::for_each_hit_boxed`] meets them (so
+    /// the same floats), a lane stopping where its product reaches 0: a shadow ray's
+    /// transmission through the triangles, as the single ray's loop forms it.
+    #[inline]
+    pub fn pass_packet(&self, p: &RayPacket, pass: &[f32]) -> F32s {
+        let mut product = F32s::splat(1.0);
+        let order = &self.tree.order;
+        self.tree.visit_packet(p, p.live, |leaf, lanes| {
+            let pass_of = |slot: u32| pass[order[slot as usize] as usize];
+            self.tris.pass_packet(p, leaf, lanes, &mut product, pass_of)
+        });
+        product
     }
 
     /// Calls `f(prim, t)` for every hit with `t_min < t < t_max`, in no particular order,

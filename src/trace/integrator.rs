@@ -50,12 +50,14 @@
 
 use super::bvh::BoxRay;
 use super::frosted;
+use super::packet::RayPacket;
 use super::ray::Ray;
 use super::refract;
 use super::sampling::{stratified, Pcg32};
 use super::world::{Hit, Interface, World};
 use crate::lighting::{mirror, specular, Light, Material, Rgb, Surface};
 use crate::scene::{Scene, TraceSettings};
+use crate::simd::LANES;
 use crate::spectral::SpectralError;
 use glam::Vec3;
 use std::cell::Cell;
@@ -163,10 +165,24 @@ impl<'s> Tracer<'s> {
     }
 
     fn shade(&self, ray: &Ray, hit: &Hit, depth: u32, ctx: &mut Ctx) -> Rgb {
-        let s = Interface::at(self.scene, &self.world, ray, hit);
+        self.shade_at(ray, &Interface::at(self.scene, &self.world, ray, hit), depth, ctx, None)
+    }
+
+    /// The intensity along `ray` from its hit on the surface `s`: [`Tracer::radiance`]
+    /// from there on, the shadow rays of the hit itself already traced if `known` holds
+    /// their visibilities ([`Tracer::primary_visibility`]).
+    pub fn shade_at(
+        &self,
+        ray: &Ray,
+        s: &Interface,
+        depth: u32,
+        ctx: &mut Ctx,
+        known: Option<&Known>,
+    ) -> Rgb {
+        let s = *s;
         let m = &self.scene.materials[s.material];
         let v = -ray.dir;
-        let local = (1.0 - m.k_t) * self.local(&s, v, ctx);
+        let local = (1.0 - m.k_t) * self.local(&s, v, ctx, known);
         if depth >= self.settings.max_depth || ctx.leaf {
             return local;
         }
@@ -199,61 +215,123 @@ impl<'s> Tracer<'s> {
     /// shadows are on ([`crate::lighting::ShadowSettings::enabled`], as in the rasterizer).
     /// An area light's samples are first jittered within their cells, so that each
     /// shading point takes its own stratified sample of the light ([`crate::lighting::area`]).
-    fn local(&self, s: &Interface, v: Vec3, ctx: &mut Ctx) -> Rgb {
+    fn local(&self, s: &Interface, v: Vec3, ctx: &mut Ctx, known: Option<&Known>) -> Rgb {
         let surface = &self.surfaces[s.material];
         if !self.area {
-            return self.local_with(surface, s, v, ctx);
+            return self.local_with(surface, s, v, ctx, known);
         }
         let mut jitter = |l: &Light| match l.area {
             Some(_) => l.jittered(ctx.rng.next_f32(), ctx.rng.next_f32()),
             None => l.clone(),
         };
         let lights: Vec<Light> = surface.lights.iter().map(&mut jitter).collect();
-        self.local_with(&Surface { lights: &lights, ..surface.clone() }, s, v, ctx)
+        self.local_with(&Surface { lights: &lights, ..surface.clone() }, s, v, ctx, None)
     }
 
-    /// [`Tracer::local`] with the lights of `surface` where they are.
-    fn local_with(&self, surface: &Surface, s: &Interface, v: Vec3, ctx: &Ctx) -> Rgb {
+    /// [`Tracer::local`] with the lights of `surface` where they are; each light's
+    /// visibility read from `known` if it holds it, else traced.
+    fn local_with(
+        &self,
+        surface: &Surface,
+        s: &Interface,
+        v: Vec3,
+        ctx: &Ctx,
+        known: Option<&Known>,
+    ) -> Rgb {
         let receives = self.scene.objects[s.object].receive_shadows;
         let lights = surface.lights;
         surface.eval_with(s.p, s.n, v, |i, _| {
-            if receives && lights[i].shadow.enabled {
-                self.visibility(&lights[i], s.p_shadow, s.n_g, ctx)
-            } else {
-                1.0
+            if !receives || !lights[i].shadow.enabled {
+                return 1.0;
+            }
+            ctx.shadow.set(ctx.shadow.get() + 1);
+            match known {
+                Some(known) => known[i],
+                None => self.visibility(&lights[i], s.p_shadow, s.n_g),
             }
         })
     }
 
     /// The fraction of `light` reaching `p` (geometric normal `n_g`) along a shadow ray.
-    fn visibility(&self, light: &Light, p: Vec3, n_g: Vec3, ctx: &Ctx) -> f32 {
-        // Asked only where the light reaches `p` ([`Surface::sum`]): the side of the
-        // surface it comes from is all the ray's origin needs, not its power there.
-        let toward = light.toward(p);
-        let side = if toward.dot(n_g) >= 0.0 { n_g } else { -n_g };
-        let origin = super::ray::offset_origin(p, side);
-        let (dir, t_max) = match light.position() {
-            Some(at) => {
-                let to_light = at - origin;
-                let d = to_light.length();
-                (to_light / d, d * (1.0 - SHADOW_SHORTEN))
-            }
-            None => (toward, f32::INFINITY),
-        };
-        ctx.shadow.set(ctx.shadow.get() + 1);
-        let (ray, mut pass) = (Ray { origin, dir }, 1.0f32);
-        let r = BoxRay::new(&ray);
-        let opaque = self.world.bvh.for_each_hit_boxed(&r, 0.0, t_max, |prim, _| {
+    fn visibility(&self, light: &Light, p: Vec3, n_g: Vec3) -> f32 {
+        let (ray, t_max) = shadow_ray(light, p, n_g);
+        self.pass_along(&ray, t_max)
+    }
+
+    /// What a shadow ray lets through up to `t_max`: the product of the pass of every
+    /// surface it crosses, the triangles first in the order the hierarchy meets them,
+    /// stopping at 0.
+    fn pass_along(&self, ray: &Ray, t_max: f32) -> f32 {
+        let r = BoxRay::new(ray);
+        let mut pass = 1.0f32;
+        self.world.bvh.for_each_hit_boxed(&r, 0.0, t_max, |prim, _| {
             pass *= self.shadow_pass[prim as usize];
             pass <= 0.0
         });
-        if !opaque {
-            self.world.shapes.for_each_hit_boxed(&ray, &r, 0.0, t_max, |object, _| {
+        self.shapes_pass(ray, &r, t_max, pass)
+    }
+
+    /// `pass` times what the exact shapes let through along a shadow ray (nothing to
+    /// take if `pass` is already 0: an opaque triangle stopped it).
+    #[inline]
+    fn shapes_pass(&self, ray: &Ray, r: &BoxRay, t_max: f32, mut pass: f32) -> f32 {
+        if pass > 0.0 {
+            self.world.shapes.for_each_hit_boxed(ray, r, 0.0, t_max, |object, _| {
                 pass *= self.object_pass[object as usize];
                 pass <= 0.0
             });
         }
         pass
+    }
+
+    /// Each lane's visibility of each light from its primary hit `hits[k]` (its surface),
+    /// the shadow rays of a block traced as packets ([`Bvh::pass_packet`](super::bvh::Bvh::pass_packet)), the
+    /// same floats as [`Tracer::visibility`] gives ray by ray; `None` (shade ray by ray)
+    /// for a scene with area lights, whose samples are jittered per shading point, or
+    /// with more than [`KNOWN`] lights. A lane without a hit, or on an object that
+    /// receives no shadows, keeps 1.
+    pub fn primary_visibility(&self, hits: &[Option<Interface>; LANES]) -> Option<[Known; LANES]> {
+        let lights = &self.scene.illumination.lights;
+        if self.area || lights.len() > KNOWN {
+            return None;
+        }
+        let mut known = [[1.0; KNOWN]; LANES];
+        for i in 0..lights.len() {
+            let mut rays = [(Ray { origin: Vec3::ZERO, dir: Vec3::Z }, 0.0, 0.0); LANES];
+            let (mut lanes, mut m) = ([0; LANES], 0);
+            for (k, s) in hits.iter().enumerate() {
+                let Some(s) = s.filter(|s| self.scene.objects[s.object].receive_shadows) else {
+                    continue;
+                };
+                let light = &self.surfaces[s.material].lights[i];
+                if light.shadow.enabled {
+                    let (ray, t_max) = shadow_ray(light, s.p_shadow, s.n_g);
+                    (rays[m], lanes[m], m) = ((ray, 0.0, t_max), k, m + 1);
+                }
+            }
+            if m > 0 {
+                let pass = self.pass_packet(&rays[..m]);
+                (0..m).for_each(|j| known[lanes[j]][i] = pass[j]);
+            }
+        }
+        Some(known)
+    }
+
+    /// What each shadow ray of `rays` lets through, traced as one packet (ray by ray if
+    /// their shears do not share their axes).
+    fn pass_packet(&self, rays: &[(Ray, f32, f32)]) -> [f32; LANES] {
+        let Some(p) = RayPacket::new(rays) else {
+            let pass_along = |(ray, _, t_max): &(Ray, f32, f32)| self.pass_along(ray, *t_max);
+            return std::array::from_fn(|j| rays.get(j).map_or(1.0, pass_along));
+        };
+        let pass = self.world.bvh.pass_packet(&p, &self.shadow_pass).to_array();
+        std::array::from_fn(|j| match rays.get(j) {
+            Some(&(ray, _, t_max)) => {
+                let r = BoxRay::with_shear(&ray, p.shear(j));
+                self.shapes_pass(&ray, &r, t_max, pass[j])
+            }
+            None => 1.0,
+        })
     }
 
     /// `I(R)`, traced once per hit for the mirror, Fresnel and TIR terms together (their
@@ -339,6 +417,34 @@ impl<'s> Tracer<'s> {
             path.push(ray);
         }
         path
+    }
+}
+
+/// At most this many lights' shadow rays are traced for a block of primary hits at once
+/// ([`Tracer::primary_visibility`]); a scene with more shades its hits ray by ray.
+pub const KNOWN: usize = 4;
+
+/// Each light's visibility from one primary hit, traced with its block's.
+pub type Known = [f32; KNOWN];
+
+/// The shadow ray from `p` (geometric normal `n_g`) toward `light`, and its `t_max`: from
+/// `p` moved off the surface to the side the light is on ([`super::ray::offset_origin`]),
+/// to the light's position less [`SHADOW_SHORTEN`] of the way, or to infinity for a
+/// directional light.
+#[inline]
+pub fn shadow_ray(light: &Light, p: Vec3, n_g: Vec3) -> (Ray, f32) {
+    // Asked only where the light reaches `p` ([`Surface::sum`]): the side of the surface
+    // it comes from is all the ray's origin needs, not its power there.
+    let toward = light.toward(p);
+    let side = if toward.dot(n_g) >= 0.0 { n_g } else { -n_g };
+    let origin = super::ray::offset_origin(p, side);
+    match light.position() {
+        Some(at) => {
+            let to_light = at - origin;
+            let d = to_light.length();
+            (Ray { origin, dir: to_light / d }, d * (1.0 - SHADOW_SHORTEN))
+        }
+        None => (Ray { origin, dir: toward }, f32::INFINITY),
     }
 }
 

@@ -5,6 +5,7 @@ use super::integrator::{Ctx, Tracer};
 use super::packet::RayPacket;
 use super::ray::Ray;
 use super::sampling::{stratified, Pcg32};
+use super::world::Interface;
 use crate::lighting::Rgb;
 use crate::simd::{F32s, LANES};
 use glam::Vec3;
@@ -252,6 +253,10 @@ fn block(
             std::array::from_fn(|k| tracer.world.nearest(&rays[k], t_min[k], t_max[k]))
         }
     };
+    let (scene, world) = (tracer.scene, &tracer.world);
+    let surfaces =
+        std::array::from_fn(|k| hits[k].map(|h| Interface::at(scene, world, &rays[k], &h)));
+    let known = tracer.primary_visibility(&surfaces);
     std::array::from_fn(|k| {
         if k >= n {
             return (Rgb::ZERO, RayCounts::default());
@@ -259,7 +264,11 @@ fn block(
         let (col, row) = at(k);
         let mut ctx = Ctx::new(Pcg32::for_pixel(col, row));
         ctx.primary += 1;
-        let i = (Rgb::ZERO + tracer.radiance_of(&rays[k], hits[k], 0, &mut ctx)) / 1.0;
+        let i = match &surfaces[k] {
+            Some(s) => tracer.shade_at(&rays[k], s, 0, &mut ctx, known.as_ref().map(|v| &v[k])),
+            None => scene.image.background,
+        };
+        let i = (Rgb::ZERO + i) / 1.0;
         (i, RayCounts { primary: ctx.primary, shadow: ctx.shadow.get(), secondary: ctx.secondary })
     })
 }

@@ -192,6 +192,64 @@ impl TriangleLanes {
         }
     }
 
+    /// Each lane of `lanes`' `product` times `pass_of(slot)` for every slot among
+    /// `first .. first + count` its ray crosses within its `(t_min, t_max)`, in the order
+    /// [`TriangleLanes::for_each_hit`] reports them (a group's hits in slot order, then
+    /// those the scalar test decides); returns the lanes whose product is still above 0.
+    #[inline]
+    pub fn pass_packet(
+        &self,
+        p: &RayPacket,
+        (first, count): (u32, u32),
+        mut lanes: u32,
+        product: &mut F32s,
+        pass_of: impl Fn(u32) -> f32,
+    ) -> u32 {
+        for start in (first..first + count).step_by(LANES) {
+            let end = (first + count).min(start + LANES as u32);
+            let mut exact = [0u32; LANES];
+            for slot in start..end {
+                let (hit, zero, _, _, _) = self.packet_test(p, slot, p.t_max);
+                let hit = hit & Mask::from_bits(lanes);
+                *product = hit.select(*product * F32s::splat(pass_of(slot)), *product);
+                exact[(slot - start) as usize] = zero.bits() & lanes;
+            }
+            if exact.iter().any(|&e| e != 0) {
+                self.pass_exact(p, start, &exact, product, &pass_of);
+            }
+            lanes &= product.gt(F32s::splat(0.0)).bits();
+            if lanes == 0 {
+                break;
+            }
+        }
+        lanes
+    }
+
+    /// The lanes of `exact[j]` that cross slot `start + j`, decided by the scalar test in
+    /// slot order, their products times `pass_of(slot)`.
+    #[cold]
+    fn pass_exact(
+        &self,
+        p: &RayPacket,
+        start: u32,
+        exact: &[u32; LANES],
+        product: &mut F32s,
+        pass_of: &impl Fn(u32) -> f32,
+    ) {
+        let mut lanes_of = product.to_array();
+        for (j, &bits) in exact.iter().enumerate() {
+            let slot = start + j as u32;
+            let tri = self.get(slot as usize);
+            for k in lanes(bits).map(|k| k as usize) {
+                let range = (p.t_min.lane(k), p.t_max.lane(k));
+                if tri.intersect_sheared(&p.shear(k), range.0, range.1).is_some() {
+                    lanes_of[k] *= pass_of(slot);
+                }
+            }
+        }
+        *product = F32s::from_array(lanes_of);
+    }
+
     /// Slot `slot`'s triangle against every lane of the packet within `(t_min, t_max)`:
     /// the hits (lanes with an edge function exactly 0 left out), those lanes, and each
     /// lane's `(t, b1, b2)`.

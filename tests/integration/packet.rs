@@ -60,6 +60,32 @@ proptest! {
         check_packet(&bvh, &rays_to_infinity);
     }
 
+    /// Shadow rays through a soup of half-transparent triangles: each lane's product of
+    /// the passes of the triangles its ray crosses is the single ray's, bit for bit (the
+    /// same crossings, multiplied in the same order, stopping at the first opaque one).
+    #[test]
+    fn a_packet_of_shadow_rays_lets_through_what_each_ray_does_alone(
+        corners in prop::collection::vec((arb_vec(1.0), arb_vec(0.3), arb_vec(0.3), 0..4usize), 1..400),
+        origin in arb_vec(3.0),
+        spread in prop::collection::vec((arb_vec(0.3), 1.0f32..8.0), 1..=LANES),
+    ) {
+        let bvh = soup(&corners.iter().map(|&(a, b, c, _)| (a, b, c)).collect::<Vec<_>>());
+        let pass: Vec<f32> = corners.iter().map(|c| [0.0, 0.3, 0.71, 1.0][c.3]).collect();
+        let axis = (-origin).normalize_or(Vec3::Z);
+        let rays: Vec<(Ray, f32, f32)> =
+            spread.iter().map(|&(d, t_max)| (Ray::new(origin, axis + d), 0.0, t_max)).collect();
+        let Some(packet) = RayPacket::new(&rays) else { return Ok(()) };
+        let got = bvh.pass_packet(&packet, &pass);
+        for (k, &(ray, t_min, t_max)) in rays.iter().enumerate() {
+            let mut want = 1.0f32;
+            bvh.for_each_hit(&ray, t_min, t_max, |prim, _| {
+                want *= pass[prim as usize];
+                want <= 0.0
+            });
+            prop_assert_eq!(got.lane(k).to_bits(), want.to_bits(), "lane {}", k);
+        }
+    }
+
     /// Scattered packets: each lane its own origin and direction (traced as a packet only
     /// when the shears happen to share their axes).
     #[test]
@@ -145,6 +171,19 @@ fn rays_through_a_grids_shared_edges_hit_in_a_packet_as_alone() {
         hits += check_packet(&bvh, chunk).expect("rays straight down share their shear");
     }
     assert_eq!(hits, 81, "no ray falls through the grid");
+    let pass = vec![0.5; tris.len()];
+    for chunk in rays.chunks(LANES) {
+        let packet = RayPacket::new(chunk).expect("one shear");
+        let got = bvh.pass_packet(&packet, &pass);
+        for (k, (ray, _, _)) in chunk.iter().enumerate() {
+            let mut crossings = 0;
+            bvh.for_each_hit(ray, 0.0, f32::INFINITY, |_, _| {
+                crossings += 1;
+                false
+            });
+            assert_eq!(got.lane(k), 0.5f32.powi(crossings), "lane {k}: {crossings} crossings");
+        }
+    }
 }
 
 /// Lanes whose directions have different dominant axes make no packet.
