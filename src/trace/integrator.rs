@@ -296,7 +296,7 @@ impl<'s> Tracer<'s> {
             return None;
         }
         let mut known = [[1.0; KNOWN]; LANES];
-        for i in 0..lights.len() {
+        for (i, _) in lights.iter().enumerate() {
             let mut rays = [(Ray { origin: Vec3::ZERO, dir: Vec3::Z }, 0.0, 0.0); LANES];
             let (mut lanes, mut m) = ([0; LANES], 0);
             for (k, s) in hits.iter().enumerate() {
