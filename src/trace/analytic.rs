@@ -10,8 +10,10 @@
 //! triangles; the torus (a quartic) and the teapot stay tessellated.
 
 use super::bvh::{pad, Aabb, BoxRay, Leaves, Tree};
+use super::packet::RayPacket;
 use super::ray::Ray;
 use crate::scene::{Analytic, Exact};
+use crate::simd::{F32s, Mask, LANES};
 use glam::{Affine3A, Mat3A, Vec3, Vec3A};
 
 /// One placed shape.
@@ -133,6 +135,117 @@ impl Shape {
         };
         let p = self.to_world.transform_point3a(q).into();
         Point { p, n: (self.normal_to_world * n).normalize().into() }
+    }
+}
+
+/// A sphere's two crossings with a packet's rays, lane by lane: each lane's `(t₀, t₁)` of
+/// [`unit_roots`] with whether each lies within the lane's `(t_min, t_max)`.
+pub struct LaneCrossings {
+    /// `t₀ ≤ t₁` where the lane's line meets the sphere.
+    pub t: [F32s; 2],
+    /// Whether `t₀`, `t₁` is a crossing within the range.
+    pub within: [Mask; 2],
+    /// The lanes the lanes' arithmetic does not decide (`o'·d' = 0`, where the root's sign
+    /// follows the sign of a zero), to be taken ray by ray.
+    pub scalar: u32,
+}
+
+impl Shape {
+    /// The crossings of the packet's rays with this shape, if it is a sphere: the lanes
+    /// run [`Shape::crossings`]'s arithmetic (glam's products and sums in their order, and
+    /// [`unit_roots`]'s), so each lane's `t` is the single ray's, bit for bit. `None` for
+    /// a cylinder, which is taken ray by ray.
+    #[inline]
+    pub fn crossings_packet(&self, p: &RayPacket) -> Option<LaneCrossings> {
+        if self.exact != Exact::Sphere {
+            return None;
+        }
+        let m = &self.to_object;
+        let axes = [m.matrix3.x_axis, m.matrix3.y_axis, m.matrix3.z_axis];
+        let dirs = p.dirs();
+        let apply = |v: &[F32s; 3], i: usize| {
+            let column = |j: usize| F32s::splat(axes[j][i]) * v[j];
+            column(0) + column(1) + column(2)
+        };
+        let o = [0, 1, 2].map(|i| apply(&p.origin, i) + F32s::splat(m.translation[i]));
+        let d = [0, 1, 2].map(|i| apply(&dirs, i));
+        Some(unit_roots_lanes(o, d, (p.t_min, p.t_max), p.live))
+    }
+}
+
+/// [`unit_roots`] lane by lane, and whether each root is within `(t_min, t_max)`.
+#[inline(always)]
+fn unit_roots_lanes(
+    o: [F32s; 3],
+    d: [F32s; 3],
+    (t_min, t_max): (F32s, F32s),
+    live: u32,
+) -> LaneCrossings {
+    let dot = |u: &[F32s; 3], v: &[F32s; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+    let (zero, one) = (F32s::splat(0.0), F32s::splat(1.0));
+    let a = dot(&d, &d);
+    let b = dot(&o, &d);
+    let b_over_a = b / a;
+    let w = [0, 1, 2].map(|i| o[i] - b_over_a * d[i]);
+    let l = dot(&w, &w).sqrt();
+    let delta = a * (one - l) * (one + l);
+    let meets = delta.gt(zero) & (a.lt(zero) | a.gt(zero));
+    let root = delta.sqrt();
+    let minus = F32s::splat(-1.0);
+    let signed_root = b.lt(zero).select(root * minus, root);
+    let q = (b + signed_root) * minus;
+    let (t0, t1) = (q / a, (dot(&o, &o) - one) / q);
+    let ordered = t0.le(t1);
+    let t = [ordered.select(t0, t1), ordered.select(t1, t0)];
+    let within = t.map(|t| meets & t.gt(t_min) & t.lt(t_max));
+    let b_zero = !(b.lt(zero) | b.gt(zero));
+    LaneCrossings { t, within, scalar: (b_zero & meets).bits() & live }
+}
+
+impl Shapes {
+    /// Each lane's `product` times `pass[object]` for every crossing of an exact shape its
+    /// ray makes within its range, in the order [`Shapes::for_each_hit_boxed`] meets them
+    /// (the shapes in the hierarchy's order, a shape's crossings nearer first), for the
+    /// lanes of `lanes` (those still letting light through); a lane stops at 0.
+    pub fn pass_packet(&self, p: &RayPacket, lanes: u32, product: &mut F32s, pass: &[f32]) {
+        if self.shapes.is_empty() || lanes == 0 {
+            return;
+        }
+        self.tree.visit_packet(p, lanes, |(first, count), mut entered| {
+            for shape in &self.shapes[first as usize..(first + count) as usize] {
+                let factor = F32s::splat(pass[shape.object as usize]);
+                let mut scalar = entered;
+                if let Some(c) = shape.crossings_packet(p) {
+                    for within in c.within {
+                        let crossed = within & Mask::from_bits(entered & !c.scalar);
+                        *product = crossed.select(*product * factor, *product);
+                    }
+                    scalar = c.scalar & entered;
+                }
+                if scalar != 0 {
+                    *product = shape.pass_by_ray(p, scalar, *product, pass[shape.object as usize]);
+                }
+                entered &= product.gt(F32s::splat(0.0)).bits();
+            }
+            entered
+        });
+    }
+}
+
+impl Shape {
+    /// [`Shapes::pass_packet`]'s product for the lanes of `lanes`, ray by ray.
+    #[cold]
+    fn pass_by_ray(&self, p: &RayPacket, lanes: u32, product: F32s, factor: f32) -> F32s {
+        let mut lanes_of = product.to_array();
+        for k in (0..LANES).filter(|&k| lanes >> k & 1 == 1) {
+            let range = (p.t_min.lane(k), p.t_max.lane(k));
+            for _ in self.crossings(&p.rays[k], range.0, range.1).into_iter().flatten() {
+                if lanes_of[k] > 0.0 {
+                    lanes_of[k] *= factor;
+                }
+            }
+        }
+        F32s::from_array(lanes_of)
     }
 }
 

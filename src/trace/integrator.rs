@@ -57,7 +57,7 @@ use super::sampling::{stratified, Pcg32};
 use super::world::{Hit, Interface, World};
 use crate::lighting::{mirror, specular, Light, Material, Rgb, Surface};
 use crate::scene::{Scene, TraceSettings};
-use crate::simd::LANES;
+use crate::simd::{F32s, LANES};
 use crate::spectral::SpectralError;
 use glam::Vec3;
 use std::cell::Cell;
@@ -324,14 +324,11 @@ impl<'s> Tracer<'s> {
             let pass_along = |(ray, _, t_max): &(Ray, f32, f32)| self.pass_along(ray, *t_max);
             return std::array::from_fn(|j| rays.get(j).map_or(1.0, pass_along));
         };
-        let pass = self.world.bvh.pass_packet(&p, &self.shadow_pass).to_array();
-        std::array::from_fn(|j| match rays.get(j) {
-            Some(&(ray, _, t_max)) => {
-                let r = BoxRay::with_shear(&ray, p.shear(j));
-                self.shapes_pass(&ray, &r, t_max, pass[j])
-            }
-            None => 1.0,
-        })
+        let mut pass = self.world.bvh.pass_packet(&p, &self.shadow_pass);
+        let open = pass.gt(F32s::splat(0.0)).bits() & p.live;
+        self.world.shapes.pass_packet(&p, open, &mut pass, &self.object_pass);
+        let pass = pass.to_array();
+        std::array::from_fn(|j| if j < rays.len() { pass[j] } else { 1.0 })
     }
 
     /// `I(R)`, traced once per hit for the mirror, Fresnel and TIR terms together (their

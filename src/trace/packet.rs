@@ -104,6 +104,12 @@ impl RayPacket {
         Some(RayPacket { origin, inv, k: [kx, ky, kz], s, t_min, t_max, live, rays })
     }
 
+    /// The rays' directions, by axis.
+    #[inline]
+    pub fn dirs(&self) -> [F32s; 3] {
+        [0, 1, 2].map(|a| F32s::from_array(std::array::from_fn(|k| self.rays[k].dir[a])))
+    }
+
     /// Lane `k`'s shear, as the scalar test takes it.
     #[inline]
     pub fn shear(&self, k: usize) -> RayShear {

@@ -86,6 +86,50 @@ proptest! {
         }
     }
 
+    /// Shadow rays through placed, scaled spheres (some of them ellipsoids) and a
+    /// cylinder: each lane's crossings of a sphere are the single ray's, bit for bit, and
+    /// the product of the shapes' passes is the single ray's loop's.
+    #[test]
+    fn a_packet_crosses_exact_shapes_as_each_ray_does_alone(
+        shapes in prop::collection::vec((arb_vec(1.5), arb_vec(0.6), 0..4usize, 0..5u8), 1..6),
+        origin in arb_vec(3.0),
+        spread in prop::collection::vec((arb_vec(0.4), 0.5f32..8.0), 1..=LANES),
+    ) {
+        use illum::scene::{Analytic, Exact};
+        use illum::trace::analytic::{Shape, Shapes};
+        let placed: Vec<Shape> = shapes.iter().enumerate().map(|(i, &(at, size, _, kind))| {
+            let exact = if kind == 0 { Exact::Cylinder { capped: true } } else { Exact::Sphere };
+            let scale = size.abs() + Vec3::splat(0.1);
+            let to_world = glam::Mat4::from_scale_rotation_translation(scale, glam::Quat::from_rotation_y(at.x), at);
+            Shape::new(&Analytic::new(exact, to_world), i as u32)
+        }).collect();
+        let pass: Vec<f32> = shapes.iter().map(|s| [0.0, 0.3, 0.71, 1.0][s.2]).collect();
+        let axis = (-origin).normalize_or(Vec3::Z);
+        let rays: Vec<(Ray, f32, f32)> =
+            spread.iter().map(|&(d, t_max)| (Ray::new(origin, axis + d), 0.0, t_max)).collect();
+        let Some(packet) = RayPacket::new(&rays) else { return Ok(()) };
+        for shape in &placed {
+            let Some(c) = shape.crossings_packet(&packet) else { continue };
+            for (k, &(ray, t_min, t_max)) in rays.iter().enumerate() {
+                if c.scalar >> k & 1 == 1 { continue; }
+                let want: Vec<u32> = shape.crossings(&ray, t_min, t_max).iter().flatten().map(|x| x.t.to_bits()).collect();
+                let got: Vec<u32> = (0..2).filter(|&j| c.within[j].bits() >> k & 1 == 1).map(|j| c.t[j].lane(k).to_bits()).collect();
+                prop_assert_eq!(got, want, "lane {}", k);
+            }
+        }
+        let world = Shapes::new(placed);
+        let mut got = F32s::splat(1.0);
+        world.pass_packet(&packet, packet.live, &mut got, &pass);
+        for (k, &(ray, t_min, t_max)) in rays.iter().enumerate() {
+            let mut want = 1.0f32;
+            world.for_each_hit(&ray, t_min, t_max, |object, _| {
+                want *= pass[object as usize];
+                want <= 0.0
+            });
+            prop_assert_eq!(got.lane(k).to_bits(), want.to_bits(), "lane {}", k);
+        }
+    }
+
     /// Scattered packets: each lane its own origin and direction (traced as a packet only
     /// when the shears happen to share their axes).
     #[test]
