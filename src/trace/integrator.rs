@@ -286,7 +286,7 @@ impl<'s> Tracer<'s> {
 
     /// Each lane's visibility of each light from its primary hit `hits[k]` (its surface),
     /// the shadow rays of a block traced as packets ([`Bvh::pass_packet`](super::bvh::Bvh::pass_packet)), the
-    /// same floats as [`Tracer::visibility`] gives ray by ray; `None` (shade ray by ray)
+    /// same floats as a shadow ray traced alone gives; `None` (shade ray by ray)
     /// for a scene with area lights, whose samples are jittered per shading point, or
     /// with more than [`KNOWN`] lights. A lane without a hit, or on an object that
     /// receives no shadows, keeps 1.
@@ -426,7 +426,7 @@ pub type Known = [f32; KNOWN];
 
 /// The shadow ray from `p` (geometric normal `n_g`) toward `light`, and its `t_max`: from
 /// `p` moved off the surface to the side the light is on ([`super::ray::offset_origin`]),
-/// to the light's position less [`SHADOW_SHORTEN`] of the way, or to infinity for a
+/// to the light's position less a ten-thousandth of the way, or to infinity for a
 /// directional light.
 #[inline]
 pub fn shadow_ray(light: &Light, p: Vec3, n_g: Vec3) -> (Ray, f32) {
