@@ -162,13 +162,12 @@ impl Shape {
         }
         let m = &self.to_object;
         let axes = [m.matrix3.x_axis, m.matrix3.y_axis, m.matrix3.z_axis];
-        let dirs = p.dirs();
         let apply = |v: &[F32s; 3], i: usize| {
             let column = |j: usize| F32s::splat(axes[j][i]) * v[j];
             column(0) + column(1) + column(2)
         };
         let o = [0, 1, 2].map(|i| apply(&p.origin, i) + F32s::splat(m.translation[i]));
-        let d = [0, 1, 2].map(|i| apply(&dirs, i));
+        let d = [0, 1, 2].map(|i| apply(&p.dir, i));
         Some(unit_roots_lanes(o, d, (p.t_min, p.t_max), p.live))
     }
 }

@@ -78,7 +78,6 @@ pub struct BoxRay {
 impl BoxRay {
     /// The ray's box-test form.
     pub fn new(ray: &Ray) -> Self {
-        // Zero components become ±1e-30 so that `(min − o) · inv` is never 0 · ∞ = NaN.
         BoxRay::with_shear(ray, RayShear::new(ray.origin.into(), ray.dir.into()))
     }
 
@@ -86,6 +85,7 @@ impl BoxRay {
     #[inline]
     pub fn with_shear(ray: &Ray, shear: RayShear) -> Self {
         let d = Vec3A::from(ray.dir);
+        // Zero components become ±1e-30 so that `(min − o) · inv` is never 0 · ∞ = NaN.
         let safe = d.abs().max(Vec3A::splat(1e-30)) * d.signum();
         BoxRay { o: Vec3A::from(ray.origin), inv: Vec3A::ONE / safe, shear }
     }
@@ -136,8 +136,9 @@ impl Tree {
     }
 
     /// The nearest hit with `t_min < t < t_max`: `test(first, count, t_best)` tests the
-    /// leaf of slots `first .. first + count` and returns the `(t, hit)` of its nearest
-    /// primitive hit nearer than `t_best`, if any.
+    /// leaf of slots `first .. first + count` and returns the `(t, hit)` of the best hit
+    /// so far if it has one (its own nearest, if nearer than `t_best`, or the best it
+    /// merged its hits into); the walk prunes by that `t`.
     #[inline]
     pub fn nearest<H>(
         &self,

@@ -28,6 +28,8 @@ const SLAB_WIDEN: f32 = super::bvh::SLAB_WIDEN;
 pub struct RayPacket {
     /// The rays' origins, by axis.
     pub origin: [F32s; 3],
+    /// The rays' directions, by axis.
+    pub dir: [F32s; 3],
     /// The safe reciprocal of each direction component (a zero taken as `±10⁻³⁰`), by axis.
     pub inv: [F32s; 3],
     /// The axes `(kx, ky, kz)` every lane's shear shares.
@@ -101,13 +103,7 @@ impl RayPacket {
             origin: glam::Vec3::new(o[0][k], o[1][k], o[2][k]),
             dir: glam::Vec3::new(d[0][k], d[1][k], d[2][k]),
         });
-        Some(RayPacket { origin, inv, k: [kx, ky, kz], s, t_min, t_max, live, rays })
-    }
-
-    /// The rays' directions, by axis.
-    #[inline]
-    pub fn dirs(&self) -> [F32s; 3] {
-        [0, 1, 2].map(|a| F32s::from_array(std::array::from_fn(|k| self.rays[k].dir[a])))
+        Some(RayPacket { origin, dir, inv, k: [kx, ky, kz], s, t_min, t_max, live, rays })
     }
 
     /// Lane `k`'s shear, as the scalar test takes it.

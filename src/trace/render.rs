@@ -268,7 +268,7 @@ fn block(
             Some(s) => tracer.shade_at(&rays[k], s, 0, &mut ctx, known.as_ref().map(|v| &v[k])),
             None => scene.image.background,
         };
-        let i = (Rgb::ZERO + i) / 1.0;
+        let i = (Rgb::ZERO + i) / 1.0; // as `pixel` sums and averages one sample (−0 → +0)
         (i, RayCounts { primary: ctx.primary, shadow: ctx.shadow.get(), secondary: ctx.secondary })
     })
 }

@@ -108,33 +108,39 @@ impl World {
     pub fn nearest(&self, ray: &Ray, t_min: f32, t_max: f32) -> Option<Hit> {
         let r = BoxRay::new(ray);
         let triangle = self.bvh.nearest_boxed(&r, t_min, t_max);
-        let t_near = triangle.map_or(t_max, |h| h.tri.t);
-        match self.shapes.nearest_boxed(ray, &r, t_min, t_near) {
-            Some(shape) => Some(Hit::Shape(shape)),
-            None => triangle.map(Hit::Triangle),
-        }
+        self.with_shapes(ray, &r, (t_min, t_max), triangle)
     }
-}
 
-impl World {
     /// Each lane's [`World::nearest`] within its `(t_min, t_max)`: the triangles met by
     /// the packet ([`Bvh::nearest_packet`]), the exact shapes ray by ray.
     #[inline]
     pub fn nearest_packet(&self, p: &RayPacket) -> [Option<Hit>; LANES] {
         let triangles = self.bvh.nearest_packet(p);
         std::array::from_fn(|k| {
-            let triangle = triangles[k];
             if p.live >> k & 1 == 0 || self.shapes.is_empty() {
-                return triangle.map(Hit::Triangle);
+                return triangles[k].map(Hit::Triangle);
             }
-            let (ray, t_min) = (&p.rays[k], p.t_min.lane(k));
-            let t_near = triangle.map_or(p.t_max.lane(k), |h| h.tri.t);
-            let r = BoxRay::with_shear(ray, p.shear(k));
-            match self.shapes.nearest_boxed(ray, &r, t_min, t_near) {
-                Some(shape) => Some(Hit::Shape(shape)),
-                None => triangle.map(Hit::Triangle),
-            }
+            let ray = &p.rays[k];
+            let range = (p.t_min.lane(k), p.t_max.lane(k));
+            self.with_shapes(ray, &BoxRay::with_shear(ray, p.shear(k)), range, triangles[k])
         })
+    }
+
+    /// The nearer of a ray's triangle hit `triangle` and its exact shapes within
+    /// `(t_min, t_max)`: a shape strictly nearer than the triangle wins.
+    #[inline(always)]
+    fn with_shapes(
+        &self,
+        ray: &Ray,
+        r: &BoxRay,
+        (t_min, t_max): (f32, f32),
+        triangle: Option<TriHit>,
+    ) -> Option<Hit> {
+        let t_near = triangle.map_or(t_max, |h| h.tri.t);
+        match self.shapes.nearest_boxed(ray, r, t_min, t_near) {
+            Some(shape) => Some(Hit::Shape(shape)),
+            None => triangle.map(Hit::Triangle),
+        }
     }
 }
 

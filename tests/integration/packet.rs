@@ -196,14 +196,7 @@ proptest! {
 /// exactly 0 the lanes hand the triangle to the scalar test; every ray hits, as alone.
 #[test]
 fn rays_through_a_grids_shared_edges_hit_in_a_packet_as_alone() {
-    let mut tris = Vec::new();
-    for j in 0..4 {
-        for i in 0..4 {
-            let p = |x: i32, y: i32| Vec3::new((i + x) as f32, (j + y) as f32, 0.0);
-            tris.push(Triangle::new(p(0, 0), p(1, 0), p(1, 1)));
-            tris.push(Triangle::new(p(0, 0), p(1, 1), p(0, 1)));
-        }
-    }
+    let tris = crate::common::unit_grid(4);
     let bvh = Bvh::build(&tris);
     let down = |k: u32| {
         let (x, y) = ((k % 9) as f32 * 0.5, (k / 9) as f32 * 0.5);

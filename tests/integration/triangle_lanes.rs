@@ -122,14 +122,7 @@ proptest! {
 /// ray hits (the grid has no cracks), and the lanes agree with the scalar test.
 #[test]
 fn rays_through_a_grids_shared_edges_and_vertices_hit_as_the_scalar_test_does() {
-    let mut tris = Vec::new();
-    for j in 0..4 {
-        for i in 0..4 {
-            let p = |x: i32, y: i32| Vec3::new((i + x) as f32, (j + y) as f32, 0.0);
-            tris.push(Triangle::new(p(0, 0), p(1, 0), p(1, 1)));
-            tris.push(Triangle::new(p(0, 0), p(1, 1), p(0, 1)));
-        }
-    }
+    let tris = crate::common::unit_grid(4);
     let lanes = TriangleLanes::new(&tris);
     let n = tris.len() as u32;
     let mut rays = 0;

@@ -86,6 +86,18 @@ pub fn spot_over_floor(axis: Vec3, p: f32, (width, height): (u32, u32)) -> Scene
     }
 }
 
+/// An `n × n` grid of unit squares in `z = 0` from the origin, two triangles each (sharing
+/// the square's diagonal), counter-clockwise seen from `+z`: rays through its shared
+/// edges and vertices meet edge functions that are exactly 0.
+pub fn unit_grid(n: i32) -> Vec<illum::trace::triangle::Triangle> {
+    use illum::trace::triangle::Triangle;
+    let square = |(i, j): (i32, i32)| {
+        let p = |x: i32, y: i32| Vec3::new((i + x) as f32, (j + y) as f32, 0.0);
+        [Triangle::new(p(0, 0), p(1, 0), p(1, 1)), Triangle::new(p(0, 0), p(1, 1), p(0, 1))]
+    };
+    (0..n).flat_map(|j| (0..n).map(move |i| (i, j))).flat_map(square).collect()
+}
+
 /// Vectors with each coordinate uniform in `(−r, r)`, for property tests.
 pub fn arb_vec(r: f32) -> impl proptest::strategy::Strategy<Value = Vec3> {
     use proptest::strategy::Strategy;
