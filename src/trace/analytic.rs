@@ -305,11 +305,27 @@ fn cap_roots(o: Vec3A, d: Vec3A) -> [Option<(f32, bool)>; 2] {
     })
 }
 
+/// How far beyond a shape's box something else must stay for the shape to be alone
+/// ([`Shapes::isolate`]), relative to the box's size and place: far more than a secondary
+/// ray's origin is moved off the surface ([`super::ray::offset_origin`]) or a crossing's
+/// `t` is rounded by.
+pub const ALONE_MARGIN: f32 = 1e-3;
+
+/// `b` widened by [`ALONE_MARGIN`].
+fn widen(b: Aabb) -> Aabb {
+    let extent = (b.max - b.min).max_element();
+    let magnitude = b.min.abs().max(b.max.abs()).max_element();
+    let eps = Vec3A::splat(ALONE_MARGIN * (extent + magnitude));
+    Aabb { min: b.min - eps, max: b.max + eps }
+}
+
 /// Every exact shape of a scene in one hierarchy, the shapes kept in its leaf order.
 #[derive(Clone, Debug, Default)]
 pub struct Shapes {
     tree: Tree,
     shapes: Vec<Shape>,
+    /// Per slot: whether nothing else of the world comes near the shape ([`Shapes::isolate`]).
+    alone: Vec<bool>,
 }
 
 /// A ray's nearest crossing of a shape: which one (its leaf slot) and where.
@@ -325,8 +341,40 @@ impl Shapes {
     /// The hierarchy over `shapes`.
     pub fn new(shapes: Vec<Shape>) -> Shapes {
         let tree = Tree::build(shapes.iter().map(Shape::bounds), Leaves::SINGLE);
-        let shapes = tree.order().iter().map(|&i| shapes[i as usize]).collect();
-        Shapes { tree, shapes }
+        let shapes: Vec<Shape> = tree.order().iter().map(|&i| shapes[i as usize]).collect();
+        let alone = vec![false; shapes.len()];
+        Shapes { tree, shapes, alone }
+    }
+
+    /// Marks each shape that is alone in the world: its box, widened by
+    /// [`ALONE_MARGIN`], overlaps no other shape's box and no box for which
+    /// `occupied(box)` holds (the triangles'). Nothing can then be crossed inside it
+    /// ([`Shapes::nearest_inside`]).
+    pub fn isolate(&mut self, occupied: impl Fn(&Aabb) -> bool) {
+        let boxes: Vec<Aabb> = self.shapes.iter().map(Shape::bounds).collect();
+        self.alone = (boxes.iter().enumerate())
+            .map(|(i, b)| {
+                let near = widen(*b);
+                let others = boxes.iter().enumerate().filter(|&(j, _)| j != i);
+                !occupied(&near) && !others.into_iter().any(|(_, o)| o.overlaps(&near))
+            })
+            .collect();
+    }
+
+    /// The nearest crossing of a ray that starts on the shape in `slot` (a secondary ray
+    /// heading inside it), if the shape is alone in the world ([`Shapes::isolate`]): then
+    /// it is the ray's nearest hit in the whole world, found without testing anything
+    /// else. The ray's origin lies in the shape's widened box (on the surface, moved off
+    /// it by far less than the margin) and so does the crossing, so every point between
+    /// them does too, and nothing else comes there. `None` if the shape is not alone or
+    /// the ray does not cross it.
+    #[inline]
+    pub fn nearest_inside(&self, slot: u32, ray: &Ray) -> Option<ShapeHit> {
+        if !self.alone[slot as usize] {
+            return None;
+        }
+        let crossing = self.shapes[slot as usize].nearest(ray, 0.0, f32::INFINITY)?;
+        Some(ShapeHit { slot, crossing })
     }
 
     /// The number of shapes.
@@ -343,6 +391,11 @@ impl Shapes {
     #[inline]
     pub fn shape(&self, slot: u32) -> &Shape {
         &self.shapes[slot as usize]
+    }
+
+    /// Whether the shape in `slot` is alone in the world ([`Shapes::isolate`]).
+    pub fn is_alone(&self, slot: u32) -> bool {
+        self.alone[slot as usize]
     }
 
     /// The nearest crossing with `t_min < t < t_max`.
@@ -406,6 +459,6 @@ impl Shapes {
 
     /// The bytes kept: the hierarchy and the shapes.
     pub fn bytes(&self) -> usize {
-        self.tree.bytes() + self.shapes.capacity() * size_of::<Shape>()
+        self.tree.bytes() + self.shapes.capacity() * size_of::<Shape>() + self.alone.capacity()
     }
 }

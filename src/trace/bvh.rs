@@ -44,6 +44,12 @@ impl Aabb {
         Aabb { min: self.min.min(o.min), max: self.max.max(o.max) }
     }
 
+    /// Whether the two boxes share a point.
+    #[inline]
+    pub fn overlaps(&self, o: &Aabb) -> bool {
+        self.min.cmple(o.max).all() && o.min.cmple(self.max).all()
+    }
+
     /// Half the surface area (the SAH only compares areas).
     #[inline]
     pub fn half_area(&self) -> f32 {
@@ -267,6 +273,24 @@ impl Tree {
         false
     }
 
+    /// Whether `leaf(first, count)` holds for some leaf (slots `first .. first + count`)
+    /// whose box overlaps `b`: a query made while a world is built, not per ray.
+    pub fn any_leaf_overlapping(&self, b: &Aabb, mut leaf: impl FnMut(u32, u32) -> bool) -> bool {
+        let mut stack = if self.nodes.is_empty() { vec![] } else { vec![0u32] };
+        while let Some(i) = stack.pop() {
+            let n = &self.nodes[i as usize];
+            if !b.overlaps(&Aabb { min: n.min.into(), max: n.max.into() }) {
+                continue;
+            }
+            if n.count == 0 {
+                stack.extend([n.first, n.first + 1]);
+            } else if leaf(n.first, n.count) {
+                return true;
+            }
+        }
+        false
+    }
+
     /// The packet's walk for [`Tree::nearest`]: every node whose box some lane meets
     /// within its best `t` so far (`best.t`), the nearer child first along the first
     /// lane's direction; `test(leaf, lanes, best)` tests the leaf of slots
@@ -445,6 +469,15 @@ impl Bvh {
     #[inline]
     pub fn triangle(&self, slot: u32) -> Triangle {
         self.tris.get(slot as usize)
+    }
+
+    /// Whether some triangle's box overlaps `b`.
+    pub fn any_overlapping(&self, b: &Aabb) -> bool {
+        let overlaps = |slot: u32| {
+            let (min, max) = self.triangle(slot).bounds();
+            b.overlaps(&Aabb { min, max })
+        };
+        self.tree.any_leaf_overlapping(b, |first, count| (first..first + count).any(overlaps))
     }
 
     /// The nearest hit with `t_min < t < t_max`.

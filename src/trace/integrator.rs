@@ -164,6 +164,13 @@ impl<'s> Tracer<'s> {
         Some(Interface::at(self.scene, &self.world, ray, &hit))
     }
 
+    /// [`Tracer::radiance`] over `(0, ∞)` along `ray`, a secondary ray spawned at the
+    /// surface `s` ([`World::nearest_from`]).
+    #[inline]
+    fn radiance_from(&self, s: &Interface, ray: &Ray, depth: u32, ctx: &mut Ctx) -> Rgb {
+        self.radiance_of(ray, self.world.nearest_from(s, ray), depth, ctx)
+    }
+
     fn shade(&self, ray: &Ray, hit: &Hit, depth: u32, ctx: &mut Ctx) -> Rgb {
         self.shade_at(ray, &Interface::at(self.scene, &self.world, ray, hit), depth, ctx, None)
     }
@@ -190,7 +197,7 @@ impl<'s> Tracer<'s> {
         let n = if s.n.dot(v) > 0.0 { s.n } else { s.n_g };
         let cos_i = n.dot(v).min(1.0);
         let (eta_i, eta_t) = s.etas(m.eta);
-        let f = self.fresnel(cos_i, eta_i, eta_t);
+        let f = if m.fresnel { self.fresnel(cos_i, eta_i, eta_t) } else { 0.0 };
         let t = (m.k_t > 0.0).then(|| refract::transmit(n, v, eta_i, eta_t));
         let (w_r, w_t) = branch_weights(m, mirror::weight(m, cos_i, f), f, t.map(|t| t.is_some()));
         let mut i = local;
@@ -348,7 +355,7 @@ impl<'s> Tracer<'s> {
         }
         self.weighted(ctx, weight, |ctx| {
             ctx.secondary += 1;
-            self.radiance(&s.spawn(r), 0.0, f32::INFINITY, depth + 1, ctx)
+            self.radiance_from(s, &s.spawn(r), depth + 1, ctx)
         })
     }
 
@@ -379,7 +386,7 @@ impl<'s> Tracer<'s> {
         let t = if t.dot(s.n_g) < 0.0 { t } else { frosted::keep_below(t, s.n_g) };
         if roughness <= 0.0 {
             ctx.secondary += 1;
-            return self.radiance(&s.spawn(t), 0.0, f32::INFINITY, depth + 1, ctx);
+            return self.radiance_from(s, &s.spawn(t), depth + 1, ctx);
         }
         let n = if ctx.branched { 1 } else { self.settings.frosted_samples.max(1) };
         let was_branched = std::mem::replace(&mut ctx.branched, true);

@@ -93,8 +93,10 @@ impl World {
         let shapes = (scene.objects.iter().enumerate())
             .filter(|(_, object)| exact(object))
             .filter_map(|(o, object)| Some(Shape::new(object.analytic.as_ref()?, o as u32)));
-        let shapes = Shapes::new(shapes.collect());
-        World { bvh: Bvh::from_leaf_order(tree, tris), refs, shapes }
+        let bvh = Bvh::from_leaf_order(tree, tris);
+        let mut shapes = Shapes::new(shapes.collect());
+        shapes.isolate(|b| bvh.any_overlapping(b));
+        World { bvh, refs, shapes }
     }
 
     /// The bytes the world keeps: the hierarchies, the triangles and their references,
@@ -109,6 +111,23 @@ impl World {
         let r = BoxRay::new(ray);
         let triangle = self.bvh.nearest_boxed(&r, t_min, t_max);
         self.with_shapes(ray, &r, (t_min, t_max), triangle)
+    }
+
+    /// The nearest hit over `(0, ∞)` of `ray`, a secondary ray spawned at the surface `s`
+    /// ([`Interface::spawn`]): [`World::nearest`], but for a ray that heads into the exact
+    /// shape it starts on, when that shape is alone in the world, the shape's own far
+    /// crossing ([`Shapes::nearest_inside`]) — the same hit, nothing else tested.
+    #[inline]
+    pub fn nearest_from(&self, s: &Interface, ray: &Ray) -> Option<Hit> {
+        // `n_g` faces where the ray came from: the new ray heads in if it goes against `n_g`
+        // after entering, or along it after leaving.
+        let inward = (ray.dir.dot(s.n_g) < 0.0) == s.entering;
+        let inside =
+            s.shape.filter(|_| inward).and_then(|slot| self.shapes.nearest_inside(slot, ray));
+        match inside {
+            Some(hit) => Some(Hit::Shape(hit)),
+            None => self.nearest(ray, 0.0, f32::INFINITY),
+        }
     }
 
     /// Each lane's [`World::nearest`] within its `(t_min, t_max)`: the triangles met by
@@ -170,6 +189,8 @@ pub struct Interface {
     pub material: usize,
     /// Index into the object's mesh triangles; `None` on an exact shape.
     pub triangle: Option<usize>,
+    /// The exact shape's slot ([`Shapes::shape`]); `None` on a triangle.
+    pub shape: Option<u32>,
     /// The hit's barycentric coordinates on that triangle, weights of its vertices in
     /// order (perspective-correct: the ray's own); zero on an exact shape.
     pub barycentric: [f32; 3],
@@ -202,6 +223,7 @@ impl Interface {
             object,
             material: scene.objects[object].material,
             triangle: None,
+            shape: Some(hit.slot),
             barycentric: [0.0; 3],
         }
     }
@@ -236,6 +258,7 @@ impl Interface {
             object: r.object as usize,
             material: object.material,
             triangle: Some(r.triangle as usize),
+            shape: None,
             barycentric: [1.0 - u - v, u, v],
         }
     }

@@ -401,3 +401,92 @@ fn the_exact_sphere_image_is_the_fine_tessellation_s() {
     let message = format!("{within} within 3/255, worst {worst} at ({col}, {row}), mean {mean}");
     assert!(within >= 0.999 && mean < 0.1, "{message}");
 }
+
+/// Six exact shapes: an ellipsoid, a capped cylinder and an open tube alone; a sphere cut
+/// by a plane's triangles; two spheres that overlap each other.
+const CROWD: &str = r#"
+[[objects]]
+primitive = "sphere"
+scale = [0.5, 0.8, 0.6]
+rotate = [20, 30, 0]
+translate = [-2, 0, 0]
+[[objects]]
+primitive = "cylinder"
+scale = [0.4, 0.7, 0.4]
+rotate = [0, 0, 35]
+translate = [2, 0, 0]
+[[objects]]
+primitive = "cylinder"
+capped = false
+scale = 0.5
+translate = [0, 3, 0]
+[[objects]]
+primitive = "sphere"
+scale = 0.6
+translate = [0, -3, 0]
+[[objects]]
+primitive = "plane"
+scale = 2
+translate = [0, -3.2, 0]
+[[objects]]
+primitive = "sphere"
+scale = 0.5
+translate = [0, 0, 3]
+[[objects]]
+primitive = "sphere"
+scale = 0.5
+translate = [0.6, 0, 3]
+"#;
+
+/// A secondary ray that heads into an exact shape nothing else comes near is met by the
+/// shape's own far side, without the rest of the world being tested
+/// (`World::nearest_from`): over rays entering each shape of [`CROWD`] from every side
+/// and rays reflected inside, the hit is the whole world's nearest, bit for bit; the lone
+/// shapes are found alone (and their rays take the shortcut), the others are not.
+#[test]
+fn a_ray_into_a_lone_shape_finds_what_the_whole_world_finds() {
+    let s = scene(CROWD);
+    let tracer = Tracer::new(&s).unwrap();
+    let world = &tracer.world;
+    let alone = |object: usize| {
+        (0..world.shapes.len() as u32)
+            .find(|&slot| world.shapes.shape(slot).object as usize == object)
+            .map(|slot| world.shapes.is_alone(slot))
+            .expect("an exact shape")
+    };
+    let expected = [(0, true), (1, true), (2, true), (3, false), (5, false), (6, false)];
+    for (object, lone) in expected {
+        assert_eq!(alone(object), lone, "object {object} alone");
+    }
+    let mut rng = illum::trace::sampling::Pcg32::new(7, 11);
+    let mut unit = || {
+        let v = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - Vec3::ONE;
+        v.normalize_or(Vec3::X)
+    };
+    let (mut checked, mut shortcuts) = (0, 0);
+    for (object, lone) in expected {
+        let centre = s.objects[object].analytic.unwrap().to_world.transform_point3(Vec3::ZERO);
+        for _ in 0..400 {
+            // From outside toward the shape's centre region, then into it, then reflected
+            // off its inside (a ray that leaves is not one the shortcut takes).
+            let from = centre + 3.0 * unit();
+            let mut ray = Ray::new(from, (centre + 0.3 * unit() - from).normalize());
+            for _ in 0..3 {
+                let Some(at) = tracer.interface(&ray) else { break };
+                if at.object != object {
+                    break;
+                }
+                let d = unit();
+                let inward = if (d.dot(at.n_g) < 0.0) == at.entering { d } else { -d };
+                ray = at.spawn(inward);
+                let want = world.nearest(&ray, 0.0, f32::INFINITY);
+                assert_eq!(world.nearest_from(&at, &ray), want, "object {object}, {ray:?}");
+                let slot = at.shape.expect("an exact shape's surface");
+                shortcuts += world.shapes.nearest_inside(slot, &ray).is_some() as u32;
+                assert!(lone || world.shapes.nearest_inside(slot, &ray).is_none());
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 3000 && shortcuts > 1200, "{checked} rays, {shortcuts} shortcuts");
+}
