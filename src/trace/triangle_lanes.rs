@@ -69,10 +69,10 @@ impl TriangleLanes {
     /// The triangle in `slot`.
     #[inline]
     pub fn get(&self, slot: usize) -> Triangle {
-        let vertex = |v: usize| {
-            let [x, y, z] = [0, 1, 2].map(|axis| self.coords[v][axis][slot]);
-            glam::Vec3A::new(x, y, z)
-        };
+        // Coordinate by coordinate, not by an array `map`: that was left a call, its
+        // floats passed back through memory (a fifth of a hit record's time).
+        let c = &self.coords;
+        let vertex = |v: usize| glam::Vec3A::new(c[v][0][slot], c[v][1][slot], c[v][2][slot]);
         Triangle { v0: vertex(0), v1: vertex(1), v2: vertex(2) }
     }
 
