@@ -393,6 +393,14 @@ impl Shapes {
         &self.shapes[slot as usize]
     }
 
+    /// The lanes of the packet `p` whose rays may cross some shape within
+    /// `(t_min, t_near)`: those that meet the box around all of them (the single ray's
+    /// conservative slab test, lane by lane). The others cross none there.
+    #[inline]
+    pub fn lanes_near(&self, p: &RayPacket, t_near: F32s) -> u32 {
+        self.tree.root_box().map_or(0, |(min, max)| p.enter(min, max, t_near).bits())
+    }
+
     /// Whether the shape in `slot` is alone in the world ([`Shapes::isolate`]).
     pub fn is_alone(&self, slot: u32) -> bool {
         self.alone[slot as usize]

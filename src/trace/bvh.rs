@@ -136,6 +136,12 @@ impl Tree {
         tree
     }
 
+    /// The root's box (every primitive's), if the tree has any.
+    #[inline]
+    pub fn root_box(&self) -> Option<([f32; 3], [f32; 3])> {
+        self.nodes.first().map(|n| (n.min.into(), n.max.into()))
+    }
+
     /// `order()[slot]`: the number of the primitive in leaf slot `slot`.
     pub fn order(&self) -> &[u32] {
         &self.order

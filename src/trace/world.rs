@@ -9,7 +9,7 @@ use super::triangle::Triangle;
 use super::triangle_lanes::TriangleLanes;
 use crate::mesh::Mesh;
 use crate::scene::{Object, Scene};
-use crate::simd::LANES;
+use crate::simd::{F32s, LANES};
 use glam::Vec3;
 
 /// Which object and which of its triangles a BVH primitive is.
@@ -135,8 +135,12 @@ impl World {
     #[inline]
     pub fn nearest_packet(&self, p: &RayPacket) -> [Option<Hit>; LANES] {
         let triangles = self.bvh.nearest_packet(p);
+        let t_max = p.t_max.to_array();
+        let t_near = std::array::from_fn(|k| triangles[k].map_or(t_max[k], |h| h.tri.t));
+        // A lane that misses the shapes' box can cross none of them: it keeps its triangle.
+        let near = self.shapes.lanes_near(p, F32s::from_array(t_near));
         std::array::from_fn(|k| {
-            if p.live >> k & 1 == 0 || self.shapes.is_empty() {
+            if near >> k & 1 == 0 {
                 return triangles[k].map(Hit::Triangle);
             }
             let ray = &p.rays[k];

@@ -277,3 +277,40 @@ fn an_image_traced_in_packets_is_the_image_traced_pixel_by_pixel() {
         assert_eq!((counts.shadow, counts.secondary), (shadow, secondary), "{name}: rays");
     }
 }
+
+/// The world's packets (triangles in lanes, then the exact spheres for the lanes that come
+/// near them) against each ray alone, in the Cornell box with its two exact spheres:
+/// packets aimed all over the box, most of them nowhere near the spheres' box, some
+/// straddling a sphere's silhouette or the box around both.
+#[test]
+fn a_worlds_packet_finds_each_rays_own_hit_among_triangles_and_spheres() {
+    let scene = small("cornell.toml");
+    let tracer = Tracer::new(&scene).expect("a valid scene");
+    let world = &tracer.world;
+    let mut rng = Pcg32::new(3, 5);
+    let mut u = move || rng.next_f32();
+    let (mut packets, mut on_spheres, mut beside) = (0, 0, 0);
+    for _ in 0..400 {
+        let origin = Vec3::new(u() - 0.5, 0.3 + u(), 2.0 + u());
+        let target = Vec3::new(2.0 * u() - 1.0, 1.6 * u(), 2.0 * u() - 1.0);
+        let spread = 0.002 + 0.05 * u();
+        let rays: Vec<(Ray, f32, f32)> = (0..LANES)
+            .map(|k| {
+                let jitter = Vec3::new(k as f32 % 4.0, (k / 4) as f32, 0.0) * spread;
+                (Ray::new(origin, (target + jitter - origin).normalize()), 0.0, f32::INFINITY)
+            })
+            .collect();
+        let Some(packet) = RayPacket::new(&rays) else { continue };
+        let hits = world.nearest_packet(&packet);
+        let mut shapes = 0;
+        for (k, &(ray, t_min, t_max)) in rays.iter().enumerate() {
+            let alone = world.nearest(&ray, t_min, t_max);
+            assert_eq!(hits[k], alone, "lane {k}: {ray:?}");
+            shapes += matches!(alone, Some(illum::trace::world::Hit::Shape(_))) as usize;
+        }
+        packets += 1;
+        on_spheres += (shapes > 0) as usize;
+        beside += (shapes > 0 && shapes < LANES) as usize;
+    }
+    assert!(packets > 300 && on_spheres > 20 && beside > 5, "{packets} {on_spheres} {beside}");
+}
