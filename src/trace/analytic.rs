@@ -348,15 +348,15 @@ impl Shapes {
 
     /// Marks each shape that is alone in the world: its box, widened by
     /// [`ALONE_MARGIN`], overlaps no other shape's box and no box for which
-    /// `occupied(box)` holds (the triangles'). Nothing can then be crossed inside it
-    /// ([`Shapes::nearest_inside`]).
+    /// `occupied(box)` holds (the triangles'). Nothing else can then be crossed within
+    /// that box ([`Shapes::nearest_inside`]).
     pub fn isolate(&mut self, occupied: impl Fn(&Aabb) -> bool) {
         let boxes: Vec<Aabb> = self.shapes.iter().map(Shape::bounds).collect();
         self.alone = (boxes.iter().enumerate())
             .map(|(i, b)| {
                 let near = widen(*b);
-                let others = boxes.iter().enumerate().filter(|&(j, _)| j != i);
-                !occupied(&near) && !others.into_iter().any(|(_, o)| o.overlaps(&near))
+                let mut others = boxes.iter().enumerate().filter(|&(j, _)| j != i);
+                !occupied(&near) && !others.any(|(_, o)| o.overlaps(&near))
             })
             .collect();
     }

@@ -197,6 +197,7 @@ impl<'s> Tracer<'s> {
         let n = if s.n.dot(v) > 0.0 { s.n } else { s.n_g };
         let cos_i = n.dot(v).min(1.0);
         let (eta_i, eta_t) = s.etas(m.eta);
+        // Only a Fresnel material reads `F` (its mirror weight and its split of the light).
         let f = if m.fresnel { self.fresnel(cos_i, eta_i, eta_t) } else { 0.0 };
         let t = (m.k_t > 0.0).then(|| refract::transmit(n, v, eta_i, eta_t));
         let (w_r, w_t) = branch_weights(m, mirror::weight(m, cos_i, f), f, t.map(|t| t.is_some()));

@@ -131,7 +131,8 @@ impl World {
     }
 
     /// Each lane's [`World::nearest`] within its `(t_min, t_max)`: the triangles met by
-    /// the packet ([`Bvh::nearest_packet`]), the exact shapes ray by ray.
+    /// the packet ([`Bvh::nearest_packet`]), then the exact shapes ray by ray for the
+    /// lanes that meet their box before their triangle ([`Shapes::lanes_near`]).
     #[inline]
     pub fn nearest_packet(&self, p: &RayPacket) -> [Option<Hit>; LANES] {
         let triangles = self.bvh.nearest_packet(p);
