@@ -22,12 +22,14 @@ pub mod framebuffer;
 mod gather;
 pub mod phases;
 pub mod pipeline;
+pub mod rows;
 pub mod scratch;
 pub mod span;
 
 pub use attr::{Attr, Gradients, Plane};
 pub use framebuffer::{Fragment, Frame, Tile, TILE};
 pub use pipeline::{draw, draw_depth, draw_transparent, Cull};
+pub use rows::Offsets;
 
 use crate::lighting::Rgb;
 use crate::simd::{Mask, Vec3s, LANES};
@@ -100,6 +102,32 @@ pub trait TriangleShader: Sync {
     #[inline]
     fn shade_wide(&self, setup: &Self::Setup, cursor: &Self::Cursor, mask: Mask) -> Vec3s {
         shade_lanes(self, setup, cursor, mask)
+    }
+
+    /// Whether the rasterizer should fill each group of [`LANES`] with the passing pixels
+    /// of several rows of the triangle of `setup` ([`TriangleShader::shade_rows`],
+    /// [`rows`]) rather than shade its rows a group at a time: for shaders whose per-pixel
+    /// work outweighs the packing's. Only for opaque draws on the fast path.
+    #[inline(always)]
+    fn takes_rows(&self, setup: &Self::Setup) -> bool {
+        let _ = setup;
+        false
+    }
+
+    /// The intensities of [`LANES`] pixels of one triangle, lane `k` at the offsets `at`
+    /// gives it from the pixel `cursor` is on (any rows of the triangle); only the lanes of
+    /// `mask` are used. By default each lane's own cursor and [`TriangleShader::shade`]
+    /// ([`rows::shade_rows_lanes`]).
+    #[inline]
+    fn shade_rows(
+        &self,
+        setup: &Self::Setup,
+        cursor: &Self::Cursor,
+        at: &Offsets,
+        mask: Mask,
+    ) -> Vec3s {
+        let _ = cursor;
+        rows::shade_rows_lanes(self, setup, at, mask)
     }
 
     /// Whether the rasterizer should gather the covered pixels of narrow spans (narrower

@@ -6,9 +6,10 @@ use super::edge::{area2, snap, Edges, HALF, ONE};
 use super::framebuffer::Fragment;
 use super::gather::Gathered;
 use super::phases::{self, Phase};
+use super::rows::RowGroup;
 use super::span::Steps;
 use super::{Frame, Gradients, Plane, ScreenTriangle, ScreenVertex, Tile, TriangleShader, TILE};
-use crate::simd::{F32s, Mask, Vec3s, LANES};
+use crate::simd::{prefetch_for_write, F32s, Mask, Vec3s, LANES};
 use glam::{Vec2, Vec4};
 use rayon::prelude::*;
 use std::time::Instant;
@@ -397,6 +398,13 @@ fn raster_triangle<'a, S: TriangleShader, P: Passing<'a, S>>(
     if path == Path::Wide {
         passing.before_direct_writes(tile, shader);
         let sink = passing.sink();
+        if matches!(sink, Sink::Opaque) && shader.takes_rows(&t.setup) {
+            let mut group = RowGroup::new();
+            rows.each(tile, t, shader, |tile, span, c| {
+                raster_span_rows(tile, t, shader, span, &steps, c, &mut group)
+            });
+            return group.shade(tile, shader, &t.setup);
+        }
         rows.each(tile, t, shader, |tile, span, c| {
             raster_span_wide(tile, t, shader, sink, span, &steps, c)
         })
@@ -477,7 +485,8 @@ struct Rows {
 
 impl Rows {
     /// `walk(tile, span, cursor)` for each row, with the edge functions, depth and shader
-    /// state at its first pixel.
+    /// state at its first pixel; rows of [`COVERED_MIN`] pixels or more fetched
+    /// [`AHEAD`] rows ahead ([`prefetch_row`]).
     #[inline(always)]
     fn each<S: TriangleShader>(
         &self,
@@ -494,11 +503,32 @@ impl Rows {
                 w: t.edges.at(x, y),
                 z: t.depth.at(fx, fy),
                 start: ((row - tile.y0) * tile.width + (c0 - tile.x0)) as usize,
+                at: (c0 - tile.x0, row - tile.y0),
                 len,
             };
+            if len >= COVERED_MIN && row + AHEAD <= self.rows.1 {
+                prefetch_row(tile, (c0, len), row + AHEAD);
+            }
             walk(tile, span, shader.cursor(&t.setup, fx, fy));
         }
     }
+}
+
+/// How many rows ahead of the one being drawn a triangle's pixels are fetched into the
+/// cache ([`prefetch_row`]). Measured on the 5k benchmark sphere (frames alternated in one
+/// process, 2026-12-25): 2 and 4 alike, 8 and 16 slower.
+const AHEAD: u32 = 4;
+
+/// Asks for row `row` of a triangle's columns `cols` in the tile, colour and depth, in
+/// order to write them. A frame's colours (12 bytes a pixel, 25 MB at 1920 × 1080) are
+/// not in the cache when a draw reaches them, and each group's stores then waited for
+/// their lines: with the rows fetched a few ahead, 5k Gouraud's frame took 3.3 ms against
+/// 4.7 and Phong's 5.8 against 7.3 (frames alternated in one process).
+#[inline(always)]
+fn prefetch_row(tile: &Tile, (c0, len): (u32, usize), row: u32) {
+    let i = ((row - tile.y0) * tile.width + (c0 - tile.x0)) as usize;
+    prefetch_for_write(&tile.color[i..i + len]);
+    prefetch_for_write(&tile.depth[i..i + len]);
 }
 
 /// How a tile's rows are walked.
@@ -530,6 +560,8 @@ struct Span {
     w: [i64; 3],
     z: f32,
     start: usize,
+    /// Its first pixel's column and row in the tile.
+    at: (u32, u32),
     len: usize,
 }
 
@@ -593,6 +625,43 @@ fn raster_span_wide<S: TriangleShader>(
         at = g;
         let colours = shader.shade_wide(&t.setup, &cursor, Mask::from_bits(pass));
         write_group(tile, sink, i, pass, z, colours);
+    }
+}
+
+/// A span's covered pixels depth-tested [`LANES`] at a time or as many as `group` has
+/// lanes free, exactly as [`raster_span_wide`] tests them, their depths written and the
+/// passing ones packed into `group` ([`RowGroup`]), which is shaded whenever it is full.
+#[inline(always)]
+fn raster_span_rows<S: TriangleShader>(
+    tile: &mut Tile,
+    t: &Prepared<S::Setup>,
+    shader: &S,
+    span: Span,
+    steps: &Steps,
+    cursor: S::Cursor,
+    group: &mut RowGroup<S::Cursor>,
+) {
+    let Some((first, last)) = steps.covered(span.w, span.len) else { return };
+    let (z0, dz) = (F32s::splat(span.z), F32s::splat(t.depth.a));
+    let mut g = first;
+    while g <= last {
+        let n = (last + 1 - g).min(group.free());
+        let i = span.start + g;
+        let z = z0 + (F32s::splat(g as f32) + F32s::lane_index()) * dz;
+        let pass = z.lt(load_depths(&tile.depth[i..i + n])).bits() & ((1 << n) - 1);
+        if pass != 0 {
+            z.store_where(&mut tile.depth[i..], pass);
+            let on_first = || {
+                let mut c = cursor;
+                shader.advance(&t.setup, &mut c, g as u32);
+                c
+            };
+            group.add(on_first, i, (span.at.0 + g as u32, span.at.1), n, pass);
+            if group.free() == 0 {
+                group.shade(tile, shader, &t.setup);
+            }
+        }
+        g += n;
     }
 }
 

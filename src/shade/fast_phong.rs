@@ -47,7 +47,7 @@ use super::phong::{self, Phong};
 use super::shadowing::{Shadowing, Unshadowed};
 use super::ObjectView;
 use crate::lighting::{specular, Light, Rgb, Source};
-use crate::raster::{shade_lanes, Gradients, ScreenTriangle, TriangleShader};
+use crate::raster::{rows, shade_lanes, Gradients, Offsets, ScreenTriangle, TriangleShader};
 use crate::simd::{F32s, Mask, Vec3s, LANES};
 use glam::{Vec2, Vec3};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -438,6 +438,21 @@ impl<const L: usize, S: Shadowing> TriangleShader for FastPhong<'_, L, S> {
                 })
             }
             _ => shade_lanes(self, s, c, mask),
+        }
+    }
+
+    /// The exact-Phong fallback triangles' rows are packed as Phong's are (so that they
+    /// match plain Phong's pixels); the Taylor triangles' polynomials step along a row.
+    #[inline(always)]
+    fn takes_rows(&self, s: &Self::Setup) -> bool {
+        matches!(s, Setup::Exact(_))
+    }
+
+    #[inline]
+    fn shade_rows(&self, s: &Self::Setup, c: &Self::Cursor, at: &Offsets, mask: Mask) -> Vec3s {
+        match (s, c) {
+            (Setup::Exact(planes), Cursor::Exact(e)) => self.exact.shade_rows(planes, e, at, mask),
+            _ => rows::shade_rows_lanes(self, s, at, mask),
         }
     }
 

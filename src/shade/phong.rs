@@ -8,7 +8,7 @@
 use super::shadowing::{Shadowing, Unshadowed};
 use super::ObjectView;
 use crate::lighting::Rgb;
-use crate::raster::{Gradients, Plane, ScreenTriangle, TriangleShader};
+use crate::raster::{Gradients, Offsets, Plane, ScreenTriangle, TriangleShader};
 use crate::simd::{F32s, Mask, Vec3s, LANES};
 use glam::Vec3;
 
@@ -70,6 +70,20 @@ impl<'a, S: Shadowing> Phong<'a, S> {
     }
 }
 
+impl<S: Shadowing> Phong<'_, S> {
+    /// The model at the lanes' points `p` with unit normals `n`, each light's term scaled
+    /// by its shadow visibility in lanes, for triangle setup `s`.
+    #[inline(always)]
+    fn shade_lanes(&self, s: &Setup<S::Face>, p: Vec3s, n: Vec3s, mask: Mask) -> Vec3s {
+        if !S::ENABLED {
+            return self.view.intensity_wide(p, n, mask);
+        }
+        self.view.intensity_wide_with(p, n, mask, |i, p, lit| {
+            self.shadow.visibility_wide(&s.face, i, p, lit)
+        })
+    }
+}
+
 impl<S: Shadowing> TriangleShader for Phong<'_, S> {
     type Setup = Setup<S::Face>;
     type Cursor = Cursor;
@@ -115,12 +129,24 @@ impl<S: Shadowing> TriangleShader for Phong<'_, S> {
         let w = F32s::splat(1.0) / inv_w;
         let n = Vec3s::ramp(c.normal, s.normal.a).normalize_or_zero();
         let p = Vec3s::ramp(c.position, s.position.a).scale(w);
-        if !S::ENABLED {
-            return self.view.intensity_wide(p, n, mask);
-        }
-        self.view.intensity_wide_with(p, n, mask, |i, p, lit| {
-            self.shadow.visibility_wide(&s.face, i, p, lit)
-        })
+        self.shade_lanes(s, p, n, mask)
+    }
+
+    /// Several rows' pixels are packed into full groups.
+    #[inline(always)]
+    fn takes_rows(&self, _: &Self::Setup) -> bool {
+        true
+    }
+
+    /// [`Phong::shade_wide`] for pixels of any rows: lane `k`'s interpolants are the
+    /// cursor's plus `dx_k` steps along the row and `dy_k` down (two multiplies, so again
+    /// a few ulps from the scalar path's additions), then the same model.
+    #[inline(always)]
+    fn shade_rows(&self, s: &Self::Setup, c: &Cursor, at: &Offsets, mask: Mask) -> Vec3s {
+        let w = F32s::splat(1.0) / at.plane(c.inv_w, &s.inv_w);
+        let n = at.plane3(c.normal, &s.normal).normalize_or_zero();
+        let p = at.plane3(c.position, &s.position).scale(w);
+        self.shade_lanes(s, p, n, mask)
     }
 
     /// The pixels of narrow spans are gathered: their cursors hold all a pixel needs.

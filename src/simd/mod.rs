@@ -192,6 +192,25 @@ impl F32s {
     }
 }
 
+/// Asks for the cache lines holding `items` in order to write them (`prefetchw`): a
+/// hint, which never faults and does nothing where the instruction set has none.
+#[inline(always)]
+pub fn prefetch_for_write<T>(items: &[T]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_ET0};
+        let first = items.as_ptr().cast::<i8>();
+        let (skew, bytes) = (first as usize % 64, std::mem::size_of_val(items));
+        for line in (0..skew + bytes).step_by(64) {
+            // SAFETY: a prefetch is a hint: it reads nothing and never faults. The
+            // addresses are those of the slice's lines (`wrapping_*`: not dereferenced).
+            unsafe { _mm_prefetch::<_MM_HINT_ET0>(first.wrapping_sub(skew).wrapping_add(line)) };
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = items;
+}
+
 impl F32s {
     /// Each lane truncated toward zero, for lanes within the range of `i32` (others, and
     /// NaN, give a backend's own value).

@@ -211,6 +211,39 @@ fn wide_phong_matches_scalar_on_the_benchmark_sphere() {
     }
 }
 
+/// Phong packs the passing pixels of several rows of a triangle into each group
+/// (`illum::raster::rows`), a row's run split across two groups where it does not fit:
+/// a floor of two triangles fills every row of every tile, and the frames' widths leave a
+/// last column of tiles 8, 9 and 15 pixels wide (the narrowest the wide path takes, where
+/// a group's runs come from most rows). The depth buffer is half covered by a sphere
+/// first, so the floor's rows have gaps where the depth test fails.
+#[test]
+fn phong_rows_packed_into_groups_match_scalar_in_narrow_tiles() {
+    use illum::scene::{Camera, ImageSettings, Object};
+    let mut floor = illum::mesh::primitives::plane(1);
+    floor.transform(glam::Mat4::from_scale(Vec3::splat(10.0)));
+    let mut ball = illum::mesh::primitives::uv_sphere(24, 12);
+    ball.transform(glam::Mat4::from_translation(Vec3::new(-1.0, 0.5, 0.5)));
+    for width in [72, 73, 79] {
+        let scene = Scene {
+            image: ImageSettings { width, height: 48, background: Rgb::ZERO },
+            camera: Camera { eye: Vec3::new(0.0, 6.0, 0.01), ..Camera::default() },
+            illumination: Illumination {
+                i_a: Rgb::splat(0.1),
+                lights: vec![Light::point(Vec3::new(2.0, 2.0, 1.0), Rgb::ONE, Attenuation::NONE)],
+                form: Default::default(),
+            },
+            materials: vec![Material { n_s: 20.0, ..Material::default() }],
+            objects: vec![
+                Object::new("ball", ball.clone(), 0),
+                Object::new("floor", floor.clone(), 0),
+            ],
+            ..Scene::default()
+        };
+        assert_wide_matches_scalar(&scene, Shading::Phong, &format!("floor at width {width}"));
+    }
+}
+
 /// A sphere of 32,768 triangles at 480×270, about two pixels each: nearly every span is
 /// narrow, so unshadowed Phong gathers their pixels across triangles, eight at a time.
 #[test]
