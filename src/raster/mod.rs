@@ -104,6 +104,24 @@ pub trait TriangleShader: Sync {
         shade_lanes(self, setup, cursor, mask)
     }
 
+    /// [`TriangleShader::shade_wide`] for the [`LANES`] pixels from `first` pixels right of
+    /// `cursor`'s. By default the cursor is advanced ([`TriangleShader::advance`]); a
+    /// shader whose interpolants are planes forms them from `cursor` directly, so that
+    /// the row's cursor is not rewritten group by group (its stores and reloads, of other
+    /// widths, were not forwarded).
+    #[inline(always)]
+    fn shade_wide_from(
+        &self,
+        setup: &Self::Setup,
+        cursor: &Self::Cursor,
+        first: u32,
+        mask: Mask,
+    ) -> Vec3s {
+        let mut c = *cursor;
+        self.advance(setup, &mut c, first);
+        self.shade_wide(setup, &c, mask)
+    }
+
     /// Whether the rasterizer should fill each group of [`LANES`] with the passing pixels
     /// of several rows of the triangle of `setup` ([`TriangleShader::shade_rows`],
     /// [`rows`]) rather than shade its rows a group at a time: for shaders whose per-pixel

@@ -599,7 +599,8 @@ fn walk_pixels<'a, S: TriangleShader, const TEST_EDGES: bool>(
 /// A span [`LANES`] pixels at a time. The covered pixels of the row are found exactly from
 /// the edge functions ([`Steps::covered`]) rather than tested one by one; each group of `LANES`
 /// of them is depth-tested at once (`z₀ + k ∂z/∂x`, as [`raster_span`] forms it) and
-/// shaded at once, so exactly the same pixels pass at the same depths as pixel by pixel.
+/// shaded at once from the row's cursor ([`TriangleShader::shade_wide_from`]), so exactly
+/// the same pixels pass at the same depths as pixel by pixel.
 #[inline(always)]
 fn raster_span_wide<S: TriangleShader>(
     tile: &mut Tile,
@@ -608,11 +609,10 @@ fn raster_span_wide<S: TriangleShader>(
     sink: Sink,
     span: Span,
     steps: &Steps,
-    mut cursor: S::Cursor,
+    cursor: S::Cursor,
 ) {
     let Some((first, last)) = steps.covered(span.w, span.len) else { return };
     let (z0, dz) = (F32s::splat(span.z), F32s::splat(t.depth.a));
-    let mut at = 0; // the pixel the cursor is on
     for g in (first..=last).step_by(LANES) {
         let n = (last + 1 - g).min(LANES);
         let i = span.start + g;
@@ -621,9 +621,7 @@ fn raster_span_wide<S: TriangleShader>(
         if pass == 0 {
             continue;
         }
-        shader.advance(&t.setup, &mut cursor, (g - at) as u32);
-        at = g;
-        let colours = shader.shade_wide(&t.setup, &cursor, Mask::from_bits(pass));
+        let colours = shader.shade_wide_from(&t.setup, &cursor, g as u32, Mask::from_bits(pass));
         write_group(tile, sink, i, pass, z, colours);
     }
 }

@@ -173,6 +173,23 @@ impl<const PERSPECTIVE: bool> TriangleShader for Gouraud<'_, PERSPECTIVE> {
         Vec3s { x: i.x / inv_w, y: i.y / inv_w, z: i.z / inv_w }
     }
 
+    /// Pixel `first + k`'s `I/w` and `1/w` are the cursor's plus `first + k` steps.
+    #[inline]
+    fn shade_wide_from(&self, s: &Setup, c: &Cursor, first: u32, _: Mask) -> Vec3s {
+        let k = F32s::splat(first as f32) + F32s::lane_index();
+        let along = |c: f32, a: f32| F32s::splat(c) + k * F32s::splat(a);
+        let i = Vec3s {
+            x: along(c.i.x, c.di_dx.x),
+            y: along(c.i.y, c.di_dx.y),
+            z: along(c.i.z, c.di_dx.z),
+        };
+        if !PERSPECTIVE {
+            return i;
+        }
+        let inv_w = along(c.inv_w, s.inv_w.a);
+        Vec3s { x: i.x / inv_w, y: i.y / inv_w, z: i.z / inv_w }
+    }
+
     #[inline]
     fn advance(&self, s: &Setup, c: &mut Cursor, pixels: u32) {
         let k = pixels as f32;
