@@ -495,7 +495,7 @@ impl<const L: usize, S: Shadowing> TriangleShader for FastPhong<'_, L, S> {
                     c.cos_theta.advance(pixels, p.cos_theta.xx);
                     c.factor.advance(pixels, p.factor.xx);
                 }
-                (0..pixels).for_each(|_| self.shadow().step(shadow, position));
+                self.shadow().advance(shadow, position, pixels);
             }
             _ => {}
         }

@@ -133,6 +133,17 @@ impl<const PERSPECTIVE: bool, const S: usize> TriangleShader
         self.shadow.step(&s.position, &mut c.position);
     }
 
+    /// `pixels` steps as one multiply each.
+    #[inline]
+    fn advance(&self, s: &Setup<S>, c: &mut Cursor<S>, pixels: u32) {
+        let k = pixels as f32;
+        c.base += s.base.a * k;
+        for (t, plane) in c.terms.iter_mut().zip(&s.terms) {
+            *t += plane.a * k;
+        }
+        self.shadow.advance(&s.position, &mut c.position, pixels);
+    }
+
     #[inline]
     fn shade(&self, s: &Setup<S>, c: &Cursor<S>) -> Rgb {
         let p = self.shadow.point(&c.position);

@@ -33,6 +33,10 @@ pub trait Shadowing: Sync {
     fn cursor(&self, planes: &Self::Planes, x: f32, y: f32) -> Self::Cursor;
     /// One pixel to the right.
     fn step(&self, planes: &Self::Planes, cursor: &mut Self::Cursor);
+    /// `pixels` to the right at once.
+    fn advance(&self, planes: &Self::Planes, cursor: &mut Self::Cursor, pixels: u32) {
+        (0..pixels).for_each(|_| self.step(planes, cursor));
+    }
     /// The surface point under the cursor.
     fn point(&self, cursor: &Self::Cursor) -> Vec3;
     /// The surface points of the cursor's pixel and the next `LANES − 1` to its right,
@@ -173,6 +177,14 @@ impl Shadowing for Shadowed<'_> {
     fn step(&self, s: &PositionPlanes, c: &mut PositionCursor) {
         c.position += s.position.a;
         c.inv_w += s.inv_w.a;
+    }
+
+    /// `k` steps as one multiply each.
+    #[inline]
+    fn advance(&self, s: &PositionPlanes, c: &mut PositionCursor, pixels: u32) {
+        let k = pixels as f32;
+        c.position += s.position.a * k;
+        c.inv_w += s.inv_w.a * k;
     }
 
     #[inline]
