@@ -12,8 +12,8 @@
 //! handed [`LANES`] of them at a time ([`TriangleShader::shade_wide_from`]), depth-tested
 //! a group at a time; the interpolants of lane `k` are the row's cursor's plus
 //! `first + k` steps. Phong packs the passing pixels of several rows of a triangle into
-//! full groups instead ([`TriangleShader::takes_rows`], [`rows`]). Each row's colour and
-//! depth are fetched into the cache a few rows ahead. A frame with
+//! full groups instead ([`TriangleShader::takes_rows`], [`rows`]). Each row's colours are
+//! fetched into the cache a few rows ahead. A frame with
 //! [`Frame::pixel_by_pixel`] set drives every shader pixel by pixel over every pixel of
 //! the triangle's box: the scalar path the fast ones are tested against.
 

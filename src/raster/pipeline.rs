@@ -519,16 +519,17 @@ impl Rows {
 /// process, 2026-12-25): 2 and 4 alike, 8 and 16 slower.
 const AHEAD: u32 = 4;
 
-/// Asks for row `row` of a triangle's columns `cols` in the tile, colour and depth, in
-/// order to write them. A frame's colours (12 bytes a pixel, 25 MB at 1920 × 1080) are
-/// not in the cache when a draw reaches them, and each group's stores then waited for
-/// their lines: with the rows fetched a few ahead, 5k Gouraud's frame took 3.3–3.4 ms
-/// against 4.7 and Phong's 5.8–6.6 against 7.3–8.0 (frames alternated in one process).
+/// Asks for the colours of row `row` of a triangle's columns `cols` in the tile, in order
+/// to write them. A frame's colours (12 bytes a pixel, 25 MB at 1920 × 1080) are not in
+/// the cache when a draw reaches them, and each group's stores then waited for their
+/// lines: with the rows fetched a few ahead, 5k Gouraud's frame took 3.3–3.4 ms against
+/// 4.7 and Phong's 5.8–6.6 against 7.3–8.0 (frames alternated in one process). The
+/// depths are not asked for: the tile's first draw of the frame clears them, so they are
+/// in the cache already, and asking cost 2–6% (six alternations).
 #[inline(always)]
 fn prefetch_row(tile: &Tile, (c0, len): (u32, usize), row: u32) {
     let i = ((row - tile.y0) * tile.width + (c0 - tile.x0)) as usize;
     prefetch_for_write(&tile.color[i..i + len]);
-    prefetch_for_write(&tile.depth[i..i + len]);
 }
 
 /// How a tile's rows are walked.
