@@ -36,16 +36,20 @@ impl Offsets {
     /// first pixel.
     #[inline(always)]
     pub fn plane(&self, c: f32, p: &Plane<f32>) -> F32s {
-        F32s::splat(c) + self.dx * F32s::splat(p.a) + self.dy * F32s::splat(p.b)
+        self.at(c, p.a, p.b)
     }
 
-    /// [`Offsets::plane`] of a vector-valued plane.
+    /// [`Offsets::plane`] of a vector-valued plane, component by component.
     #[inline(always)]
     pub fn plane3(&self, c: Vec3, p: &Plane<Vec3>) -> Vec3s {
-        let at = |c: f32, a: f32, b: f32| {
-            F32s::splat(c) + self.dx * F32s::splat(a) + self.dy * F32s::splat(b)
-        };
-        Vec3s { x: at(c.x, p.a.x, p.b.x), y: at(c.y, p.a.y, p.b.y), z: at(c.z, p.a.z, p.b.z) }
+        let (a, b) = (p.a, p.b);
+        Vec3s { x: self.at(c.x, a.x, b.x), y: self.at(c.y, a.y, b.y), z: self.at(c.z, a.z, b.z) }
+    }
+
+    /// `c + dx a + dy b` in every lane.
+    #[inline(always)]
+    fn at(&self, c: f32, a: f32, b: f32) -> F32s {
+        F32s::splat(c) + self.dx * F32s::splat(a) + self.dy * F32s::splat(b)
     }
 
     /// Lane `k`'s pixel centre.
@@ -57,7 +61,8 @@ impl Offsets {
 
 /// [`TriangleShader::shade_rows`] lane by lane: each lane's own cursor
 /// ([`TriangleShader::cursor`] at its pixel) and [`TriangleShader::shade`]; the default,
-/// and the reference the wide forms are tested against.
+/// for a shader without a wide form of it (the wide forms are tested against the frame
+/// drawn pixel by pixel).
 #[inline]
 pub fn shade_rows_lanes<S: TriangleShader + ?Sized>(
     shader: &S,

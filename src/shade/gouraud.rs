@@ -160,20 +160,15 @@ impl<const PERSPECTIVE: bool> TriangleShader for Gouraud<'_, PERSPECTIVE> {
     // 1.46 ms), with AVX-512 faster (1.50 against 1.74).
     const WIDE: bool = crate::simd::MASKED_STORES;
 
-    /// [`Gouraud::shade`] for [`LANES`] pixels: pixel `k`'s `I/w` and `1/w` are the
-    /// cursor's plus `k` steps (a multiply instead of `k` additions), then the same
-    /// division per lane.
+    /// [`Gouraud::shade`] for [`LANES`] pixels: [`Gouraud::shade_wide_from`] the cursor's
+    /// own pixel.
     #[inline]
-    fn shade_wide(&self, s: &Setup, c: &Cursor, _: Mask) -> Vec3s {
-        let i = Vec3s::ramp(c.i, c.di_dx);
-        if !PERSPECTIVE {
-            return i;
-        }
-        let inv_w = F32s::splat(c.inv_w) + F32s::lane_index() * F32s::splat(s.inv_w.a);
-        Vec3s { x: i.x / inv_w, y: i.y / inv_w, z: i.z / inv_w }
+    fn shade_wide(&self, s: &Setup, c: &Cursor, mask: Mask) -> Vec3s {
+        self.shade_wide_from(s, c, 0, mask)
     }
 
-    /// Pixel `first + k`'s `I/w` and `1/w` are the cursor's plus `first + k` steps.
+    /// Pixel `first + k`'s `I/w` and `1/w` are the cursor's plus `first + k` steps (a
+    /// multiply instead of that many additions), then the same division per lane.
     #[inline]
     fn shade_wide_from(&self, s: &Setup, c: &Cursor, first: u32, _: Mask) -> Vec3s {
         let k = F32s::splat(first as f32) + F32s::lane_index();
