@@ -46,7 +46,7 @@ pub use spec::{BlackLevel, DisplaySpec, MethodKind, TransferKind};
 
 use crate::lighting::Rgb;
 use crate::output::{quantize, Image8};
-use crate::raster::Frame;
+use crate::raster::{Frame, Tile};
 use device::Device;
 use rayon::prelude::*;
 use spec::{Method, Resolved};
@@ -95,17 +95,36 @@ pub fn apply_frame(spec: &DisplaySpec, frame: &Frame) -> Result<Image8, DisplayE
         return apply(spec, width, height, &frame.pixels());
     }
     let mut data = vec![0u8; width as usize * height as usize * 3];
-    frame.fill_rows(&mut data, 3, |tile, r, row| {
-        let first = r * tile.width as usize;
-        let range = first..first + tile.width as usize;
-        let pixels = tile.color[range.clone()].iter().zip(&tile.depth[range]);
-        for (o, (&colour, &depth)) in row.chunks_exact_mut(3).zip(pixels) {
-            // What `Tile::colour` shows, written branch-free.
-            let drawn = !tile.stale || (tile.drawn && depth != f32::INFINITY);
-            o.copy_from_slice(&quantize3(if drawn { colour } else { tile.background }));
-        }
-    });
+    frame.fill_rows(&mut data, 3, plain_row);
     Ok(Image8 { width, height, channels: 3, data })
+}
+
+/// The file codes of the tile's row `r` into `row`: what [`Tile::colour`] shows,
+/// quantized. A tile no draw has reached since the last clear shows its background and is
+/// not read (most of the frame, for one object in view); otherwise every channel value is
+/// quantized alike, in lanes, and the undrawn pixels then given the background's codes.
+/// (Pixel by pixel, choosing each pixel's colour first, the peer scenes' 1920×1080 frames
+/// took 2.1–3.0 ms against 0.6–1.1.)
+fn plain_row(tile: &Tile, r: usize, row: &mut [u8]) {
+    let range = r * tile.width as usize..(r + 1) * tile.width as usize;
+    let background = quantize3(tile.background);
+    if tile.stale && !tile.drawn {
+        // Sixteen pixels' codes a store, rather than a pixel's three bytes at a time.
+        let pattern: [u8; 48] = std::array::from_fn(|k| background[k % 3]);
+        let mut chunks = row.chunks_exact_mut(48);
+        chunks.by_ref().for_each(|o| o.copy_from_slice(&pattern));
+        let rest = chunks.into_remainder();
+        rest.copy_from_slice(&pattern[..rest.len()]);
+        return;
+    }
+    let values = crate::simd::channels_of(&tile.color[range.clone()]);
+    row.iter_mut().zip(values).for_each(|(o, &i)| *o = quantize(i));
+    if tile.stale {
+        let undrawn = row.chunks_exact_mut(3).zip(&tile.depth[range]);
+        undrawn
+            .filter(|(_, &z)| z == f32::INFINITY)
+            .for_each(|(o, _)| o.copy_from_slice(&background));
+    }
 }
 
 /// A pixel's intensity to its three file codes.
@@ -148,9 +167,8 @@ fn pixel_by_pixel(stage: &Resolved, width: u32, height: u32, pixels: &[Rgb]) -> 
         // The default stage: a branch-free loop the compiler vectorises (the general one
         // below took 21 ms for 1920×1080 on two cores, 3.4 ns a value).
         (data.par_chunks_mut(CHUNK * 3).zip(pixels.par_chunks(CHUNK))).for_each(|(out, px)| {
-            for (o, p) in out.chunks_exact_mut(3).zip(px) {
-                o.copy_from_slice(&quantize3(*p));
-            }
+            let values = crate::simd::channels_of(px);
+            out.iter_mut().zip(values).for_each(|(o, &i)| *o = quantize(i));
         });
         return Image8 { width, height, channels: 3, data };
     }

@@ -192,6 +192,17 @@ impl F32s {
     }
 }
 
+/// The channels of `colours` as one slice of floats, `[x₀, y₀, z₀, x₁, …]`: so that a loop
+/// over each channel value alike (the display stage's quantizing) runs in lanes.
+#[inline]
+pub fn channels_of(colours: &[Vec3]) -> &[f32] {
+    // `glam::Vec3` is `#[repr(C)] { x, y, z }` of `f32`: three floats, no padding.
+    const _: () = assert!(std::mem::size_of::<Vec3>() == 12 && std::mem::align_of::<Vec3>() == 4);
+    // SAFETY: by the layout above, `colours` is `3 · len` initialised floats, aligned for
+    // `f32`, borrowed for as long as the result.
+    unsafe { std::slice::from_raw_parts(colours.as_ptr().cast::<f32>(), colours.len() * 3) }
+}
+
 /// Asks for the cache lines holding `items` in order to write them (`prefetchw`): a
 /// hint, which never faults and does nothing where the instruction set has none.
 #[inline(always)]

@@ -695,6 +695,33 @@ fn the_stage_on_a_frame_is_the_stage_on_its_pixels() {
     }
 }
 
+/// The default stage read from the tiles gives each pixel the codes of what
+/// [`illum::raster::Tile::colour`] shows, whatever state its tile is in: undrawn since the
+/// clear (its stale entries hold another colour), drawn with some pixels still at `+∞`,
+/// and drawn with nothing stale; with values to clamp, NaN and ±∞ among the drawn ones.
+#[test]
+fn the_default_stage_on_tiles_shows_what_each_tile_shows() {
+    let mut frame = illum::raster::Frame::new(150, 70, Rgb::ZERO);
+    frame.clear(Rgb::new(0.25, 0.5, 1.5));
+    let specials = [-1.0, 0.0, 0.3, 0.5 / 255.0, 1.0, 7.0, f32::NAN, f32::INFINITY, -f32::INFINITY];
+    for (t, tile) in frame.tiles.iter_mut().enumerate() {
+        for (i, (c, z)) in tile.color.iter_mut().zip(&mut tile.depth).enumerate() {
+            let v = |k: usize| specials[(i + k + t) % specials.len()];
+            *c = Rgb::new(v(0), v(4), v(7));
+            *z = if i % 5 == 2 { f32::INFINITY } else { 0.5 };
+        }
+        // Tile 0 undrawn (stale entries), 1 and 3 drawn (their infinite depths show the
+        // background), 2, 4 and 5 drawn with no stale entry.
+        tile.drawn = t != 0;
+        tile.stale = t < 2 || t == 3;
+    }
+    let shown: Vec<Rgb> = frame.pixels();
+    assert_eq!(shown[0], Rgb::new(0.25, 0.5, 1.5), "the undrawn tile shows the background");
+    assert!(shown.iter().any(|p| p.x.is_nan()), "NaN among the pixels shown");
+    let image = illum::display::apply_frame(&DisplaySpec::default(), &frame).unwrap();
+    assert_eq!(image, Image8::from_linear(150, 70, &shown));
+}
+
 /// The branch-free `quantize` is `round(clamp(i, 0, 1) · 255)` with NaN to 0, as written
 /// plainly, on every 4099th `f32` bit pattern (both signs, every exponent) and on the
 /// values where it could slip: the ties `(k + ½)/255`, NaNs with payloads, ±0, ±∞.
