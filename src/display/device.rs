@@ -89,3 +89,78 @@ impl Device {
         }
     }
 }
+
+/// [`Device::nearest_code`] by table, for the stage's per-pixel pass: the same level for
+/// every `f32`, without a transfer curve's `powf` or `ln` per value.
+///
+/// The code is a non-decreasing function of I on [0, 1] (E is increasing) and constant
+/// outside it (clamped; NaN counts as 0). So it is fixed by its thresholds t_j, the least
+/// I with code ≥ j, found by bisection over the floats with the formula itself. The
+/// floats of [0, 1] are split into buckets by their top 16 bits (exponent and 7 bits of
+/// mantissa): a bucket's code is that of its least value, and the thresholds within it
+/// then step it up — one at most in all but the steepest parts of a curve. (Over every
+/// float of [0, 1], once: the table and the formula agree for the linear, gamma 2.2, sRGB
+/// and levels (I_0 = 0.02) curves on 256 levels.)
+#[derive(Clone, Debug)]
+pub struct CodeTable {
+    /// The code at each bucket's least value.
+    bucket: Vec<u8>,
+    /// `up[j]` = t_(j+1), the least I with code > j; `+∞` for the top level and for
+    /// levels no I reaches.
+    up: Vec<f32>,
+    /// Each level's file byte, [`Device::byte`].
+    bytes: [u8; 256],
+}
+
+impl CodeTable {
+    /// The table of `device`'s codes.
+    pub fn new(device: &Device) -> Self {
+        let one = 1.0f32.to_bits();
+        let bucket =
+            (0..=one >> 16).map(|b| device.nearest_code(f32::from_bits(b << 16))).collect();
+        let top = device.levels() as usize - 1;
+        let up = (1..=top + 1).map(|j| least_reaching(device, j, one)).collect();
+        let bytes = std::array::from_fn(|j| device.byte(j.min(top) as u8));
+        CodeTable { bucket, up, bytes }
+    }
+
+    /// `device.nearest_code(i)`, exactly.
+    #[inline]
+    pub fn code(&self, i: f32) -> u8 {
+        // `> 0` sends NaN, −0 and negatives to 0, as the curve's clamp does.
+        let i = if i > 0.0 { i.min(1.0) } else { 0.0 };
+        let mut j = self.bucket[(i.to_bits() >> 16) as usize];
+        while i >= self.up[j as usize] {
+            j += 1;
+        }
+        j
+    }
+
+    /// The file byte of `i`'s level, `device.byte(device.nearest_code(i))`.
+    #[inline]
+    pub fn byte(&self, i: f32) -> u8 {
+        self.bytes[self.code(i) as usize]
+    }
+}
+
+/// The least float in [0, 1] (its bits at most `one`) whose code is at least `j`, or `+∞`
+/// if none is: a bisection over the floats' bits, which order non-negative floats.
+fn least_reaching(device: &Device, j: usize, one: u32) -> f32 {
+    let reaches = |bits: u32| device.nearest_code(f32::from_bits(bits)) as usize >= j;
+    if j >= device.levels() as usize || !reaches(one) {
+        return f32::INFINITY;
+    }
+    let (mut lo, mut hi) = (0u32, one); // code(lo) < j unless lo = 0; code(hi) ≥ j
+    if reaches(lo) {
+        return 0.0;
+    }
+    while hi - lo > 1 {
+        let mid = lo + (hi - lo) / 2;
+        if reaches(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    f32::from_bits(hi)
+}

@@ -47,7 +47,7 @@ pub use spec::{BlackLevel, DisplaySpec, MethodKind, TransferKind};
 use crate::lighting::Rgb;
 use crate::output::{quantize, Image8};
 use crate::raster::{Frame, Tile};
-use device::Device;
+use device::{CodeTable, Device};
 use rayon::prelude::*;
 use spec::{Method, Resolved};
 
@@ -164,26 +164,23 @@ fn pixel_by_pixel(stage: &Resolved, width: u32, height: u32, pixels: &[Rgb]) -> 
     let channels = stage.devices.len();
     let mut data = vec![0u8; pixels.len() * channels];
     if is_plain(stage) {
-        // The default stage: a branch-free loop the compiler vectorises (the general one
-        // below took 21 ms for 1920×1080 on two cores, 3.4 ns a value).
+        // The default stage: a branch-free loop in lanes (at 1920×1080 0.43–0.57 ms; the
+        // general loop below, by table, 4.2–4.3).
         (data.par_chunks_mut(CHUNK * 3).zip(pixels.par_chunks(CHUNK))).for_each(|(out, px)| {
             let values = crate::simd::channels_of(px);
             out.iter_mut().zip(values).for_each(|(o, &i)| *o = quantize(i));
         });
         return Image8 { width, height, channels: 3, data };
     }
-    // Each level's file code once per device, not an integer division per value.
-    let bytes: Vec<[u8; 256]> = (stage.devices.iter())
-        .map(|d| std::array::from_fn(|j| d.byte(j.min(d.levels() as usize - 1) as u8)))
-        .collect();
-    let code = |c: usize, i: f32| bytes[c][stage.devices[c].nearest_code(i) as usize];
+    // Each device's codes by table ([`CodeTable`]), not by its curve's `powf` or `ln` per
+    // value: at 1920×1080 the gamma curve took 24–25 ms that way, 4.2–4.3 by table.
+    let tables: Vec<CodeTable> = stage.devices.par_iter().map(CodeTable::new).collect();
     (data.par_chunks_mut(CHUNK * channels).zip(pixels.par_chunks(CHUNK))).for_each(|(out, px)| {
-        for (o, p) in out.chunks_exact_mut(channels).zip(px) {
-            if stage.grey {
-                o[0] = code(0, p.dot(LUMINANCE));
-            } else {
-                o.iter_mut().enumerate().for_each(|(c, o)| *o = code(c, p[c]));
-            }
+        match &tables[..] {
+            [grey] => out.iter_mut().zip(px).for_each(|(o, p)| *o = grey.byte(p.dot(LUMINANCE))),
+            [r, g, b] => (out.chunks_exact_mut(3).zip(px))
+                .for_each(|(o, p)| o.copy_from_slice(&[r.byte(p.x), g.byte(p.y), b.byte(p.z)])),
+            _ => unreachable!("one device a channel: one with grey, else three"),
         }
     });
     Image8 { width, height, channels: channels as u8, data }

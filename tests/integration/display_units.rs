@@ -39,7 +39,7 @@ mod transfer {
 }
 
 mod device {
-    use illum::display::device::Device;
+    use illum::display::device::{CodeTable, Device};
     use illum::display::transfer::Transfer;
 
     #[test]
@@ -68,6 +68,44 @@ mod device {
         assert_eq!([d.byte(0), d.byte(1), d.byte(2)], [0, 128, 255]);
         let d = Device::new(Transfer::Linear, 256);
         assert!((0..=255u8).all(|j| d.byte(j) == j));
+    }
+
+    /// The table gives the formula's level and byte for every value tried: every 4099th
+    /// `f32` bit pattern (both signs, every exponent, NaNs, ±∞), and the 129 floats around
+    /// each level's boundary D((j − ½)/(L − 1)), where a table and a formula could part;
+    /// on the curves and level counts the scene format allows, the levels curve with a
+    /// black level near 1 among them (several boundaries to a bucket of the table).
+    #[test]
+    fn code_table_is_the_formula() {
+        let curves = [
+            (Transfer::Linear, 2),
+            (Transfer::Linear, 5),
+            (Transfer::Linear, 256),
+            (Transfer::Gamma(2.2), 256),
+            (Transfer::Gamma(0.45), 16),
+            (Transfer::Srgb, 256),
+            (Transfer::Srgb, 7),
+            (Transfer::Levels { i0: 0.02 }, 256),
+            (Transfer::Levels { i0: 0.9 }, 256),
+        ];
+        let sampled: Vec<f32> = (0..=u32::MAX).step_by(4099).map(f32::from_bits).collect();
+        for (transfer, levels) in curves {
+            let d = Device::new(transfer, levels);
+            let table = CodeTable::new(&d);
+            let top = (levels - 1) as f32;
+            let near = (1..levels).flat_map(|j| {
+                let b = transfer.decode((j as f32 - 0.5) / top).to_bits() as i64;
+                (b - 64..=b + 64).map(|bits| f32::from_bits(bits.max(0) as u32))
+            });
+            let mut steps = 0;
+            for i in sampled.iter().copied().chain(near) {
+                let code = d.nearest_code(i);
+                assert_eq!(table.code(i), code, "{transfer:?}, {levels}: {i} ({:#x})", i.to_bits());
+                assert_eq!(table.byte(i), d.byte(code), "{transfer:?}, {levels}: {i}");
+                steps += (d.nearest_code(i.next_up()) != code) as u32;
+            }
+            assert!(steps >= levels - 1, "{transfer:?}, {levels}: the boundaries were tried");
+        }
     }
 }
 
