@@ -44,6 +44,13 @@ impl Device {
         ((j as u32 * 255 + top / 2) / top) as u8
     }
 
+    /// Each level's file byte, [`Device::byte`], by level (the entries past the top
+    /// level repeat its byte).
+    pub fn bytes(&self) -> [u8; 256] {
+        let top = self.shown.len() - 1;
+        std::array::from_fn(|j| self.byte(j.min(top) as u8))
+    }
+
     /// The level nearest to `i` in code space, round(E(I) · (L − 1)): for the levels
     /// curve that is the nearest level in the ratio sense (nearest in log I). For the
     /// linear curve with L = 256 it is exactly `output::quantize`.
@@ -120,8 +127,7 @@ impl CodeTable {
             (0..=one >> 16).map(|b| device.nearest_code(f32::from_bits(b << 16))).collect();
         let top = device.levels() as usize - 1;
         let up = (1..=top + 1).map(|j| least_reaching(device, j, one)).collect();
-        let bytes = std::array::from_fn(|j| device.byte(j.min(top) as u8));
-        CodeTable { bucket, up, bytes }
+        CodeTable { bucket, up, bytes: device.bytes() }
     }
 
     /// `device.nearest_code(i)`, exactly.

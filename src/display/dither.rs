@@ -77,9 +77,12 @@ pub(crate) fn ordered_plane(
     }
     out.par_chunks_mut(width).zip(plane.par_chunks(width)).enumerate().for_each(
         |(y, (out_row, row))| {
-            for (x, (o, &i)) in out_row.iter_mut().zip(row).enumerate() {
+            // The matrix row under this image row, repeated across it.
+            let n = dither.size;
+            let thresholds = dither.thresholds[(y % n) * n..][..n].iter().cycle();
+            for ((o, &i), &t) in out_row.iter_mut().zip(row).zip(thresholds) {
                 let (j, f) = device.bracket(i);
-                *o = j + (f > dither.threshold(x, y)) as u8;
+                *o = j + (f > t) as u8;
             }
         },
     );

@@ -122,8 +122,9 @@ pub(crate) fn halftone_plane(
         for (x, &i) in row.iter().enumerate() {
             let (j, f) = device.bracket(i);
             let extra = (f * nn).round() as u16;
-            for (k, &r) in pattern.rank.iter().enumerate() {
-                block[(k / n) * out_width + x * n + k % n] = j + (r < extra) as u8;
+            for (a, ranks) in pattern.rank.chunks_exact(n).enumerate() {
+                let cell_row = &mut block[a * out_width + x * n..][..n];
+                cell_row.iter_mut().zip(ranks).for_each(|(o, &r)| *o = j + (r < extra) as u8);
             }
         }
     });

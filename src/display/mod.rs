@@ -204,13 +204,17 @@ fn levels_of(stage: &Resolved, c: usize, width: usize, pixels: &[Rgb]) -> Vec<u8
     }
 }
 
-/// Interleaves per-channel levels into file codes.
+/// Interleaves per-channel levels into file codes, each device's bytes by table.
 fn interleave(devices: &[Device], planes: &[Vec<u8>], width: u32, height: u32) -> Image8 {
+    const CHUNK: usize = 4096;
     let channels = devices.len();
+    let bytes: Vec<[u8; 256]> = devices.iter().map(Device::bytes).collect();
     let mut data = vec![0u8; width as usize * height as usize * channels];
-    data.par_chunks_mut(channels.max(1)).enumerate().for_each(|(i, px)| {
-        for (c, v) in px.iter_mut().enumerate() {
-            *v = devices[c].byte(planes[c][i]);
+    data.par_chunks_mut(CHUNK * channels.max(1)).enumerate().for_each(|(k, out)| {
+        for (c, (plane, bytes)) in planes.iter().zip(&bytes).enumerate() {
+            let levels = &plane[k * CHUNK..][..out.len() / channels];
+            let codes = out[c..].iter_mut().step_by(channels);
+            codes.zip(levels).for_each(|(o, &j)| *o = bytes[j as usize]);
         }
     });
     Image8 { width, height, channels: channels as u8, data }
