@@ -102,12 +102,14 @@ impl Device {
 ///
 /// The code is a non-decreasing function of I on [0, 1] (E is increasing) and constant
 /// outside it (clamped; NaN counts as 0). So it is fixed by its thresholds t_j, the least
-/// I with code ≥ j, found by bisection over the floats with the formula itself. The
-/// floats of [0, 1] are split into buckets by their top 16 bits (exponent and 7 bits of
-/// mantissa): a bucket's code is that of its least value, and the thresholds within it
-/// then step it up — one at most in all but the steepest parts of a curve. (Over every
-/// float of [0, 1], once: the table and the formula agree for the linear, gamma 2.2, sRGB
-/// and levels (I_0 = 0.02) curves on 256 levels.)
+/// I with code ≥ j, each found by the formula itself in a search over the floats around
+/// its closed form. The floats of [0, 1] are split into buckets by their top 16 bits
+/// (exponent and 7 bits of mantissa): a bucket holds the code of its least value, and the
+/// thresholds within it then step it up — one at most in all but the steepest parts of a
+/// curve. Building it costs about as much as 5,000 values by the formula (0.04 ms).
+/// (Over every float of [0, 1], once: the table and the formula agree for the linear,
+/// gamma 2.2, sRGB and levels (I_0 = 0.02) curves on 256 levels, and levels (I_0 = 0.9)
+/// on 16.)
 #[derive(Clone, Debug)]
 pub struct CodeTable {
     /// The code at each bucket's least value.
@@ -123,10 +125,17 @@ impl CodeTable {
     /// The table of `device`'s codes.
     pub fn new(device: &Device) -> Self {
         let one = 1.0f32.to_bits();
-        let bucket =
-            (0..=one >> 16).map(|b| device.nearest_code(f32::from_bits(b << 16))).collect();
         let top = device.levels() as usize - 1;
-        let up = (1..=top + 1).map(|j| least_reaching(device, j, one)).collect();
+        let up: Vec<f32> = (1..=top + 1).map(|j| least_reaching(device, j, one)).collect();
+        // A bucket's code is the number of thresholds at or below its least value.
+        let mut j = 0;
+        let mut code_at = |x: f32| {
+            while up[j] <= x {
+                j += 1;
+            }
+            j as u8
+        };
+        let bucket = (0..=one >> 16).map(|b| code_at(f32::from_bits(b << 16))).collect();
         CodeTable { bucket, up, bytes: device.bytes() }
     }
 
@@ -150,15 +159,32 @@ impl CodeTable {
 }
 
 /// The least float in [0, 1] (its bits at most `one`) whose code is at least `j`, or `+∞`
-/// if none is: a bisection over the floats' bits, which order non-negative floats.
+/// if none is: a search over the floats' bits (which order non-negative floats) from the
+/// level's boundary in code space, D((j − ½)/(L − 1)), in steps doubling until they
+/// bracket it, then by bisection — the formula decides, the estimate only starts it.
 fn least_reaching(device: &Device, j: usize, one: u32) -> f32 {
     let reaches = |bits: u32| device.nearest_code(f32::from_bits(bits)) as usize >= j;
-    if j >= device.levels() as usize || !reaches(one) {
+    let top = device.levels() as usize - 1;
+    if j > top || !reaches(one) {
         return f32::INFINITY;
     }
-    let (mut lo, mut hi) = (0u32, one); // code(lo) < j unless lo = 0; code(hi) ≥ j
-    if reaches(lo) {
+    if reaches(0) {
         return 0.0;
+    }
+    let guess = device.transfer.decode((j as f32 - 0.5) / top as f32).to_bits().min(one);
+    // Steps doubling away from the guess until code(lo) < j ≤ code(hi): they end at 0
+    // (whose code is below j) going down, at `one` (whose code reaches j) going up.
+    let (mut lo, mut hi, mut step) = (guess, guess, 1u32);
+    if reaches(guess) {
+        while reaches(lo) {
+            (hi, lo) = (lo, lo.saturating_sub(step));
+            step = step.saturating_mul(2);
+        }
+    } else {
+        while !reaches(hi) {
+            (lo, hi) = (hi, hi.saturating_add(step).min(one));
+            step = step.saturating_mul(2);
+        }
     }
     while hi - lo > 1 {
         let mid = lo + (hi - lo) / 2;
