@@ -57,7 +57,12 @@ impl OrderedDither {
 
     /// The threshold at image position (x, y).
     pub fn threshold(&self, x: usize, y: usize) -> f32 {
-        self.thresholds[(y % self.size) * self.size + x % self.size]
+        self.row(y)[x % self.size]
+    }
+
+    /// The thresholds of the matrix row under image row `y`, which repeats across it.
+    pub fn row(&self, y: usize) -> &[f32] {
+        &self.thresholds[(y % self.size) * self.size..][..self.size]
     }
 }
 
@@ -77,10 +82,7 @@ pub(crate) fn ordered_plane(
     }
     out.par_chunks_mut(width).zip(plane.par_chunks(width)).enumerate().for_each(
         |(y, (out_row, row))| {
-            // The matrix row under this image row, repeated across it.
-            let n = dither.size;
-            let thresholds = dither.thresholds[(y % n) * n..][..n].iter().cycle();
-            for ((o, &i), &t) in out_row.iter_mut().zip(row).zip(thresholds) {
+            for ((o, &i), &t) in out_row.iter_mut().zip(row).zip(dither.row(y).iter().cycle()) {
                 let (j, f) = device.bracket(i);
                 *o = j + (f > t) as u8;
             }
