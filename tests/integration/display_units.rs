@@ -107,6 +107,38 @@ mod device {
             assert!(steps >= levels - 1, "{transfer:?}, {levels}: the boundaries were tried");
         }
     }
+
+    proptest::proptest! {
+        /// The same on curves drawn at random: γ from 1/50 to 50, black levels from 10⁻⁶
+        /// to 0.99, any level count, at any floats, at floats in [0, 1] and around four
+        /// levels' boundaries.
+        #[test]
+        fn code_table_is_the_formula_on_any_curve(
+            log_gamma in -3.9f32..3.9,
+            log_i0 in -13.8f32..-0.01,
+            levels in 2u32..=256,
+            levels_curve in proptest::bool::ANY,
+            values in proptest::collection::vec(
+                proptest::prop_oneof![proptest::num::f32::ANY, 0.0f32..=1.0], 64),
+        ) {
+            let transfer = match levels_curve {
+                true => Transfer::Levels { i0: log_i0.exp() },
+                false => Transfer::Gamma(log_gamma.exp()),
+            };
+            let d = Device::new(transfer, levels);
+            let table = CodeTable::new(&d);
+            // And the floats around four levels' boundaries, where a table could slip.
+            let top = (levels - 1) as f32;
+            let near = (0..4).flat_map(|k| {
+                let j = 1 + (k * (levels - 1)) / 4;
+                let b = transfer.decode((j as f32 - 0.5) / top).to_bits() as i64;
+                (b - 16..=b + 16).map(|bits| f32::from_bits(bits.max(0) as u32))
+            });
+            for i in values.into_iter().chain(near) {
+                proptest::prop_assert_eq!(table.code(i), d.nearest_code(i), "{:?} {} at {}", transfer, levels, i);
+            }
+        }
+    }
 }
 
 mod levels {
