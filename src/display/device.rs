@@ -68,8 +68,14 @@ impl Device {
     /// f ∈ [0, 1). At or above the top level, (L − 1, 0). `i` is clamped first.
     pub fn bracket(&self, i: f32) -> (u8, f32) {
         let i = self.clamp(i);
-        let top = self.shown.len() - 1;
         let j = self.shown.partition_point(|&d| d <= i).saturating_sub(1);
+        self.fraction(i, j)
+    }
+
+    /// (j, f) for clamped `i` with D(j) ≤ I < D(j + 1), or the top level.
+    #[inline]
+    fn fraction(&self, i: f32, j: usize) -> (u8, f32) {
+        let top = self.shown.len() - 1;
         if j >= top {
             return (top as u8, 0.0);
         }
@@ -94,6 +100,44 @@ impl Device {
         } else {
             p as u8
         }
+    }
+}
+
+/// [`Device::bracket`] by table, for the spatial methods' per-pixel passes: the same
+/// (j, f) for every `f32`, the level found in a bucket of floats (by their top 16 bits,
+/// as [`CodeTable`]'s) that holds the last level at or below its least value, then by
+/// the levels D(j + 1) ≤ I within it, rather than by a binary search over all L.
+#[derive(Clone, Debug)]
+pub struct Brackets<'a> {
+    device: &'a Device,
+    /// The last level j with D(j) ≤ the bucket's least value (0 below D(0)).
+    bucket: Vec<u8>,
+}
+
+impl<'a> Brackets<'a> {
+    /// The table of `device`'s levels.
+    pub fn new(device: &'a Device) -> Self {
+        let shown = &device.shown;
+        let mut j = 0;
+        let mut level_at = |x: f32| {
+            while j + 1 < shown.len() && shown[j + 1] <= x {
+                j += 1;
+            }
+            j as u8
+        };
+        let bucket = (0..=1.0f32.to_bits() >> 16).map(|b| level_at(f32::from_bits(b << 16)));
+        Brackets { device, bucket: bucket.collect() }
+    }
+
+    /// `device.bracket(i)`, exactly.
+    #[inline]
+    pub fn of(&self, i: f32) -> (u8, f32) {
+        let (d, i) = (self.device, self.device.clamp(i)); // within [D(0), D(L − 1)] ⊂ [0, 1]
+        let mut j = self.bucket[(i.to_bits() >> 16) as usize] as usize;
+        while j + 1 < d.shown.len() && d.shown[j + 1] <= i {
+            j += 1;
+        }
+        d.fraction(i, j)
     }
 }
 

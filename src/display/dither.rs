@@ -9,7 +9,7 @@
 //!
 //! give M_2 = [0 2; 3 1] and thresholds t = (M + ½)/N², evenly spread in (0, 1).
 
-use super::device::Device;
+use super::device::{Brackets, Device};
 use super::DisplayError;
 use rayon::prelude::*;
 
@@ -80,10 +80,11 @@ pub(crate) fn ordered_plane(
     if width == 0 {
         return out;
     }
+    let brackets = Brackets::new(device);
     out.par_chunks_mut(width).zip(plane.par_chunks(width)).enumerate().for_each(
         |(y, (out_row, row))| {
             for ((o, &i), &t) in out_row.iter_mut().zip(row).zip(dither.row(y).iter().cycle()) {
-                let (j, f) = device.bracket(i);
+                let (j, f) = brackets.of(i);
                 *o = j + (f > t) as u8;
             }
         },

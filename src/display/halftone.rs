@@ -28,7 +28,7 @@
 //! D3 = [7 2 6; 4 0 1; 3 8 5] fills its middle row at level 5 (ranks 0, 1 and 4); this
 //! order, [8 1 5; 2 0 7; 3 6 4], keeps every row and column open up to level 6.
 
-use super::device::Device;
+use super::device::{Brackets, Device};
 use super::DisplayError;
 use rayon::prelude::*;
 
@@ -118,9 +118,10 @@ pub(crate) fn halftone_plane(
     if width == 0 {
         return out;
     }
+    let brackets = Brackets::new(device);
     out.par_chunks_mut(out_width * n).zip(plane.par_chunks(width)).for_each(|(block, row)| {
         for (x, &i) in row.iter().enumerate() {
-            let (j, f) = device.bracket(i);
+            let (j, f) = brackets.of(i);
             let extra = (f * nn).round() as u16;
             for (a, ranks) in pattern.rank.chunks_exact(n).enumerate() {
                 let cell_row = &mut block[a * out_width + x * n..][..n];

@@ -39,7 +39,7 @@ mod transfer {
 }
 
 mod device {
-    use illum::display::device::{CodeTable, Device};
+    use illum::display::device::{Brackets, CodeTable, Device};
     use illum::display::transfer::Transfer;
 
     #[test]
@@ -105,6 +105,36 @@ mod device {
                 steps += (d.nearest_code(i.next_up()) != code) as u32;
             }
             assert!(steps >= levels - 1, "{transfer:?}, {levels}: the boundaries were tried");
+        }
+    }
+
+    /// The spatial methods' table of levels gives [`Device::bracket`]'s (j, f), bit for
+    /// bit, at every 4099th `f32` bit pattern and at the 33 floats around each level's
+    /// intensity D(j), on curves of 2 to 256 levels (the levels curve's D(0) = I_0 > 0
+    /// among them, so that clamping comes first).
+    #[test]
+    fn brackets_are_the_search() {
+        let curves = [
+            (Transfer::Linear, 2),
+            (Transfer::Linear, 256),
+            (Transfer::Gamma(2.2), 16),
+            (Transfer::Srgb, 256),
+            (Transfer::Levels { i0: 0.02 }, 256),
+            (Transfer::Levels { i0: 0.9 }, 256),
+        ];
+        let sampled: Vec<f32> = (0..=u32::MAX).step_by(4099).map(f32::from_bits).collect();
+        for (transfer, levels) in curves {
+            let d = Device::new(transfer, levels);
+            let table = Brackets::new(&d);
+            let near = (0..levels).flat_map(|j| {
+                let b = d.shown(j as u8).to_bits() as i64;
+                (b - 16..=b + 16).map(|bits| f32::from_bits(bits.max(0) as u32))
+            });
+            for i in sampled.iter().copied().chain(near) {
+                let (ours, theirs) = (table.of(i), d.bracket(i));
+                let same = ours.0 == theirs.0 && ours.1.to_bits() == theirs.1.to_bits();
+                assert!(same, "{transfer:?}, {levels}: at {i} {ours:?} against {theirs:?}");
+            }
         }
     }
 
