@@ -117,23 +117,15 @@ pub struct Brackets<'a> {
 impl<'a> Brackets<'a> {
     /// The table of `device`'s levels.
     pub fn new(device: &'a Device) -> Self {
-        let shown = &device.shown;
-        let mut j = 0;
-        let mut level_at = |x: f32| {
-            while j + 1 < shown.len() && shown[j + 1] <= x {
-                j += 1;
-            }
-            j as u8
-        };
-        let bucket = (0..=1.0f32.to_bits() >> 16).map(|b| level_at(f32::from_bits(b << 16)));
-        Brackets { device, bucket: bucket.collect() }
+        // The last level at or below x is the number of levels above D(0) at or below it.
+        Brackets { device, bucket: buckets(&device.shown[1..]) }
     }
 
     /// `device.bracket(i)`, exactly.
     #[inline]
     pub fn of(&self, i: f32) -> (u8, f32) {
         let (d, i) = (self.device, self.device.clamp(i)); // within [D(0), D(L − 1)] ⊂ [0, 1]
-        let mut j = self.bucket[(i.to_bits() >> 16) as usize] as usize;
+        let mut j = self.bucket[bucket_of(i)] as usize;
         while j + 1 < d.shown.len() && d.shown[j + 1] <= i {
             j += 1;
         }
@@ -172,15 +164,7 @@ impl CodeTable {
         let top = device.levels() as usize - 1;
         let up: Vec<f32> = (1..=top + 1).map(|j| least_reaching(device, j, one)).collect();
         // A bucket's code is the number of thresholds at or below its least value.
-        let mut j = 0;
-        let mut code_at = |x: f32| {
-            while up[j] <= x {
-                j += 1;
-            }
-            j as u8
-        };
-        let bucket = (0..=one >> 16).map(|b| code_at(f32::from_bits(b << 16))).collect();
-        CodeTable { bucket, up, bytes: device.bytes() }
+        CodeTable { bucket: buckets(&up), up, bytes: device.bytes() }
     }
 
     /// `device.nearest_code(i)`, exactly.
@@ -188,7 +172,7 @@ impl CodeTable {
     pub fn code(&self, i: f32) -> u8 {
         // `> 0` sends NaN, −0 and negatives to 0, as the curve's clamp does.
         let i = if i > 0.0 { i.min(1.0) } else { 0.0 };
-        let mut j = self.bucket[(i.to_bits() >> 16) as usize];
+        let mut j = self.bucket[bucket_of(i)];
         while i >= self.up[j as usize] {
             j += 1;
         }
@@ -200,6 +184,26 @@ impl CodeTable {
     pub fn byte(&self, i: f32) -> u8 {
         self.bytes[self.code(i) as usize]
     }
+}
+
+/// The bucket of a float in [0, 1]: its top 16 bits (exponent and 7 bits of mantissa),
+/// `0..=0x3f80`.
+#[inline]
+fn bucket_of(i: f32) -> usize {
+    (i.to_bits() >> 16) as usize
+}
+
+/// For each bucket of the floats of [0, 1], how many of the non-decreasing `thresholds`
+/// (at most 255 of them below `+∞`) lie at or below its least value.
+fn buckets(thresholds: &[f32]) -> Vec<u8> {
+    let mut n = 0;
+    let mut count = |x: f32| {
+        while n < thresholds.len() && thresholds[n] <= x {
+            n += 1;
+        }
+        n as u8
+    };
+    (0..=bucket_of(1.0) as u32).map(|b| count(f32::from_bits(b << 16))).collect()
 }
 
 /// The least float in [0, 1] (its bits at most `one`) whose code is at least `j`, or `+∞`
