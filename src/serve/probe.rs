@@ -2,7 +2,7 @@
 //! with the pixel's value as rendered and as displayed, and where each vector ends on
 //! the image (for the arrows drawn over it). The shape is in `docs/explorer-api.md`.
 
-use super::views::{displayed, linear};
+use super::views::displayed;
 use super::ApiError;
 use crate::lighting::{Light, Rgb, Source};
 use crate::scene::Scene;
@@ -14,15 +14,21 @@ use serde_json::{json, Value};
 /// How long the drawn vectors are, as a fraction of the distance from the eye to `P`.
 const ARROW: f32 = 0.12;
 
-/// The inspector's JSON for pixel `(col, row)` of `scene`.
-pub fn inspect(scene: &Scene, maps: &ShadowMaps, col: u32, row: u32) -> Result<Value, ApiError> {
+/// The inspector's JSON for pixel `(col, row)` of `scene`, whose linear intensities are
+/// `pixels` (row-major, as [`super::views::linear`] renders them).
+pub fn inspect(
+    scene: &Scene,
+    maps: &ShadowMaps,
+    pixels: &[Rgb],
+    col: u32,
+    row: u32,
+) -> Result<Value, ApiError> {
     let (w, h) = (scene.image.width, scene.image.height);
     if col >= w || row >= h {
         return Err(ApiError::bad(format!("x, y: ({col}, {row}) is outside the {w}x{h} image")));
     }
-    let pixels = linear(scene, maps, None)?;
     let rendered = pixels[(row * w + col) as usize];
-    let image = displayed(scene, &pixels)?;
+    let image = displayed(scene, pixels)?;
     let shown = displayed_at(&image, w, col, row);
     let bad = |e: crate::scene::InvalidScene| ApiError::bad(e.to_string());
     let inspector = Inspector::new(scene, maps).map_err(bad)?;

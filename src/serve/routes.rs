@@ -259,7 +259,15 @@ struct PixelRequest {
 async fn inspect(State(app): Shared, body: Bytes) -> Answer {
     let r: PixelRequest = parse(&body)?;
     let doc = Document { origin: r.origin, scene: r.scene };
-    json_of_scene(&app, doc, move |scene, maps| probe::inspect(scene, maps, r.x, r.y)).await
+    let task = Arc::clone(&app);
+    let work = move || {
+        let scene = task.scene(&doc)?;
+        let maps = task.maps(&doc, &scene);
+        // The frame the image request rendered, if the state is the same.
+        let pixels = task.linear(&doc, &scene, &maps, 1)?;
+        probe::inspect(&scene, &maps, &pixels, r.x, r.y)
+    };
+    json_answer(&on_pool(&app, || false, work).await?)
 }
 
 /// `answer(scene, maps)` of `doc`'s scene and shadow maps, on the pool, as JSON.

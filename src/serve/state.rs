@@ -149,12 +149,23 @@ impl App {
         maps: &ShadowMaps,
         scale: u32,
     ) -> Result<super::views::Rgba, ApiError> {
-        super::views::image_from(scene, scale, |s| {
-            let pixels = s.image.width as u64 * s.image.height as u64;
-            self.cache.linear(doc, (scale, pixels), || {
-                let envs = self.envs(doc, s, maps)?;
-                super::views::linear(s, maps, envs.as_deref())
-            })
+        super::views::image_from(scene, scale, |s| self.linear(doc, s, maps, scale))
+    }
+
+    /// The linear intensities of `scene`, `doc`'s scene at `1/scale` of its size, rendered
+    /// once while every key but the display stage's stays: the image's and the pixel
+    /// inspector's (at `scale` 1) are the same.
+    pub fn linear(
+        &self,
+        doc: &Document,
+        scene: &Scene,
+        maps: &ShadowMaps,
+        scale: u32,
+    ) -> Result<Arc<Vec<crate::lighting::Rgb>>, ApiError> {
+        let pixels = scene.image.width as u64 * scene.image.height as u64;
+        self.cache.linear(doc, (scale, pixels), || {
+            let envs = self.envs(doc, scene, maps)?;
+            super::views::linear(scene, maps, envs.as_deref())
         })
     }
 

@@ -221,6 +221,26 @@ fn the_inspector_answers_with_the_rendered_pixel() {
     assert_eq!(post(&server, "/api/inspect", &miss).json()["hit"], false);
 }
 
+/// The inspector and the image share the kept frame of a state: a click renders it once
+/// and keeps it, the image of the same state and later clicks render nothing again, and
+/// the answer is a fresh server's.
+#[test]
+fn the_inspector_shares_the_kept_frame() {
+    let server = start();
+    let doc = small_default(&server);
+    let at =
+        |x: u32, y: u32| json!({"origin": doc["origin"], "scene": doc["scene"], "x": x, "y": y});
+    let first = server.app.cache.counts().frames_built;
+    let kept = post(&server, "/api/inspect", &at(80, 60));
+    assert_eq!(kept.status, 200, "{}", kept.text());
+    assert_eq!(server.app.cache.counts().frames_built, first + 1, "the frame is kept");
+    assert_eq!(kept.json(), post(&start(), "/api/inspect", &at(80, 60)).json());
+    let image = post(&server, "/api/render", &render_request(&doc, json!({"kind": "image"})));
+    assert_eq!(image.status, 200);
+    assert_eq!(post(&server, "/api/inspect", &at(40, 70)).status, 200);
+    assert_eq!(server.app.cache.counts().frames_built, first + 1, "rendered again");
+}
+
 #[test]
 fn the_profile_gives_both_methods_on_the_row() {
     let server = start();
