@@ -42,6 +42,32 @@ mod device {
     use illum::display::device::{Brackets, CodeTable, Device};
     use illum::display::transfer::Transfer;
 
+    /// Curves and level counts the tables are checked on: the three kinds of curve, 2 to
+    /// 256 levels, and the levels curve with a black level near 1 (several boundaries to a
+    /// bucket of the tables).
+    const CURVES: [(Transfer, u32); 9] = [
+        (Transfer::Linear, 2),
+        (Transfer::Linear, 5),
+        (Transfer::Linear, 256),
+        (Transfer::Gamma(2.2), 256),
+        (Transfer::Gamma(0.45), 16),
+        (Transfer::Srgb, 256),
+        (Transfer::Srgb, 7),
+        (Transfer::Levels { i0: 0.02 }, 256),
+        (Transfer::Levels { i0: 0.9 }, 256),
+    ];
+
+    /// Every 4099th `f32` bit pattern: both signs, every exponent, NaNs, ±∞.
+    fn sampled() -> Vec<f32> {
+        (0..=u32::MAX).step_by(4099).map(f32::from_bits).collect()
+    }
+
+    /// The non-negative floats within `ulps` of `b`.
+    fn around(b: f32, ulps: i64) -> impl Iterator<Item = f32> {
+        let b = b.to_bits() as i64;
+        (b - ulps..=b + ulps).map(|bits| f32::from_bits(bits.max(0) as u32))
+    }
+
     #[test]
     fn bracket_interpolates_between_levels() {
         let d = Device::new(Transfer::Linear, 5);
@@ -77,26 +103,13 @@ mod device {
     /// black level near 1 among them (several boundaries to a bucket of the table).
     #[test]
     fn code_table_is_the_formula() {
-        let curves = [
-            (Transfer::Linear, 2),
-            (Transfer::Linear, 5),
-            (Transfer::Linear, 256),
-            (Transfer::Gamma(2.2), 256),
-            (Transfer::Gamma(0.45), 16),
-            (Transfer::Srgb, 256),
-            (Transfer::Srgb, 7),
-            (Transfer::Levels { i0: 0.02 }, 256),
-            (Transfer::Levels { i0: 0.9 }, 256),
-        ];
-        let sampled: Vec<f32> = (0..=u32::MAX).step_by(4099).map(f32::from_bits).collect();
-        for (transfer, levels) in curves {
+        let sampled = sampled();
+        for (transfer, levels) in CURVES {
             let d = Device::new(transfer, levels);
             let table = CodeTable::new(&d);
             let top = (levels - 1) as f32;
-            let near = (1..levels).flat_map(|j| {
-                let b = transfer.decode((j as f32 - 0.5) / top).to_bits() as i64;
-                (b - 64..=b + 64).map(|bits| f32::from_bits(bits.max(0) as u32))
-            });
+            let near =
+                (1..levels).flat_map(|j| around(transfer.decode((j as f32 - 0.5) / top), 64));
             let mut steps = 0;
             for i in sampled.iter().copied().chain(near) {
                 let code = d.nearest_code(i);
@@ -110,26 +123,15 @@ mod device {
 
     /// The spatial methods' table of levels gives [`Device::bracket`]'s (j, f), bit for
     /// bit, at every 4099th `f32` bit pattern and at the 33 floats around each level's
-    /// intensity D(j), on curves of 2 to 256 levels (the levels curve's D(0) = I_0 > 0
-    /// among them, so that clamping comes first).
+    /// intensity D(j), on [`CURVES`] (the levels curve's D(0) = I_0 > 0 among them, so that
+    /// clamping comes first).
     #[test]
     fn brackets_are_the_search() {
-        let curves = [
-            (Transfer::Linear, 2),
-            (Transfer::Linear, 256),
-            (Transfer::Gamma(2.2), 16),
-            (Transfer::Srgb, 256),
-            (Transfer::Levels { i0: 0.02 }, 256),
-            (Transfer::Levels { i0: 0.9 }, 256),
-        ];
-        let sampled: Vec<f32> = (0..=u32::MAX).step_by(4099).map(f32::from_bits).collect();
-        for (transfer, levels) in curves {
+        let sampled = sampled();
+        for (transfer, levels) in CURVES {
             let d = Device::new(transfer, levels);
             let table = Brackets::new(&d);
-            let near = (0..levels).flat_map(|j| {
-                let b = d.shown(j as u8).to_bits() as i64;
-                (b - 16..=b + 16).map(|bits| f32::from_bits(bits.max(0) as u32))
-            });
+            let near = (0..levels).flat_map(|j| around(d.shown(j as u8), 16));
             for i in sampled.iter().copied().chain(near) {
                 let (ours, theirs) = (table.of(i), d.bracket(i));
                 let same = ours.0 == theirs.0 && ours.1.to_bits() == theirs.1.to_bits();
@@ -161,8 +163,7 @@ mod device {
             let top = (levels - 1) as f32;
             let near = (0..4).flat_map(|k| {
                 let j = 1 + (k * (levels - 1)) / 4;
-                let b = transfer.decode((j as f32 - 0.5) / top).to_bits() as i64;
-                (b - 16..=b + 16).map(|bits| f32::from_bits(bits.max(0) as u32))
+                around(transfer.decode((j as f32 - 0.5) / top), 16)
             });
             for i in values.into_iter().chain(near) {
                 proptest::prop_assert_eq!(table.code(i), d.nearest_code(i), "{:?} {} at {}", transfer, levels, i);
